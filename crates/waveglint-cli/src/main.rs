@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use commands::{bench, demo, eval, figures, heightfield, lobe};
+use commands::{bench, demo, eval, figures, heightfield, lobe, render};
 
 /// Wave-optics reflection from micron-scale surface detail (Yan et al., SIGGRAPH 2018).
 #[derive(Parser, Debug)]
@@ -34,6 +34,8 @@ enum Command {
     Demo(demo::DemoArgs),
     /// Regenerate the paper's lobe figures (Figs. 9, 10, 11, a wavelength sweep) into an HTML page
     Figures(figures::FiguresArgs),
+    /// Render a scene (Mitsuba 3 XML subset) with wave-optics surfaces under point lights
+    Render(render::RenderArgs),
     /// Measure the figures of BENCHMARKS.md on data generated on the fly
     Bench(bench::BenchArgs),
 }
@@ -64,12 +66,13 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Heightfield { command } => heightfield::run(command),
-        Command::Lobe(a) => lobe::run(a),
-        Command::Eval(a) => eval::run(a),
-        Command::Demo(a) => demo::run(a),
-        Command::Bench(a) => bench::run(a),
-        Command::Figures(a) => figures::run(a),
+        Command::Heightfield { command } => heightfield::run(command).map_err(|e| e.to_string()),
+        Command::Lobe(a) => lobe::run(a).map_err(|e| e.to_string()),
+        Command::Eval(a) => eval::run(a).map_err(|e| e.to_string()),
+        Command::Demo(a) => demo::run(a).map_err(|e| e.to_string()),
+        Command::Bench(a) => bench::run(a).map_err(|e| e.to_string()),
+        Command::Figures(a) => figures::run(a).map_err(|e| e.to_string()),
+        Command::Render(a) => render::run(a).map_err(|e| e.to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,3 +6,4 @@ pub mod eval;
 pub mod figures;
 pub mod heightfield;
 pub mod lobe;
+pub mod render;

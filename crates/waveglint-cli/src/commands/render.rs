@@ -1,0 +1,119 @@
+//! `waveglint render`: a scene file to an EXR (and a PNG to look at).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use waveglint::optics::SpectralSampling;
+use waveglint_render::{render, Crop, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+
+use crate::args::{exr_path, png_path};
+use crate::progress;
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// The scene (Mitsuba 3 XML subset; see scenes/)
+    pub scene: PathBuf,
+    /// The image to write: linear sRGB, float32 EXR
+    #[arg(long, short, value_name = "OUT.exr", value_parser = exr_path)]
+    pub out: PathBuf,
+    /// Also write an sRGB PNG to look at
+    #[arg(long, value_name = "OUT.png", value_parser = png_path)]
+    pub png: Option<PathBuf>,
+    /// PNG exposure: linear values times this before sRGB encoding
+    #[arg(long, default_value_t = 1.0, value_parser = crate::args::positive)]
+    pub exposure: f64,
+    /// Render at this one wavelength in µm (grey image) instead of spectrally
+    #[arg(long, value_name = "λ", value_parser = crate::args::positive, conflicts_with = "samples")]
+    pub wavelength: Option<f64>,
+    /// Spectral samples over 0.36–0.83 µm (the default mode)
+    #[arg(long, default_value_t = 8, value_parser = crate::args::samples)]
+    pub samples: usize,
+    /// How `wave` surfaces are evaluated: wave optics, or geometric optics on the same heightfield
+    #[arg(long, default_value = "wave", value_parser = surface_optics)]
+    pub optics: SurfaceOptics,
+    /// Samples per pixel [default: the scene's sampler]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp: Option<u32>,
+    /// Seed of the sample positions
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Render only the pixels x..x+w, y..y+h of the frame (crops reassemble exactly)
+    #[arg(long, value_name = "X,Y,W,H", value_parser = crop)]
+    pub crop: Option<Crop>,
+    /// Override a scene `<default>`: -D name=value (repeatable)
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = define)]
+    pub define: Vec<(String, String)>,
+}
+
+fn surface_optics(s: &str) -> Result<SurfaceOptics, String> {
+    match s {
+        "wave" => Ok(SurfaceOptics::Wave),
+        "geometric" => Ok(SurfaceOptics::Geometric),
+        _ => Err(format!("'{s}' is not one of wave, geometric")),
+    }
+}
+
+fn crop(s: &str) -> Result<Crop, String> {
+    let v: Vec<Option<u32>> = s.split(',').map(|t| t.trim().parse().ok()).collect();
+    match v.as_slice() {
+        [Some(x), Some(y), Some(w), Some(h)] if *w > 0 && *h > 0 => Ok(Crop {
+            x: *x,
+            y: *y,
+            width: *w,
+            height: *h,
+        }),
+        _ => Err(format!("expected X,Y,W,H (pixels, W and H > 0), got '{s}'")),
+    }
+}
+
+fn define(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.to_string())),
+        _ => Err(format!("expected NAME=VALUE, got '{s}'")),
+    }
+}
+
+impl RenderArgs {
+    /// The render settings these arguments ask for.
+    pub fn settings(&self) -> waveglint_render::Result<RenderSettings> {
+        let wavelengths = match self.wavelength {
+            Some(l) => Wavelengths::Single(l),
+            None => Wavelengths::Spectral(SpectralSampling::new(self.samples)?),
+        };
+        Ok(RenderSettings {
+            wavelengths,
+            optics: self.optics,
+            sample_count: self.spp,
+            seed: self.seed,
+        })
+    }
+}
+
+pub fn run(a: RenderArgs) -> waveglint_render::Result<()> {
+    let t0 = Instant::now();
+    let scene = Scene::load(&a.scene, &a.define)?;
+    let t_load = t0.elapsed().as_secs_f64();
+    let crop = a.crop.unwrap_or(scene.film.full());
+    scene.film.check(crop)?;
+    let bar = progress::bar(u64::from(crop.width) * u64::from(crop.height), "render");
+    let t1 = Instant::now();
+    let image = render(&scene, a.settings()?, Some(crop), &|n| bar.inc(n))?;
+    bar.finish_and_clear();
+    let t_render = t1.elapsed().as_secs_f64();
+    image.write_exr(&a.out)?;
+    if let Some(png) = &a.png {
+        image.write_png(png, a.exposure)?;
+    }
+    let mut luminance: Vec<f32> = image.rgb.iter().map(|p| p[1]).collect();
+    luminance.sort_by(f32::total_cmp);
+    let mean = luminance.iter().map(|&v| f64::from(v)).sum::<f64>() / luminance.len() as f64;
+    let p99 = luminance[(luminance.len() - 1) * 99 / 100];
+    eprintln!(
+        "{}×{} pixels in {t_render:.2} s (scene load {t_load:.2} s) → {}; G channel mean {mean:.4}, 99th percentile {p99:.4}",
+        crop.width,
+        crop.height,
+        a.out.display()
+    );
+    Ok(())
+}

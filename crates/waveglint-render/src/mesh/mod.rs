@@ -1,0 +1,4 @@
+//! Triangle meshes from files.
+
+pub mod obj;
+pub mod ply;

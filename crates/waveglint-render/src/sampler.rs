@@ -1,0 +1,125 @@
+//! Sub-pixel sample positions: the `independent` and `stratified` samplers.
+//!
+//! Every position is a pure function of (seed, pixel, sample index), so a
+//! frame renders identically whatever the tiling, thread count or crop.
+
+use glam::DVec2;
+
+/// How the samples of a pixel are placed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sampler {
+    /// `sample_count` uniform random positions.
+    Independent { sample_count: u32 },
+    /// An n×n grid (n² = `sample_count` rounded up to a square, as Mitsuba
+    /// does), jittered within each cell or, with `jitter` false, at the cell
+    /// centres: the paper's regular sub-pixel grid.
+    Stratified { sample_count: u32, jitter: bool },
+}
+
+impl Sampler {
+    /// Samples per pixel.
+    #[must_use]
+    pub fn sample_count(&self) -> u32 {
+        match *self {
+            Sampler::Independent { sample_count } => sample_count,
+            Sampler::Stratified { sample_count, .. } => {
+                let n = grid_side(sample_count);
+                n * n
+            }
+        }
+    }
+
+    /// The same kind of sampler with `n` samples per pixel.
+    #[must_use]
+    pub fn with_sample_count(self, n: u32) -> Self {
+        match self {
+            Sampler::Independent { .. } => Sampler::Independent { sample_count: n },
+            Sampler::Stratified { jitter, .. } => Sampler::Stratified {
+                sample_count: n,
+                jitter,
+            },
+        }
+    }
+
+    /// Sample `index` of pixel (x, y), as an offset in [0,1)² within the pixel.
+    #[must_use]
+    pub fn offset(&self, seed: u64, x: u32, y: u32, index: u32) -> DVec2 {
+        let key = mix(seed ^ mix((u64::from(y) << 32 | u64::from(x)) ^ mix(u64::from(index))));
+        let random = DVec2::new(unit(key), unit(mix(key)));
+        match *self {
+            Sampler::Independent { .. } => random,
+            Sampler::Stratified {
+                sample_count,
+                jitter,
+            } => {
+                let n = grid_side(sample_count);
+                let cell = DVec2::new(f64::from(index % n), f64::from(index / n));
+                let within = if jitter { random } else { DVec2::splat(0.5) };
+                (cell + within) / f64::from(n)
+            }
+        }
+    }
+}
+
+fn grid_side(sample_count: u32) -> u32 {
+    let mut n = (f64::from(sample_count).sqrt()) as u32;
+    while n * n < sample_count {
+        n += 1;
+    }
+    n.max(1)
+}
+
+/// SplitMix64's finaliser: a bijective 64-bit hash.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The top 53 bits as a number in [0, 1).
+fn unit(z: u64) -> f64 {
+    (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stratified_without_jitter_is_the_regular_grid() {
+        let s = Sampler::Stratified {
+            sample_count: 4,
+            jitter: false,
+        };
+        let got: Vec<DVec2> = (0..4).map(|i| s.offset(1, 3, 4, i)).collect();
+        let want = [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)];
+        for (g, w) in got.iter().zip(want) {
+            assert_eq!((g.x, g.y), w);
+        }
+        assert_eq!(
+            Sampler::Stratified {
+                sample_count: 5,
+                jitter: true
+            }
+            .sample_count(),
+            9
+        );
+    }
+
+    #[test]
+    fn independent_samples_are_uniform_and_repeatable() {
+        let s = Sampler::Independent { sample_count: 1 };
+        let n = 20_000;
+        let mean = (0..n)
+            .map(|i| s.offset(7, i % 100, i / 100, 0))
+            .fold(DVec2::ZERO, |a, b| a + b)
+            / f64::from(n);
+        assert!(
+            (mean - DVec2::splat(0.5)).abs().max_element() < 0.01,
+            "{mean}"
+        );
+        assert_eq!(s.offset(7, 1, 2, 0), s.offset(7, 1, 2, 0));
+        assert_ne!(s.offset(7, 1, 2, 0), s.offset(8, 1, 2, 0));
+    }
+}

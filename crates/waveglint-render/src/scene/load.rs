@@ -1,0 +1,516 @@
+//! From the parsed XML tree to a [`Scene`]: one function per element kind.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use glam::DVec3;
+use waveglint::optics::{Metal, Model};
+use waveglint::wave::WaveSettings;
+use waveglint::Heightfield;
+
+use crate::accel::Accel;
+use crate::bsdf::{
+    Bsdf, Conductor, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Material, Microgeometry,
+    RoughConductor, Wave,
+};
+use crate::camera::{Camera, FovAxis};
+use crate::emitter::PointLight;
+use crate::error::Result;
+use crate::film::Film;
+use crate::mesh::{obj::load_obj, ply::load_ply};
+use crate::sampler::Sampler;
+use crate::scene::heightfield;
+use crate::scene::xml::{Element, Spectrum};
+use crate::scene::Scene;
+use crate::shape::{Cylinder, Disk, Rectangle, Shape, Sphere};
+
+/// Builds the scene under `root`, a `<scene>` element.
+pub(super) fn build(root: &Element) -> Result<Scene> {
+    let mut b = Builder::default();
+    let mut sensor = None;
+    let mut shapes = Vec::new();
+    let mut shape_material = Vec::new();
+    for child in &root.children {
+        match child.tag.as_str() {
+            "sensor" => {
+                if sensor.is_some() {
+                    return Err(child.error("a second sensor; the renderer uses one"));
+                }
+                sensor = Some(child.clone());
+            }
+            "shape" => {
+                let (shape, material) = b.shape(child)?;
+                shapes.push(shape);
+                shape_material.push(material);
+            }
+            "emitter" => b.lights.push(point_light(child)?),
+            "integrator" => integrator(child)?,
+            // Declared for later <ref>s.
+            "bsdf" | "heightfield" | "texture" => {}
+            _ => return Err(child.error("is not allowed at the top level of a scene")),
+        }
+    }
+    let sensor = sensor.ok_or_else(|| root.error("has no <sensor>"))?;
+    let (camera, film, sampler) = perspective(&sensor)?;
+    Ok(Scene {
+        camera,
+        film,
+        sampler,
+        accel: Accel::new(shapes),
+        shape_material,
+        materials: b.materials,
+        lights: b.lights,
+        surfaces: b.surfaces,
+    })
+}
+
+/// Materials and heightfields shared between the shapes that refer to the
+/// same element (by `<ref>`), keyed by the element's address.
+#[derive(Default)]
+struct Builder {
+    materials: Vec<Material>,
+    material_of: HashMap<*const Element, usize>,
+    surfaces: Vec<Heightfield>,
+    surface_of: HashMap<*const Element, usize>,
+    lights: Vec<PointLight>,
+}
+
+/// The `integrator` element: direct illumination is what this renderer does.
+fn integrator(e: &Element) -> Result<()> {
+    match e.plugin.as_str() {
+        // A path tracer's scene renders with its direct-light part.
+        "direct" | "path" => Ok(()),
+        other => Err(e.error(format!(
+            "unknown integrator \"{other}\"; this renderer computes direct light from point lights (direct or path)"
+        ))),
+    }
+}
+
+/// `perspective` sensor with its `hdrfilm` and sampler.
+///
+/// | parameter  | type      | default     |
+/// |------------|-----------|-------------|
+/// | fov        | float     | (required)  |
+/// | fov_axis   | string    | x           |
+/// | to_world   | transform | identity    |
+/// | film: `hdrfilm` width, height | integer | 768, 576 |
+/// | sampler: `independent` or `stratified` sample_count (and jitter) | integer | 4 |
+fn perspective(e: &Element) -> Result<(Camera, Film, Sampler)> {
+    if e.plugin != "perspective" {
+        return Err(e.error(format!(
+            "unknown sensor type \"{}\"; expected perspective",
+            e.plugin
+        )));
+    }
+    e.check_known(&[
+        "fov",
+        "fov_axis",
+        "to_world",
+        "near_clip",
+        "far_clip",
+        "focus_distance",
+    ])?;
+    let mut film = Film {
+        width: 768,
+        height: 576,
+    };
+    let mut sampler = Sampler::Independent { sample_count: 4 };
+    for child in &e.children {
+        match child.tag.as_str() {
+            "film" => film = hdrfilm(child)?,
+            "sampler" => sampler = sampler_of(child)?,
+            // Reconstruction filters: each pixel averages its own samples (box).
+            "rfilter" => {}
+            _ => return Err(child.error("is not allowed inside a sensor")),
+        }
+    }
+    let fov = e
+        .float("fov")?
+        .ok_or_else(|| e.error("needs a \"fov\" (degrees)"))?;
+    let axis: FovAxis = e
+        .string_or("fov_axis", "x")?
+        .parse()
+        .map_err(|m| e.error(m))?;
+    let camera = Camera::new(e.transform("to_world")?, fov, axis, film.width, film.height)
+        .map_err(|err| e.error(err))?;
+    Ok((camera, film, sampler))
+}
+
+fn hdrfilm(e: &Element) -> Result<Film> {
+    if e.plugin != "hdrfilm" {
+        return Err(e.error(format!(
+            "unknown film type \"{}\"; expected hdrfilm",
+            e.plugin
+        )));
+    }
+    e.check_known(&[
+        "width",
+        "height",
+        "pixel_format",
+        "component_format",
+        "file_format",
+    ])?;
+    let side = |name: &str, default: i64| -> Result<u32> {
+        let v = e.integer_or(name, default)?;
+        if !(1..=65536).contains(&v) {
+            return Err(e.error(format!("{name} = {v} is not within 1 to 65536 pixels")));
+        }
+        Ok(v as u32)
+    };
+    Ok(Film {
+        width: side("width", 768)?,
+        height: side("height", 576)?,
+    })
+}
+
+fn sampler_of(e: &Element) -> Result<Sampler> {
+    let count = e.integer_or("sample_count", 4)?;
+    if !(1..=1 << 20).contains(&count) {
+        return Err(e.error(format!("sample_count = {count} is not within 1 to 2^20")));
+    }
+    let sample_count = count as u32;
+    match e.plugin.as_str() {
+        "independent" => {
+            e.check_known(&["sample_count", "seed"])?;
+            Ok(Sampler::Independent { sample_count })
+        }
+        "stratified" => {
+            e.check_known(&["sample_count", "seed", "jitter"])?;
+            Ok(Sampler::Stratified {
+                sample_count,
+                jitter: e.boolean_or("jitter", true)?,
+            })
+        }
+        other => Err(e.error(format!(
+            "unknown sampler type \"{other}\"; expected independent or stratified"
+        ))),
+    }
+}
+
+/// `point` emitter.
+///
+/// | parameter | type             | default |
+/// |-----------|------------------|---------|
+/// | position  | point            | the origin of to_world |
+/// | to_world  | transform        | identity |
+/// | intensity | rgb, spectrum, float | 1 (W/sr) |
+fn point_light(e: &Element) -> Result<PointLight> {
+    if e.plugin != "point" {
+        return Err(e.error(format!(
+            "unknown emitter type \"{}\"; this renderer supports point lights",
+            e.plugin
+        )));
+    }
+    e.check_known(&["position", "to_world", "intensity"])?;
+    let origin = e.transform("to_world")?.transform_point3(DVec3::ZERO);
+    let position = e.point_or("position", origin)?;
+    let intensity = e.rgb("intensity")?.unwrap_or(DVec3::ONE);
+    if !(intensity.is_finite() && intensity.min_element() >= 0.0) {
+        return Err(e.error(format!(
+            "intensity {intensity} is not a non-negative colour"
+        )));
+    }
+    Ok(PointLight {
+        position,
+        intensity,
+    })
+}
+
+impl Builder {
+    /// A `shape` and the index of its material.
+    ///
+    /// | type      | parameters                                   |
+    /// |-----------|----------------------------------------------|
+    /// | rectangle | to_world, flip_normals                       |
+    /// | disk      | to_world, flip_normals                       |
+    /// | sphere    | center (0), radius (1), to_world, flip_normals |
+    /// | cylinder  | p0 (0,0,0), p1 (0,0,1), radius (1), to_world, flip_normals |
+    /// | obj, ply  | filename, to_world, flip_normals, face_normals (false) |
+    ///
+    /// A shape without a `bsdf` is diffuse with reflectance 0.5, as in Mitsuba.
+    fn shape(&mut self, e: &Element) -> Result<(Shape, usize)> {
+        let to_world = e.transform("to_world")?;
+        let flip = e.boolean_or("flip_normals", false)?;
+        let shape = match e.plugin.as_str() {
+            "rectangle" | "disk" => {
+                e.check_known(&["to_world", "flip_normals"])?;
+                if e.plugin == "disk" {
+                    Shape::Disk(Disk::new(to_world, flip))
+                } else {
+                    Shape::Rectangle(Rectangle::new(to_world, flip))
+                }
+            }
+            "sphere" => {
+                e.check_known(&["center", "radius", "to_world", "flip_normals"])?;
+                let radius = positive(e, "radius", e.float_or("radius", 1.0)?)?;
+                let center = e.point_or("center", DVec3::ZERO)?;
+                Shape::Sphere(Sphere::new(center, radius, to_world, flip))
+            }
+            "cylinder" => {
+                e.check_known(&["p0", "p1", "radius", "to_world", "flip_normals"])?;
+                let radius = positive(e, "radius", e.float_or("radius", 1.0)?)?;
+                let p0 = e.point_or("p0", DVec3::ZERO)?;
+                let p1 = e.point_or("p1", DVec3::Z)?;
+                if (p1 - p0).length() == 0.0 {
+                    return Err(e.error("p0 and p1 coincide"));
+                }
+                Shape::Cylinder(Cylinder::new(p0, p1, radius, to_world, flip))
+            }
+            "obj" | "ply" => {
+                e.check_known(&["filename", "to_world", "flip_normals", "face_normals"])?;
+                let path = e
+                    .path("filename")?
+                    .ok_or_else(|| e.error("needs a \"filename\""))?;
+                let mut mesh = if e.plugin == "obj" {
+                    load_obj(&path)
+                } else {
+                    load_ply(&path)
+                }
+                .map_err(|err| e.error(err))?;
+                if e.boolean_or("face_normals", false)? {
+                    mesh.normals = None;
+                }
+                mesh.flip_normals = flip;
+                Shape::Mesh(mesh.transformed(to_world))
+            }
+            other => {
+                return Err(e.error(format!(
+                    "unknown shape type \"{other}\"; expected rectangle, disk, sphere, cylinder, obj or ply"
+                )))
+            }
+        };
+        let mut material = None;
+        for child in &e.children {
+            match child.tag.as_str() {
+                "bsdf" if material.is_none() => material = Some(self.material(child)?),
+                "bsdf" => return Err(child.error("a shape takes one bsdf")),
+                "emitter" => {
+                    return Err(child.error(
+                        "area emitters are not supported; use point lights at the top level",
+                    ))
+                }
+                _ => return Err(child.error("is not allowed inside a shape")),
+            }
+        }
+        let material = match material {
+            Some(m) => m,
+            None => {
+                self.materials.push(Material {
+                    bsdf: Bsdf::Diffuse(Diffuse {
+                        reflectance: DVec3::splat(0.5),
+                    }),
+                    two_sided: false,
+                });
+                self.materials.len() - 1
+            }
+        };
+        Ok((shape, material))
+    }
+
+    /// The index of the material that `e` (a `bsdf`) describes, built once
+    /// per element however many shapes refer to it.
+    fn material(&mut self, e: &Arc<Element>) -> Result<usize> {
+        let key = Arc::as_ptr(e);
+        if let Some(&i) = self.material_of.get(&key) {
+            return Ok(i);
+        }
+        let material = if e.plugin == "twosided" {
+            e.check_known(&[])?;
+            let mut inner = e.children_tagged("bsdf");
+            let (Some(b), None) = (inner.next(), inner.next()) else {
+                return Err(e.error("needs exactly one nested bsdf"));
+            };
+            Material {
+                bsdf: self.bsdf(b)?,
+                two_sided: true,
+            }
+        } else {
+            Material {
+                bsdf: self.bsdf(e)?,
+                two_sided: false,
+            }
+        };
+        self.materials.push(material);
+        self.material_of.insert(key, self.materials.len() - 1);
+        Ok(self.materials.len() - 1)
+    }
+
+    fn bsdf(&mut self, e: &Arc<Element>) -> Result<Bsdf> {
+        const FRESNEL: [&str; 4] = ["material", "eta", "k", "specular_reflectance"];
+        fn with_fresnel<'a>(names: &[&'a str]) -> Vec<&'a str> {
+            names.iter().chain(FRESNEL.iter()).copied().collect()
+        }
+        Ok(match e.plugin.as_str() {
+            "diffuse" => {
+                e.check_known(&["reflectance"])?;
+                Bsdf::Diffuse(Diffuse {
+                    reflectance: colour(e, "reflectance", 0.5)?,
+                })
+            }
+            "conductor" => {
+                e.check_known(&FRESNEL)?;
+                Bsdf::Conductor(Conductor {
+                    fresnel: fresnel(e, "none")?,
+                })
+            }
+            "roughconductor" => {
+                e.check_known(&with_fresnel(&["distribution", "alpha", "alpha_u", "alpha_v", "sample_visible"]))?;
+                let distribution = match e.string_or("distribution", "beckmann")? {
+                    "beckmann" => Distribution::Beckmann,
+                    "ggx" => Distribution::Ggx,
+                    other => {
+                        return Err(e.error(format!(
+                            "unknown distribution \"{other}\"; expected beckmann or ggx"
+                        )))
+                    }
+                };
+                let alpha = e.float_or("alpha", 0.1)?;
+                let alpha_u = positive(e, "alpha_u", e.float_or("alpha_u", alpha)?)?;
+                let alpha_v = positive(e, "alpha_v", e.float_or("alpha_v", alpha)?)?;
+                Bsdf::RoughConductor(RoughConductor {
+                    distribution,
+                    alpha_u,
+                    alpha_v,
+                    fresnel: fresnel(e, "none")?,
+                })
+            }
+            "wave" => {
+                e.check_known(&with_fresnel(&[
+                    "filename",
+                    "texel",
+                    "vertical_scale",
+                    "uv_scale",
+                    "model",
+                    "coherence",
+                    "subdivide",
+                ]))?;
+                let micro = self.microgeometry(e)?;
+                let model: Model = e
+                    .string_or("model", "rohs")?
+                    .parse()
+                    .map_err(|err| e.error(err))?;
+                let settings = WaveSettings {
+                    model,
+                    coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
+                };
+                let subdivide = e.integer_or("subdivide", 1)?;
+                if !(1..=8).contains(&subdivide) {
+                    return Err(e.error(format!("subdivide = {subdivide} is not within 1 to 8")));
+                }
+                Bsdf::Wave(Wave {
+                    micro,
+                    settings,
+                    subdivide: subdivide as usize,
+                    fresnel: fresnel(e, "Al")?,
+                })
+            }
+            "glint" => {
+                e.check_known(&with_fresnel(&[
+                    "filename",
+                    "texel",
+                    "vertical_scale",
+                    "uv_scale",
+                    "coherence",
+                    "roughness",
+                ]))?;
+                let roughness = match e.float("roughness")? {
+                    Some(r) if r >= 0.0 && r.is_finite() => Some(r),
+                    Some(r) => return Err(e.error(format!("roughness = {r} is not a non-negative number"))),
+                    None => None,
+                };
+                Bsdf::Glint(Glint {
+                    micro: self.microgeometry(e)?,
+                    coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
+                    roughness,
+                    fresnel: fresnel(e, "Al")?,
+                })
+            }
+            "twosided" => return Err(e.error("twosided cannot nest inside another bsdf")),
+            other => {
+                return Err(e.error(format!(
+                    "unknown bsdf type \"{other}\"; expected diffuse, conductor, roughconductor, wave, glint or twosided"
+                )))
+            }
+        })
+    }
+
+    /// The heightfield of a `wave` or `glint` BSDF (a nested `<heightfield>`
+    /// or a `filename`) and its uv scale.
+    fn microgeometry(&mut self, e: &Arc<Element>) -> Result<Microgeometry> {
+        let mut nested = e.children_tagged("heightfield");
+        let surface = match (nested.next(), nested.next(), e.property("filename")) {
+            (Some(h), None, None) => {
+                let key = Arc::as_ptr(h);
+                match self.surface_of.get(&key) {
+                    Some(&i) => i,
+                    None => {
+                        self.surfaces.push(heightfield::build(h)?);
+                        self.surface_of.insert(key, self.surfaces.len() - 1);
+                        self.surfaces.len() - 1
+                    }
+                }
+            }
+            (None, None, Some(_)) => {
+                self.surfaces.push(heightfield::from_file(e)?);
+                self.surfaces.len() - 1
+            }
+            (None, None, None) => {
+                return Err(e.error("needs a nested <heightfield> or a \"filename\""))
+            }
+            _ => {
+                return Err(
+                    e.error("takes one heightfield: a nested <heightfield> or a \"filename\"")
+                )
+            }
+        };
+        for child in &e.children {
+            if child.tag != "heightfield" {
+                return Err(child.error("is not allowed inside a wave or glint bsdf"));
+            }
+        }
+        Ok(Microgeometry {
+            surface,
+            uv_scale: positive(e, "uv_scale", e.float_or("uv_scale", 10_000.0)?)?,
+        })
+    }
+}
+
+/// A conductor's Fresnel term from `material` or `eta` and `k`.
+fn fresnel(e: &Element, default_material: &str) -> Result<ConductorFresnel> {
+    let specular_reflectance = colour(e, "specular_reflectance", 1.0)?;
+    let eta = e.spectrum("eta")?;
+    let k = e.spectrum("k")?;
+    let ior = match (eta, k, e.string("material")?) {
+        (Some(eta), Some(k), None) => Ior::Given { eta, k },
+        (Some(eta), None, None) => Ior::Given {
+            eta,
+            k: Spectrum::Constant(0.0),
+        },
+        (None, None, material) => match material.unwrap_or(default_material) {
+            "none" => Ior::Perfect,
+            name => Ior::Metal(name.parse::<Metal>().map_err(|err| e.error(err))?),
+        },
+        _ => return Err(e.error("give either \"material\" or \"eta\" (and \"k\"), not both")),
+    };
+    Ok(ConductorFresnel {
+        ior,
+        specular_reflectance,
+    })
+}
+
+/// An rgb or grey colour parameter with components in [0, ∞).
+fn colour(e: &Element, name: &str, default: f64) -> Result<DVec3> {
+    let c = e.rgb(name)?.unwrap_or(DVec3::splat(default));
+    if !(c.is_finite() && c.min_element() >= 0.0) {
+        return Err(e.error(format!("{name} = {c} is not a non-negative colour")));
+    }
+    Ok(c)
+}
+
+fn positive(e: &Element, name: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(e.error(format!("{name} = {v} is not a positive number")))
+    }
+}

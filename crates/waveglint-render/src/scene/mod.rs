@@ -1,0 +1,53 @@
+//! Scenes: the XML format and what it describes.
+//!
+//! [`Scene::load`] reads a subset of Mitsuba 3's scene format (see
+//! [`xml`]) and builds the camera, film, sampler, shapes in a BVH, materials,
+//! point lights and the heightfields of the microgeometry surfaces.
+
+pub mod heightfield;
+mod load;
+pub mod transform;
+pub mod xml;
+
+use std::path::Path;
+
+use waveglint::Heightfield;
+
+use crate::accel::Accel;
+use crate::bsdf::Material;
+use crate::camera::Camera;
+use crate::emitter::PointLight;
+use crate::error::Result;
+use crate::film::Film;
+use crate::sampler::Sampler;
+
+/// A loaded scene.
+pub struct Scene {
+    pub camera: Camera,
+    pub film: Film,
+    pub sampler: Sampler,
+    /// The shapes and their BVH.
+    pub accel: Accel,
+    /// For each shape of `accel`, its index in `materials`.
+    pub shape_material: Vec<usize>,
+    pub materials: Vec<Material>,
+    pub lights: Vec<PointLight>,
+    /// The heightfields that `wave` and `glint` BSDFs refer to by index.
+    pub surfaces: Vec<Heightfield>,
+}
+
+impl Scene {
+    /// Loads a scene file; `defaults` override its `<default>` values, as
+    /// Mitsuba's `-D name=value` does.
+    pub fn load(path: &Path, defaults: &[(String, String)]) -> Result<Self> {
+        let root = xml::parse_file(path, defaults)?;
+        load::build(&root)
+    }
+
+    /// Builds a scene from XML text; relative paths resolve against `file`'s
+    /// folder.
+    pub fn from_str(text: &str, file: &Path, defaults: &[(String, String)]) -> Result<Self> {
+        let root = xml::parse_str(text, file, defaults)?;
+        load::build(&root)
+    }
+}

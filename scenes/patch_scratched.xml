@@ -1,0 +1,29 @@
+<!-- Patch (Yan et al. 2018, Fig. 12) with the scratched heightfield:
+     waveglint render scenes/patch_scratched.xml -o patch_scratched.exr (add a PNG with the png option) -->
+<scene version="3.0.0">
+    <include filename="patch_common.xml"/>
+
+    <shape type="rectangle">
+        <!-- [-1, 1]² scaled to 5 cm × 5 cm in the z = 0 plane. -->
+        <transform name="to_world">
+            <scale value="0.025"/>
+        </transform>
+        <bsdf type="wave">
+            <!-- uv ∈ [0, 1]² spans 5 cm = 50,000 µm; the 1024 µm tile repeats. -->
+            <float name="uv_scale" value="50000"/>
+            <string name="model" value="rohs"/>
+            <float name="coherence" value="10"/>
+            <string name="material" value="Al"/>
+            <heightfield type="scratched">
+                <integer name="size" value="1024"/>
+                <float name="depth" value="0.2"/>
+                <float name="width" value="1"/>
+                <float name="length" value="300"/>
+                <!-- Isotropic noise on top, as the paper adds. -->
+                <float name="noise_rms" value="0.05"/>
+                <float name="noise_correlation" value="5"/>
+                <integer name="seed" value="3"/>
+            </heightfield>
+        </bsdf>
+    </shape>
+</scene>
