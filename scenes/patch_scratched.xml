@@ -9,18 +9,19 @@
             <scale value="0.025"/>
         </transform>
         <bsdf type="wave">
-            <!-- uv ∈ [0, 1]² spans 5 cm = 50,000 µm; the 1024 µm tile repeats. -->
+            <!-- uv ∈ [0, 1]² spans 5 cm = 50,000 µm; the 2048 µm tile repeats. -->
             <float name="uv_scale" value="50000"/>
             <string name="model" value="rohs"/>
             <float name="coherence" value="10"/>
             <string name="material" value="Al"/>
             <heightfield type="scratched">
-                <integer name="size" value="1024"/>
+                <integer name="size" value="2048"/>
                 <float name="depth" value="0.2"/>
                 <float name="width" value="1"/>
-                <float name="length" value="300"/>
+                <!-- Long scratches glint along arcs around the highlight. -->
+                <float name="length" value="2000"/>
                 <!-- Isotropic noise on top, as the paper adds. -->
-                <float name="noise_rms" value="0.05"/>
+                <float name="noise_rms" value="0.01"/>
                 <float name="noise_correlation" value="5"/>
                 <integer name="seed" value="3"/>
             </heightfield>

@@ -28,10 +28,19 @@ pub struct BenchArgs {
     /// Number of random point queries
     #[arg(long, default_value_t = 200_000)]
     pub queries: usize,
+    /// Instead: Table 1 for the Patch scene: render it geometric, single-wavelength and spectral
+    #[arg(long)]
+    pub scene: bool,
+    /// Width of the Table 1 renders (height 9/16 of it)
+    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(8..=8192))]
+    pub scene_width: u32,
 }
 
-pub fn run(a: BenchArgs) -> waveglint::Result<()> {
+pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     println!("machine: {}", machine());
+    if a.scene {
+        return table1(&a);
+    }
     println!(
         "figures: median of {} runs unless noted; ratios against the reference measured in this run\n",
         a.runs
@@ -79,6 +88,67 @@ pub fn run(a: BenchArgs) -> waveglint::Result<()> {
     if a.big > 0 {
         big(a.big)?;
     }
+    Ok(())
+}
+
+/// Table 1 of the paper for Patch (isotropic heightfield, 4 samples per
+/// pixel, direct light): the render time of each mode, median of `runs`.
+fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
+    use waveglint_render::{render, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+    let dir = std::env::temp_dir().join(format!("waveglint-bench-{}", std::process::id()));
+    let scenes = crate::patch::write_scenes(&dir)?;
+    let defines = [
+        ("width".to_string(), a.scene_width.to_string()),
+        (
+            "height".to_string(),
+            (a.scene_width * 9 / 16).max(1).to_string(),
+        ),
+        ("spp".to_string(), "4".to_string()),
+    ];
+    let t = Instant::now();
+    let scene = Scene::load(&scenes[0], &defines)?;
+    let load = t.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&dir);
+    println!(
+        "Table 1, Patch (isotropic 1024² heightfield, R-OHS, σ_c = 10 µm, aluminium): {}×{}, 4 spp, direct light; scene load {load:.2} s; median of {} runs",
+        scene.film.width, scene.film.height, a.runs
+    );
+    let modes = [
+        (
+            "geometric",
+            Wavelengths::default(),
+            SurfaceOptics::Geometric,
+        ),
+        (
+            "single (0.4 µm)",
+            Wavelengths::Single(0.4),
+            SurfaceOptics::Wave,
+        ),
+        ("spectral (8)", Wavelengths::default(), SurfaceOptics::Wave),
+    ];
+    let mut times = Vec::new();
+    for (label, wavelengths, optics) in modes {
+        let settings = RenderSettings {
+            wavelengths,
+            optics,
+            ..RenderSettings::default()
+        };
+        let mut runs = Vec::new();
+        for _ in 0..a.runs {
+            let t = Instant::now();
+            render(&scene, settings.clone(), None, &|_| {})?;
+            runs.push(t.elapsed().as_secs_f64());
+        }
+        runs.sort_by(f64::total_cmp);
+        let secs = runs[runs.len() / 2];
+        println!("  direct ({label:<16}) {secs:8.2} s");
+        times.push(secs);
+    }
+    println!(
+        "  single / geometric {:.2}×, spectral / single {:.2}×",
+        times[1] / times[0],
+        times[2] / times[1]
+    );
     Ok(())
 }
 

@@ -1,5 +1,7 @@
 //! `waveglint demo`: the paper's three surfaces, their previews and lobes,
-//! made from nothing in well under two minutes.
+//! and the Patch gallery of Fig. 12 (rows spectral, single wavelength,
+//! geometric optics; columns the three surfaces), all made from nothing and
+//! laid out in `index.html`.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -10,6 +12,8 @@ use waveglint::lobe::{relative_l2, Lobe, LobeGrid};
 use waveglint::optics::Direction;
 use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
+
+use waveglint_render::{render, RenderSettings, Scene, SurfaceOptics, Wavelengths};
 
 use crate::progress;
 
@@ -24,11 +28,23 @@ pub struct DemoArgs {
     /// Lobe resolution
     #[arg(long, default_value_t = 256, value_parser = crate::args::resolution)]
     pub resolution: usize,
+    /// Width of the Patch gallery's renders (1280 for the paper's size)
+    #[arg(long, default_value_t = 384, value_parser = clap::value_parser!(u32).range(8..=8192))]
+    pub width: u32,
+    /// Samples per pixel of the gallery (a regular sub-pixel grid)
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub spp: u32,
+    /// Skip the Patch gallery (lobes only, a few seconds)
+    #[arg(long)]
+    pub no_gallery: bool,
 }
+
+/// The gallery's PNG exposure: the Patch light's highlight near 1.
+const GALLERY_EXPOSURE: f64 = 0.3;
 
 const WAVELENGTH: f64 = 0.5;
 
-pub fn run(a: DemoArgs) -> waveglint::Result<()> {
+pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&a.out).map_err(|e| waveglint::Error::Io {
         path: a.out.clone(),
         source: e,
@@ -61,6 +77,7 @@ pub fn run(a: DemoArgs) -> waveglint::Result<()> {
         half_width: 0.3,
     };
     let mut notes = Vec::new();
+    let mut lobe_cells = Vec::new();
     for (name, hf, look) in &surfaces {
         let stem = a.out.join(name);
         hf.save(&with_ext(&stem, "exr"))?;
@@ -75,6 +92,9 @@ pub fn run(a: DemoArgs) -> waveglint::Result<()> {
         let lobe_png = a.out.join(format!("{name}-lobe.png"));
         lobe.write_png(&lobe_png, None)?;
         lobe.write_exr(&a.out.join(format!("{name}-lobe.exr")))?;
+        lobe_cells.push(format!(
+            "<figure><img src=\"{name}-lobe.png\"><figcaption>{name}: {look}</figcaption></figure><figure><img src=\"{name}.png\"><figcaption>{name} heights (viridis)</figcaption></figure>"
+        ));
         notes.push(format!(
             "  {name:<10} {}  (heights: {})\n             look for {look}",
             lobe_png.display(),
@@ -91,10 +111,13 @@ pub fn run(a: DemoArgs) -> waveglint::Result<()> {
             )?;
             let fft_png = a.out.join("isotropic-lobe-fft.png");
             fft.write_png(&fft_png, None)?;
+            let l2 = 100.0 * relative_l2(&lobe.values, &fft.values);
+            lobe_cells.push(format!(
+                "<figure><img src=\"isotropic-lobe-fft.png\"><figcaption>isotropic, FFT ground truth ({l2:.1}% relative L2 from the Gabor lobe)</figcaption></figure>"
+            ));
             notes.push(format!(
-                "  ground truth {}  (FFT of the bicubic surface; relative L2 difference from the Gabor lobe: {:.1}%)",
+                "  ground truth {}  (FFT of the bicubic surface; relative L2 difference from the Gabor lobe: {l2:.1}%)",
                 fft_png.display(),
-                100.0 * relative_l2(&lobe.values, &fft.values)
             ));
         }
     }
@@ -119,7 +142,93 @@ pub fn run(a: DemoArgs) -> waveglint::Result<()> {
         "Heightfields are saved as EXR beside them: try `waveglint lobe --heightfield {} ...`.",
         a.out.join("isotropic.exr").display()
     );
+    let gallery = if a.no_gallery {
+        String::new()
+    } else {
+        gallery(&a)?
+    };
+    let index = a.out.join("index.html");
+    let html = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>waveglint demo</title>\n<style>body{{font-family:sans-serif;max-width:1300px;margin:2em auto;color:#222}} td,th{{vertical-align:top;text-align:left}} img{{max-width:400px;background:#000}} figure{{margin:4px;display:inline-block}} figcaption{{font-size:85%;max-width:400px}}</style></head><body>\n<h1>waveglint demo</h1>\n<p>Yan et al., <i>Rendering Specular Microgeometry with Wave Optics</i> (SIGGRAPH 2018), made from nothing by <code>waveglint demo</code> in {:.0} s.</p>\n{gallery}<h2>BRDF lobes of one coherence area</h2>\n<p>R-OHS, σ<sub>c</sub> = {} µm, λ = {WAVELENGTH} µm, incident ({}, {}); ω<sub>o</sub> within ±0.3 of the mirror direction, x right, y down.</p>\n{}\n</body></html>\n",
+        start.elapsed().as_secs_f64(),
+        settings.coherence,
+        incident.x,
+        incident.y,
+        lobe_cells.join("\n")
+    );
+    waveglint::atomic::write_atomic(&index, html.as_bytes())?;
+    println!("Open {} to see everything.", index.display());
     Ok(())
+}
+
+/// Renders the Patch scenes (Fig. 12) in the three modes and returns the
+/// gallery's HTML.
+fn gallery(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
+    let scenes = crate::patch::write_scenes(&a.out.join("scenes"))?;
+    let height = (a.width * 9 / 16).max(1);
+    let defines = [
+        ("width".to_string(), a.width.to_string()),
+        ("height".to_string(), height.to_string()),
+        ("spp".to_string(), a.spp.to_string()),
+    ];
+    let rows = [
+        (
+            "spectral (8 wavelengths)",
+            "spectral",
+            Wavelengths::default(),
+            SurfaceOptics::Wave,
+        ),
+        (
+            "single wavelength, 0.4 µm",
+            "single",
+            Wavelengths::Single(0.4),
+            SurfaceOptics::Wave,
+        ),
+        (
+            "geometric optics",
+            "geometric",
+            Wavelengths::default(),
+            SurfaceOptics::Geometric,
+        ),
+    ];
+    let mut html = format!(
+        "<h2>The Patch scene (paper Fig. 12)</h2>\n<p>A 5 cm aluminium patch seen from 45° elevation, a point light opposite; {}×{height} pixels, {} samples per pixel on a regular sub-pixel grid, PNG exposure {GALLERY_EXPOSURE}. The scenes are in <code>scenes/</code>; the full size is <code>waveglint render scenes/patch_isotropic.xml -o patch.exr --png patch.png --exposure {GALLERY_EXPOSURE}</code>. Look for a round highlight (isotropic), a vertical streak (brushed) and a spider web of lines (scratched), with colour in the spectral row only.</p>\n<table><tr><th></th>",
+        a.width, a.spp
+    );
+    for s in crate::patch::SURFACES {
+        html.push_str(&format!("<th>{s}</th>"));
+    }
+    html.push_str("</tr>\n");
+    for (label, key, wavelengths, optics) in rows {
+        html.push_str(&format!("<tr><th>{label}</th>"));
+        for (surface, path) in crate::patch::SURFACES.iter().zip(&scenes) {
+            let scene = Scene::load(path, &defines)?;
+            let settings = RenderSettings {
+                wavelengths: wavelengths.clone(),
+                optics,
+                ..RenderSettings::default()
+            };
+            let pixels = u64::from(scene.film.width) * u64::from(scene.film.height);
+            let bar = progress::bar(pixels, &format!("Patch {surface}, {key}"));
+            let t = Instant::now();
+            let image = render(&scene, settings, None, &|n| bar.inc(n))?;
+            bar.finish_and_clear();
+            let secs = t.elapsed().as_secs_f64();
+            let name = format!("patch-{surface}-{key}");
+            image.write_exr(&a.out.join(format!("{name}.exr")))?;
+            image.write_png(&a.out.join(format!("{name}.png")), GALLERY_EXPOSURE)?;
+            println!(
+                "  Patch {surface:<10} {label:<26} {secs:6.1} s  {}",
+                a.out.join(format!("{name}.png")).display()
+            );
+            html.push_str(&format!(
+                "<td><figure><img src=\"{name}.png\"><figcaption>{secs:.1} s</figcaption></figure></td>"
+            ));
+        }
+        html.push_str("</tr>\n");
+    }
+    html.push_str("</table>\n");
+    Ok(html)
 }
 
 fn compute(
