@@ -389,9 +389,17 @@ fn demo_writes_what_it_promises() {
         "128",
         "--resolution",
         "32",
+        "--width",
+        "16",
+        "--spp",
+        "1",
     ]);
     assert!(o.status.success(), "demo failed: {}", stderr(&o));
     for f in [
+        "patch-isotropic-spectral.png",
+        "patch-brushed-single.png",
+        "patch-scratched-geometric.png",
+        "index.html",
         "isotropic.png",
         "brushed.png",
         "scratched.png",
@@ -530,5 +538,227 @@ fn spectral_and_geometric_evaluators_through_the_cli() {
         2,
         "wavelength",
         None,
+    );
+}
+
+// ---- render -----------------------------------------------------------------
+
+/// A tiny scene in `dir`: a 5 cm wave patch with a small isotropic
+/// heightfield, seen at 45° with the light opposite, `$width`×16 pixels.
+fn render_scene(dir: &Path) -> String {
+    let f = p(dir, "scene.xml");
+    std::fs::write(
+        &f,
+        r#"<scene version="3.0.0">
+    <default name="width" value="24"/>
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <transform name="to_world">
+            <lookat origin="0, -0.085, 0.085" target="0, 0, 0" up="0, 0, 1"/>
+        </transform>
+        <film type="hdrfilm">
+            <integer name="width" value="$width"/>
+            <integer name="height" value="16"/>
+        </film>
+        <sampler type="stratified">
+            <integer name="sample_count" value="1"/>
+            <boolean name="jitter" value="false"/>
+        </sampler>
+    </sensor>
+    <emitter type="point">
+        <point name="position" x="0" y="0.085" z="0.085"/>
+        <spectrum name="intensity" value="0.002"/>
+    </emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.025"/></transform>
+        <bsdf type="wave">
+            <float name="uv_scale" value="50000"/>
+            <heightfield type="isotropic">
+                <integer name="size" value="32"/>
+                <float name="correlation" value="4"/>
+            </heightfield>
+        </bsdf>
+    </shape>
+</scene>
+"#,
+    )
+    .unwrap();
+    f
+}
+
+/// An EXR's size and its RGB pixels, row-major.
+fn read_rgb_exr(path: &str) -> (usize, usize, Vec<[f32; 3]>) {
+    let img = exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
+        |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            px[pos.y() * *w + pos.x()] = [r, g, b]
+        },
+    )
+    .unwrap_or_else(|e| panic!("{path}: {e}"));
+    let size = img.layer_data.size;
+    let (_, px) = img.layer_data.channel_data.pixels;
+    (size.width(), size.height(), px)
+}
+
+/// A PNG's width and height from its IHDR chunk.
+fn png_size(path: &str) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{path} is not a PNG");
+    assert_eq!(&b[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn render_writes_exr_and_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = render_scene(dir.path());
+    let (exr, png) = (p(dir.path(), "out.exr"), p(dir.path(), "out.png"));
+    let o = waveglint(&["render", &scene, "-o", &exr, "--png", &png]);
+    assert!(o.status.success(), "render failed: {}", stderr(&o));
+    let (w, h, px) = read_rgb_exr(&exr);
+    assert_eq!((w, h), (24, 16));
+    // Finite (spectral colours may leave the sRGB gamut, so not clamped).
+    assert!(px.iter().flatten().all(|v| v.is_finite()));
+    // The highlight is on the patch in the middle of the frame.
+    assert!(px.iter().any(|p| p[1] > 0.0), "the image is black");
+    assert_eq!(png_size(&png), (24, 16));
+    assert!(stderr(&o).contains("24×16"), "{}", stderr(&o));
+
+    // -D overrides the scene's <default>.
+    let wide = p(dir.path(), "wide.exr");
+    let o = waveglint(&[
+        "render", &scene, "-o", &wide, "-D", "width=20", "--spp", "1",
+    ]);
+    assert!(o.status.success(), "render -D failed: {}", stderr(&o));
+    assert_eq!(read_rgb_exr(&wide).0, 20);
+}
+
+#[test]
+fn render_crop_and_single_wavelength() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = render_scene(dir.path());
+    let full = p(dir.path(), "full.exr");
+    let o = waveglint(&["render", &scene, "-o", &full, "--wavelength", "0.4"]);
+    assert!(o.status.success(), "render failed: {}", stderr(&o));
+    let (w, h, all) = read_rgb_exr(&full);
+    assert_eq!((w, h), (24, 16));
+    // One wavelength renders grey.
+    assert!(all.iter().all(|p| p[0] == p[1] && p[1] == p[2]));
+    assert!(all.iter().any(|p| p[1] > 0.0), "the image is black");
+
+    let (exr, png) = (p(dir.path(), "crop.exr"), p(dir.path(), "crop.png"));
+    let o = waveglint(&[
+        "render",
+        &scene,
+        "-o",
+        &exr,
+        "--png",
+        &png,
+        "--wavelength",
+        "0.4",
+        "--crop",
+        "5,3,10,7",
+    ]);
+    assert!(o.status.success(), "render --crop failed: {}", stderr(&o));
+    let (cw, ch, crop) = read_rgb_exr(&exr);
+    assert_eq!((cw, ch), (10, 7));
+    assert_eq!(png_size(&png), (10, 7));
+    // A crop is exactly that part of the frame.
+    for y in 0..7 {
+        for x in 0..10 {
+            assert_eq!(crop[y * 10 + x], all[(y + 3) * 24 + x + 5], "pixel {x},{y}");
+        }
+    }
+}
+
+#[test]
+fn render_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = render_scene(dir.path());
+    let out = p(dir.path(), "out.exr");
+    let png = p(dir.path(), "out.png");
+
+    // A bad scene: exit 1, one line naming file:line:, no output.
+    let bad = p(dir.path(), "bad.xml");
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(&scene)
+            .unwrap()
+            .replace("type=\"wave\"", "type=\"plastic\""),
+    )
+    .unwrap();
+    let line = std::fs::read_to_string(&bad)
+        .unwrap()
+        .lines()
+        .position(|l| l.contains("plastic"))
+        .unwrap()
+        + 1;
+    let at = format!("{bad}:{line}:");
+    fails(
+        &["render", &bad, "-o", &out, "--png", &png],
+        1,
+        &at,
+        Some(&out),
+    );
+    assert!(!Path::new(&png).exists());
+    let o = waveglint(&["render", &bad, "-o", &out]);
+    assert!(stderr(&o).contains("plastic"), "{}", stderr(&o));
+
+    // A missing scene file names it.
+    let missing = p(dir.path(), "missing.xml");
+    fails(
+        &["render", &missing, "-o", &out],
+        1,
+        "missing.xml",
+        Some(&out),
+    );
+
+    // A crop outside the 24×16 frame: a run-time error, no output.
+    fails(
+        &["render", &scene, "-o", &out, "--crop", "20,0,10,4"],
+        1,
+        "crop 20,0,10,4",
+        Some(&out),
+    );
+    let o = waveglint(&["render", &scene, "-o", &out, "--crop", "0,10,4,10"]);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(stderr(&o).contains("24×16"), "{}", stderr(&o));
+
+    // Bad --crop syntax and other bad arguments: usage errors.
+    for crop in ["1,2,3", "a,b,c,d", "0,0,0,4", "-1,0,4,4", "1,2,3,4,5"] {
+        let arg = format!("--crop={crop}");
+        fails(
+            &["render", &scene, "-o", &out, &arg],
+            2,
+            "X,Y,W,H",
+            Some(&out),
+        );
+    }
+    fails(
+        &["render", &scene, "-o", &out, "-D", "width"],
+        2,
+        "NAME=VALUE",
+        Some(&out),
+    );
+    fails(
+        &["render", &scene, "-o", &p(dir.path(), "out.png")],
+        2,
+        "exr",
+        None,
+    );
+    fails(
+        &["render", &scene, "-o", &out, "--wavelength=-0.4"],
+        2,
+        "wavelength",
+        Some(&out),
+    );
+    // A -D that breaks the scene is the scene's error.
+    fails(
+        &["render", &scene, "-o", &out, "-D", "width=0"],
+        1,
+        "width = 0",
+        Some(&out),
     );
 }

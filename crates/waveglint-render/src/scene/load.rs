@@ -65,14 +65,32 @@ pub(super) fn build(root: &Element) -> Result<Scene> {
 }
 
 /// Materials and heightfields shared between the shapes that refer to the
-/// same element (by `<ref>`), keyed by the element's address.
+/// same element (by `<ref>`), keyed by [`Key`].
 #[derive(Default)]
 struct Builder {
     materials: Vec<Material>,
-    material_of: HashMap<*const Element, usize>,
+    material_of: HashMap<Key, usize>,
     surfaces: Vec<Heightfield>,
-    surface_of: HashMap<*const Element, usize>,
+    surface_of: HashMap<Key, usize>,
     lights: Vec<PointLight>,
+}
+
+/// What identifies an element for sharing: its id, which is unique in a
+/// scene and survives the copy that a renaming `<ref name=..>` makes, or
+/// else its address.
+#[derive(PartialEq, Eq, Hash)]
+enum Key {
+    Id(String),
+    Address(*const Element),
+}
+
+impl Key {
+    fn of(e: &Arc<Element>) -> Self {
+        match &e.id {
+            Some(id) => Key::Id(id.clone()),
+            None => Key::Address(Arc::as_ptr(e)),
+        }
+    }
 }
 
 /// The `integrator` element: direct illumination is what this renderer does.
@@ -310,7 +328,7 @@ impl Builder {
     /// The index of the material that `e` (a `bsdf`) describes, built once
     /// per element however many shapes refer to it.
     fn material(&mut self, e: &Arc<Element>) -> Result<usize> {
-        let key = Arc::as_ptr(e);
+        let key = Key::of(e);
         if let Some(&i) = self.material_of.get(&key) {
             return Ok(i);
         }
@@ -440,7 +458,16 @@ impl Builder {
         let mut nested = e.children_tagged("heightfield");
         let surface = match (nested.next(), nested.next(), e.property("filename")) {
             (Some(h), None, None) => {
-                let key = Arc::as_ptr(h);
+                // texel and vertical_scale here go with "filename" only.
+                for name in ["texel", "vertical_scale"] {
+                    if let Some(p) = e.property(name) {
+                        return Err(e.error(format!(
+                            "\"{}\" applies to a \"filename\"; give it in the nested <heightfield>",
+                            p.name
+                        )));
+                    }
+                }
+                let key = Key::of(h);
                 match self.surface_of.get(&key) {
                     Some(&i) => i,
                     None => {

@@ -1,0 +1,1356 @@
+//! Scene building: every supported element with the values it must give,
+//! and every error with its file, line and what it names.
+
+use std::path::Path;
+
+use glam::{DVec2, DVec3};
+use waveglint::optics::{Metal, Model};
+use waveglint::Heightfield;
+use waveglint_render::bsdf::{Bsdf, Distribution, Ior, Material};
+use waveglint_render::camera::Camera;
+use waveglint_render::sampler::Sampler;
+use waveglint_render::scene::xml::Spectrum;
+use waveglint_render::shape::SurfaceHit;
+use waveglint_render::{Ray, Scene};
+
+/// The name in-memory scenes are given.
+const FILE: &str = "test.xml";
+
+/// A small sensor on one line, so that bodies start on line 3.
+const SENSOR: &str = r#"<sensor type="perspective"><float name="fov" value="45"/><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film></sensor>"#;
+
+/// A scene of `SENSOR` and `body`: `<scene>` on line 1, the sensor on 2.
+fn scene(body: &str) -> String {
+    format!("<scene version=\"3.0.0\">\n{SENSOR}\n{body}\n</scene>\n")
+}
+
+fn load(xml: &str) -> Scene {
+    load_with(xml, &[])
+}
+
+fn load_with(xml: &str, defaults: &[(&str, &str)]) -> Scene {
+    let defaults: Vec<(String, String)> = defaults
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    Scene::from_str(xml, Path::new(FILE), &defaults).unwrap_or_else(|e| panic!("{e}\n{xml}"))
+}
+
+/// The message of a scene that must fail to build.
+fn load_err(xml: &str) -> String {
+    match Scene::from_str(xml, Path::new(FILE), &[]) {
+        Ok(_) => panic!("built but should not have:\n{xml}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The 1-based line of the first line of `xml` containing `needle`.
+fn line_of(xml: &str, needle: &str) -> u32 {
+    let i = xml
+        .lines()
+        .position(|l| l.contains(needle))
+        .unwrap_or_else(|| panic!("{needle:?} is not in:\n{xml}"));
+    i as u32 + 1
+}
+
+/// Asserts `message` is one line at `file:line:` and mentions every one of
+/// `parts`.
+#[track_caller]
+fn assert_at(message: &str, file: &str, line: u32, parts: &[&str]) {
+    let prefix = format!("{file}:{line}: ");
+    assert!(
+        message.starts_with(&prefix),
+        "expected {prefix:?} at the start of: {message}"
+    );
+    assert_eq!(message.lines().count(), 1, "not one line: {message}");
+    for part in parts {
+        assert!(message.contains(part), "expected {part:?} in: {message}");
+    }
+}
+
+/// Builds `xml` (which must fail) and checks the error is at the line of
+/// `xml` holding `at` and mentions `parts`.
+#[track_caller]
+fn fails_at(xml: &str, at: &str, parts: &[&str]) {
+    let message = load_err(xml);
+    assert_at(&message, FILE, line_of(xml, at), parts);
+}
+
+fn close(a: DVec3, b: DVec3) -> bool {
+    (a - b).abs().max_element() < 1e-12
+}
+
+#[track_caller]
+fn assert_dir(camera: &Camera, film: (f64, f64), want: DVec3) {
+    let ray = camera.ray(DVec2::new(film.0, film.1));
+    let want = want.normalize();
+    assert!(
+        close(ray.d, want),
+        "film {film:?}: direction {}, expected {want}",
+        ray.d
+    );
+}
+
+/// The nearest hit of the ray `o + t d`.
+#[track_caller]
+fn hit(scene: &Scene, o: DVec3, d: DVec3) -> SurfaceHit {
+    scene
+        .accel
+        .intersect(&Ray::new(o, d), 0.0, f64::INFINITY)
+        .unwrap_or_else(|| panic!("ray {o} {d} misses"))
+}
+
+/// The material of shape `i`.
+fn material(scene: &Scene, i: usize) -> &Material {
+    &scene.materials[scene.shape_material[i]]
+}
+
+/// A rectangle with `bsdf` inside.
+fn rect(bsdf: &str) -> String {
+    format!("<shape type=\"rectangle\">\n{bsdf}\n</shape>")
+}
+
+/// A flat heightfield of `size` texels.
+fn flat(size: u32) -> String {
+    format!("<heightfield type=\"flat\"><integer name=\"size\" value=\"{size}\"/></heightfield>")
+}
+
+/// A wave bsdf with `params` and a small flat heightfield.
+fn wave(params: &str) -> String {
+    format!("<bsdf type=\"wave\">\n{params}\n{}\n</bsdf>", flat(16))
+}
+
+// ---- sensor, film, sampler ------------------------------------------------
+
+fn sensor_scene(sensor_params: &str, width: u32, height: u32) -> Scene {
+    load(&format!(
+        r#"<scene version="3.0.0">
+            <sensor type="perspective">
+                {sensor_params}
+                <film type="hdrfilm">
+                    <integer name="width" value="{width}"/>
+                    <integer name="height" value="{height}"/>
+                </film>
+            </sensor>
+        </scene>"#
+    ))
+}
+
+#[test]
+fn perspective_fov_along_each_axis() {
+    // 200×100 film, fov 90°: tan(45°) = 1 along the axis the fov spans.
+    let x = sensor_scene(r#"<float name="fov" value="90"/>"#, 200, 100).camera;
+    // Camera +x is the image's left: film (0, 0.5) looks along +x.
+    assert_dir(&x, (0.0, 0.5), DVec3::new(1.0, 0.0, 1.0));
+    assert_dir(&x, (1.0, 0.5), DVec3::new(-1.0, 0.0, 1.0));
+    assert_dir(&x, (0.5, 0.5), DVec3::Z);
+    // Top-left looks up (+y) and left; bottom-right down and right.
+    assert_dir(&x, (0.0, 0.0), DVec3::new(1.0, 0.5, 1.0));
+    assert_dir(&x, (1.0, 1.0), DVec3::new(-1.0, -0.5, 1.0));
+    assert_eq!(x.position(), DVec3::ZERO);
+
+    let explicit_x = sensor_scene(
+        r#"<float name="fov" value="90"/><string name="fov_axis" value="x"/>"#,
+        200,
+        100,
+    )
+    .camera;
+    assert_eq!(explicit_x, x);
+
+    let y = sensor_scene(
+        r#"<float name="fov" value="90"/><string name="fov_axis" value="y"/>"#,
+        200,
+        100,
+    )
+    .camera;
+    assert_dir(&y, (0.0, 0.0), DVec3::new(2.0, 1.0, 1.0));
+    assert_dir(&y, (0.5, 1.0), DVec3::new(0.0, -1.0, 1.0));
+
+    // The diagonal spans fov: tan_x² + tan_y² = 1 with tan_y = tan_x / 2.
+    let d = sensor_scene(
+        r#"<float name="fov" value="90"/><string name="fov_axis" value="diagonal"/>"#,
+        200,
+        100,
+    )
+    .camera;
+    let tx = (1.0f64 / 1.25).sqrt();
+    assert_dir(&d, (0.0, 0.0), DVec3::new(tx, tx / 2.0, 1.0));
+    assert_dir(&d, (1.0, 1.0), DVec3::new(-tx, -tx / 2.0, 1.0));
+
+    // A wide film: smaller is y, larger is x; a tall film the other way.
+    for (axis, want) in [("smaller", &y), ("larger", &x)] {
+        let c = sensor_scene(
+            &format!(r#"<float name="fov" value="90"/><string name="fov_axis" value="{axis}"/>"#),
+            200,
+            100,
+        )
+        .camera;
+        assert_eq!(&c, want, "{axis}");
+    }
+    let tall = |axis: &str| {
+        sensor_scene(
+            &format!(r#"<float name="fov" value="60"/><string name="fov_axis" value="{axis}"/>"#),
+            100,
+            200,
+        )
+        .camera
+    };
+    let t = (30.0f64).to_radians().tan();
+    // Tall: smaller is x, so tan_x = tan 30°, tan_y = 2 tan 30°.
+    assert_dir(&tall("smaller"), (0.0, 0.0), DVec3::new(t, 2.0 * t, 1.0));
+    assert_eq!(tall("smaller"), tall("x"));
+    assert_dir(&tall("larger"), (0.0, 0.0), DVec3::new(t / 2.0, t, 1.0));
+    assert_eq!(tall("larger"), tall("y"));
+}
+
+#[test]
+fn perspective_to_world_lookat_follows_mitsuba() {
+    // Looking down −z from z = 5 with +y up: Mitsuba's "left" is −x.
+    let c = sensor_scene(
+        r#"<float name="fov" value="90"/>
+           <transform name="to_world"><lookat origin="1, 2, 5" target="1, 2, 0" up="0, 1, 0"/></transform>"#,
+        100,
+        100,
+    )
+    .camera;
+    assert!(close(c.position(), DVec3::new(1.0, 2.0, 5.0)));
+    assert_dir(&c, (0.5, 0.5), DVec3::NEG_Z);
+    assert_dir(&c, (0.0, 0.5), DVec3::new(-1.0, 0.0, -1.0));
+    assert_dir(&c, (0.5, 0.0), DVec3::new(0.0, 1.0, -1.0));
+    assert_dir(&c, (1.0, 1.0), DVec3::new(1.0, -1.0, -1.0));
+    let ray = c.ray(DVec2::new(0.5, 0.5));
+    assert!(close(ray.o, DVec3::new(1.0, 2.0, 5.0)));
+    // project inverts ray.
+    let p = c.project(DVec3::new(1.5, 2.25, 0.0)).unwrap();
+    assert!(
+        (p - DVec2::new(0.55, 0.475)).abs().max_element() < 1e-12,
+        "{p}"
+    );
+}
+
+#[test]
+fn film_and_sampler_values_and_defaults() {
+    // No film, no sampler: 768×576 and 4 independent samples.
+    let s = load(
+        r#"<scene version="3.0.0"><sensor type="perspective"><float name="fov" value="30"/></sensor></scene>"#,
+    );
+    assert_eq!((s.film.width, s.film.height), (768, 576));
+    assert_eq!(s.sampler, Sampler::Independent { sample_count: 4 });
+    assert_eq!(s.film.full().width, 768);
+
+    // A film with neither side: the same defaults; one side given.
+    let film = |params: &str, sampler: &str| {
+        load(&format!(
+            r#"<scene version="3.0.0"><sensor type="perspective"><float name="fov" value="30"/>
+               <film type="hdrfilm">{params}</film>{sampler}</sensor></scene>"#
+        ))
+    };
+    let s = film("", "");
+    assert_eq!((s.film.width, s.film.height), (768, 576));
+    let s = film(r#"<integer name="height" value="7"/>"#, "");
+    assert_eq!((s.film.width, s.film.height), (768, 7));
+    let s = film(
+        r#"<integer name="width" value="33"/><integer name="height" value="21"/><string name="pixel_format" value="rgb"/>"#,
+        r#"<sampler type="independent"><integer name="sample_count" value="7"/></sampler>"#,
+    );
+    assert_eq!((s.film.width, s.film.height), (33, 21));
+    assert_eq!(s.sampler, Sampler::Independent { sample_count: 7 });
+    assert_eq!(s.sampler.sample_count(), 7);
+
+    let s = film(
+        "",
+        r#"<sampler type="stratified"><integer name="sample_count" value="9"/></sampler>"#,
+    );
+    assert_eq!(
+        s.sampler,
+        Sampler::Stratified {
+            sample_count: 9,
+            jitter: true
+        }
+    );
+    let s = film(
+        "",
+        r#"<sampler type="stratified"><integer name="sample_count" value="5"/><boolean name="jitter" value="false"/></sampler>"#,
+    );
+    assert_eq!(
+        s.sampler,
+        Sampler::Stratified {
+            sample_count: 5,
+            jitter: false
+        }
+    );
+    // Rounded up to a square, as Mitsuba does.
+    assert_eq!(s.sampler.sample_count(), 9);
+    let s = film("", r#"<sampler type="stratified"/>"#);
+    assert_eq!(s.sampler.sample_count(), 4);
+
+    // A box rfilter and an integrator are accepted.
+    let s = load(&scene(
+        r#"<integrator type="path"><integer name="max_depth" value="3"/></integrator>
+           <integrator type="direct"/>"#,
+    ));
+    assert_eq!((s.film.width, s.film.height), (8, 6));
+}
+
+// ---- emitters -------------------------------------------------------------
+
+#[test]
+fn point_emitters() {
+    let s = load(&scene(
+        r#"<emitter type="point"><point name="position" x="1" y="2" z="3"/><rgb name="intensity" value="0.5, 1, 2"/></emitter>
+<emitter type="point"><transform name="to_world"><translate x="-1" y="4" z="0.5"/></transform><spectrum name="intensity" value="3"/></emitter>
+<emitter type="point"><float name="intensity" value="0.25"/></emitter>
+<emitter type="point"><integer name="intensity" value="2"/><point name="position" value="0, 0, 1"/></emitter>
+<emitter type="point"/>"#,
+    ));
+    let l = &s.lights;
+    assert_eq!(l.len(), 5);
+    assert_eq!(l[0].position, DVec3::new(1.0, 2.0, 3.0));
+    assert_eq!(l[0].intensity, DVec3::new(0.5, 1.0, 2.0));
+    assert!(close(l[1].position, DVec3::new(-1.0, 4.0, 0.5)));
+    assert_eq!(l[1].intensity, DVec3::splat(3.0));
+    assert_eq!(l[2].position, DVec3::ZERO);
+    assert_eq!(l[2].intensity, DVec3::splat(0.25));
+    assert_eq!(l[3].intensity, DVec3::splat(2.0));
+    assert_eq!(l[3].position, DVec3::Z);
+    // Defaults: at the origin, 1 W/sr.
+    assert_eq!(l[4].position, DVec3::ZERO);
+    assert_eq!(l[4].intensity, DVec3::ONE);
+}
+
+// ---- shapes ---------------------------------------------------------------
+
+#[test]
+fn analytic_shapes_are_hit_where_they_are() {
+    let s = load(&scene(
+        r#"<shape type="rectangle"><transform name="to_world"><scale value="2"/><translate z="1"/></transform></shape>
+<shape type="disk"><transform name="to_world"><scale value="0.5"/><translate x="10"/></transform></shape>
+<shape type="sphere"><point name="center" x="0" y="20" z="0"/><float name="radius" value="2"/></shape>
+<shape type="cylinder"><point name="p0" x="-20" y="0" z="0"/><point name="p1" x="-20" y="0" z="2"/><float name="radius" value="0.5"/></shape>
+<shape type="sphere"><transform name="to_world"><translate y="-20"/></transform></shape>
+<shape type="rectangle"><boolean name="flip_normals" value="true"/><transform name="to_world"><translate y="40"/></transform></shape>"#,
+    ));
+    assert_eq!(s.accel.shapes().len(), 6);
+    // No bsdf: diffuse 0.5, one material each.
+    assert_eq!(s.shape_material.len(), 6);
+    for i in 0..6 {
+        match &material(&s, i).bsdf {
+            Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::splat(0.5)),
+            other => panic!("shape {i}: {other:?}"),
+        }
+        assert!(!material(&s, i).two_sided);
+    }
+    let down = DVec3::NEG_Z;
+
+    // Rectangle [-2, 2]² at z = 1; uv = ((x/2 + 1)/2, (y/2 + 1)/2).
+    let h = hit(&s, DVec3::new(1.0, -1.0, 5.0), down);
+    assert_eq!(h.shape, 0);
+    assert!((h.t - 4.0).abs() < 1e-12);
+    assert!((h.uv - DVec2::new(0.75, 0.25)).abs().max_element() < 1e-12);
+    assert!(close(h.ng, DVec3::Z));
+    // Outside it: the ray passes by.
+    assert!(s
+        .accel
+        .intersect(
+            &Ray::new(DVec3::new(2.1, 0.0, 5.0), down),
+            0.0,
+            f64::INFINITY
+        )
+        .is_none());
+
+    // Disk of radius 0.5 at x = 10: uv = (r, φ/2π).
+    let h = hit(&s, DVec3::new(10.25, 0.0, 5.0), down);
+    assert_eq!(h.shape, 1);
+    assert!((h.t - 5.0).abs() < 1e-12);
+    assert!(
+        (h.uv - DVec2::new(0.5, 0.0)).abs().max_element() < 1e-9,
+        "{}",
+        h.uv
+    );
+    assert!(s
+        .accel
+        .intersect(
+            &Ray::new(DVec3::new(10.6, 0.0, 5.0), down),
+            0.0,
+            f64::INFINITY
+        )
+        .is_none());
+
+    // Sphere of radius 2 at (0, 20, 0): top at z = 2.
+    let h = hit(&s, DVec3::new(0.0, 20.0, 10.0), down);
+    assert_eq!(h.shape, 2);
+    assert!((h.t - 8.0).abs() < 1e-9);
+    assert!(close(h.ng, DVec3::Z));
+
+    // Cylinder of radius 0.5 along z at x = −20, from a ray along −x.
+    let h = hit(&s, DVec3::new(-15.0, 0.0, 1.5), DVec3::NEG_X);
+    assert_eq!(h.shape, 3);
+    assert!((h.t - 4.5).abs() < 1e-9);
+    assert!((h.uv.y - 0.75).abs() < 1e-9, "{}", h.uv);
+    assert!(close(h.ng, DVec3::X));
+    // Above its end: a miss (an open tube of height 2).
+    assert!(s
+        .accel
+        .intersect(
+            &Ray::new(DVec3::new(-15.0, 0.0, 2.5), DVec3::NEG_X),
+            0.0,
+            f64::INFINITY
+        )
+        .is_none());
+
+    // Unit sphere by default, moved by to_world.
+    let h = hit(&s, DVec3::new(0.0, -20.0, 10.0), down);
+    assert_eq!(h.shape, 4);
+    assert!((h.t - 9.0).abs() < 1e-9);
+
+    // flip_normals turns the rectangle's normal to −z.
+    let h = hit(&s, DVec3::new(0.0, 40.0, 5.0), down);
+    assert_eq!(h.shape, 5);
+    assert!(close(h.ng, DVec3::NEG_Z));
+}
+
+/// The unit quad [0,1]² in z = 0 as OBJ and PLY, with and without uv
+/// (uv = (1 − x, y) where given, so that it differs from position).
+#[test]
+fn obj_and_ply_meshes_with_and_without_uv() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
+    write(
+        "plain.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n",
+    );
+    write(
+        "uv.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 1 0\nvt 0 0\nvt 0 1\nvt 1 1\nf 1/1 2/2 3/3 4/4\n",
+    );
+    let ply_header = |uv: bool| {
+        format!(
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n{}element face 1\nproperty list uchar int vertex_indices\nend_header\n",
+            if uv { "property float u\nproperty float v\n" } else { "" }
+        )
+    };
+    write(
+        "plain.ply",
+        &format!(
+            "{}0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
+            ply_header(false)
+        ),
+    );
+    write(
+        "uv.ply",
+        &format!(
+            "{}0 0 0 1 0\n1 0 0 0 0\n1 1 0 0 1\n0 1 0 1 1\n4 0 1 2 3\n",
+            ply_header(true)
+        ),
+    );
+    let xml = scene(
+        r#"<shape type="obj"><string name="filename" value="plain.obj"/></shape>
+<shape type="obj"><string name="filename" value="uv.obj"/><transform name="to_world"><translate x="10"/></transform></shape>
+<shape type="ply"><string name="filename" value="plain.ply"/><transform name="to_world"><translate x="20"/></transform></shape>
+<shape type="ply"><string name="filename" value="uv.ply"/><boolean name="face_normals" value="true"/><transform name="to_world"><translate x="30"/></transform></shape>"#,
+    );
+    // Relative file names resolve against the scene file's folder.
+    let s = Scene::from_str(&xml, &dir.path().join(FILE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.accel.shapes().len(), 4);
+    let down = DVec3::NEG_Z;
+    for (k, with_uv) in [(0, false), (1, true), (2, false), (3, true)] {
+        let x0 = 10.0 * k as f64;
+        // (0.75, 0.25) lies in the first triangle (0, 1, 2).
+        let h = hit(&s, DVec3::new(x0 + 0.75, 0.25, 1.0), down);
+        assert_eq!(h.shape, k);
+        assert!((h.t - 1.0).abs() < 1e-12);
+        assert!((h.p - DVec3::new(x0 + 0.75, 0.25, 0.0)).length() < 1e-12);
+        let want = if with_uv {
+            DVec2::new(0.25, 0.25)
+        } else {
+            // Barycentrics (b1, b2) of p = b1 (1,0) + b2 (1,1).
+            DVec2::new(0.5, 0.25)
+        };
+        assert!(
+            (h.uv - want).abs().max_element() < 1e-9,
+            "shape {k}: uv {}, expected {want}",
+            h.uv
+        );
+        // (0.25, 0.75) lies in the second triangle (0, 2, 3).
+        let h = hit(&s, DVec3::new(x0 + 0.25, 0.75, 1.0), down);
+        let want = if with_uv {
+            DVec2::new(0.75, 0.75)
+        } else {
+            DVec2::new(0.25, 0.5)
+        };
+        assert!(
+            (h.uv - want).abs().max_element() < 1e-9,
+            "shape {k}: uv {}, expected {want}",
+            h.uv
+        );
+    }
+}
+
+// ---- BSDFs ----------------------------------------------------------------
+
+#[test]
+fn simple_bsdfs_and_their_defaults() {
+    let s = load(&scene(&[
+        rect(r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.2, 0.3"/></bsdf>"#),
+        rect(r#"<bsdf type="diffuse"/>"#),
+        rect(r#"<bsdf type="conductor"/>"#),
+        rect(r#"<bsdf type="conductor"><string name="material" value="Au"/><rgb name="specular_reflectance" value="0.5"/></bsdf>"#),
+        rect(r#"<bsdf type="conductor"><float name="eta" value="1.5"/><spectrum name="k" value="400:2, 700:3"/></bsdf>"#),
+        rect(r#"<bsdf type="roughconductor"/>"#),
+        rect(r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.3"/><string name="material" value="Cu"/></bsdf>"#),
+        rect(r#"<bsdf type="roughconductor"><string name="distribution" value="beckmann"/><float name="alpha" value="0.05"/><float name="alpha_v" value="0.4"/></bsdf>"#),
+        rect(r#"<bsdf type="twosided"><bsdf type="roughconductor"><string name="distribution" value="ggx"/></bsdf></bsdf>"#),
+        rect(r#"<bsdf type="conductor"><float name="eta" value="0.2"/></bsdf>"#),
+    ]
+    .join("\n")));
+    assert_eq!(s.materials.len(), 10);
+    let m = |i| &material(&s, i).bsdf;
+    match m(0) {
+        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::new(0.1, 0.2, 0.3)),
+        other => panic!("{other:?}"),
+    }
+    match m(1) {
+        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::splat(0.5)),
+        other => panic!("{other:?}"),
+    }
+    // A conductor's default is Mitsuba's "none": F = 1.
+    match m(2) {
+        Bsdf::Conductor(c) => {
+            assert_eq!(c.fresnel.ior, Ior::Perfect);
+            assert_eq!(c.fresnel.specular_reflectance, DVec3::ONE);
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(3) {
+        Bsdf::Conductor(c) => {
+            assert_eq!(c.fresnel.ior, Ior::Metal(Metal::Au));
+            assert_eq!(c.fresnel.specular_reflectance, DVec3::splat(0.5));
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(4) {
+        Bsdf::Conductor(c) => assert_eq!(
+            c.fresnel.ior,
+            Ior::Given {
+                eta: Spectrum::Constant(1.5),
+                k: Spectrum::Samples(vec![(400.0, 2.0), (700.0, 3.0)]),
+            }
+        ),
+        other => panic!("{other:?}"),
+    }
+    match m(5) {
+        Bsdf::RoughConductor(r) => {
+            assert_eq!(r.distribution, Distribution::Beckmann);
+            assert_eq!((r.alpha_u, r.alpha_v), (0.1, 0.1));
+            assert_eq!(r.fresnel.ior, Ior::Perfect);
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(6) {
+        Bsdf::RoughConductor(r) => {
+            assert_eq!(r.distribution, Distribution::Ggx);
+            assert_eq!((r.alpha_u, r.alpha_v), (0.2, 0.3));
+            assert_eq!(r.fresnel.ior, Ior::Metal(Metal::Cu));
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(7) {
+        Bsdf::RoughConductor(r) => {
+            assert_eq!(r.distribution, Distribution::Beckmann);
+            assert_eq!((r.alpha_u, r.alpha_v), (0.05, 0.4));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(!material(&s, 7).two_sided);
+    assert!(material(&s, 8).two_sided);
+    match m(8) {
+        Bsdf::RoughConductor(r) => assert_eq!(r.distribution, Distribution::Ggx),
+        other => panic!("{other:?}"),
+    }
+    // η alone: κ = 0.
+    match m(9) {
+        Bsdf::Conductor(c) => assert_eq!(
+            c.fresnel.ior,
+            Ior::Given {
+                eta: Spectrum::Constant(0.2),
+                k: Spectrum::Constant(0.0),
+            }
+        ),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn wave_defaults_models_and_parameters() {
+    let mut shapes = vec![rect(&wave(""))];
+    for model in ["ohs", "ghs", "rohs", "rghs", "kirchhoff", "ROHS"] {
+        shapes.push(rect(&wave(&format!(
+            r#"<string name="model" value="{model}"/>"#
+        ))));
+    }
+    shapes.push(rect(&wave(
+        r#"<float name="coherence" value="4.5"/><float name="uv_scale" value="50000"/><integer name="subdivide" value="3"/><string name="material" value="Ag"/><rgb name="specular_reflectance" value="0.5, 0.6, 0.7"/>"#,
+    )));
+    shapes.push(rect(&format!(
+        "<bsdf type=\"twosided\">{}</bsdf>",
+        wave(r#"<string name="material" value="none"/>"#)
+    )));
+    let s = load(&scene(&shapes.join("\n")));
+    assert_eq!(s.materials.len(), 9);
+    // Each wave bsdf has its own nested heightfield.
+    assert_eq!(s.surfaces.len(), 9);
+    let w = |i: usize| match &material(&s, i).bsdf {
+        Bsdf::Wave(w) => w.clone(),
+        other => panic!("shape {i}: {other:?}"),
+    };
+    // Defaults: R-OHS, σ_c = 10 µm, 1 kernel a texel, 1 cm = 10⁴ µm per uv
+    // unit, aluminium.
+    let d = w(0);
+    assert_eq!(d.settings.model, Model::Rohs);
+    assert_eq!(d.settings.coherence, 10.0);
+    assert_eq!(d.subdivide, 1);
+    assert_eq!(d.micro.uv_scale, 10_000.0);
+    assert_eq!(d.fresnel.ior, Ior::Metal(Metal::Al));
+    assert_eq!(d.fresnel.specular_reflectance, DVec3::ONE);
+    assert_eq!(d.micro.surface, 0);
+    let models = [
+        Model::Ohs,
+        Model::Ghs,
+        Model::Rohs,
+        Model::Rghs,
+        Model::Kirchhoff,
+        Model::Rohs,
+    ];
+    for (i, model) in models.into_iter().enumerate() {
+        assert_eq!(w(i + 1).settings.model, model);
+        assert_eq!(w(i + 1).micro.surface, i + 1);
+    }
+    let g = w(7);
+    assert_eq!(g.settings.coherence, 4.5);
+    assert_eq!(g.micro.uv_scale, 50_000.0);
+    assert_eq!(g.subdivide, 3);
+    assert_eq!(g.fresnel.ior, Ior::Metal(Metal::Ag));
+    assert_eq!(g.fresnel.specular_reflectance, DVec3::new(0.5, 0.6, 0.7));
+    assert!(material(&s, 8).two_sided);
+    assert_eq!(w(8).fresnel.ior, Ior::Perfect);
+    assert_eq!(s.surfaces[0], Heightfield::flat(16, 16, 1.0).unwrap());
+}
+
+#[test]
+fn nested_heightfields_of_each_type() {
+    let hf = |ty: &str, params: &str| {
+        rect(&format!(
+            "<bsdf type=\"wave\"><heightfield type=\"{ty}\">{params}</heightfield></bsdf>"
+        ))
+    };
+    let s = load(&scene(
+        &[
+            hf(
+                "isotropic",
+                r#"<integer name="size" value="32"/><float name="texel" value="0.5"/><float name="rms_height" value="0.1"/><float name="correlation" value="2"/><integer name="seed" value="3"/>"#,
+            ),
+            hf(
+                "brushed",
+                r#"<integer name="size" value="32"/><float name="rms_height" value="0.05"/><float name="length_along" value="16"/><float name="length_across" value="1.5"/><float name="direction" value="0"/><float name="noise_rms" value="0.002"/><float name="noise_correlation" value="1"/>"#,
+            ),
+            hf(
+                "scratched",
+                r#"<integer name="size" value="48"/><integer name="count" value="5"/><float name="depth" value="0.1"/><float name="width" value="1"/><float name="length" value="20"/><float name="noise_rms" value="0.001"/>"#,
+            ),
+            hf("flat", r#"<integer name="size" value="16"/><float name="texel" value="2"/>"#),
+            // The same isotropic parameters and seed: the same heights.
+            hf(
+                "isotropic",
+                r#"<integer name="size" value="32"/><float name="texel" value="0.5"/><float name="rms_height" value="0.1"/><float name="correlation" value="2"/><integer name="seed" value="3"/>"#,
+            ),
+            // A different seed: different heights.
+            hf(
+                "isotropic",
+                r#"<integer name="size" value="32"/><float name="texel" value="0.5"/><float name="rms_height" value="0.1"/><float name="correlation" value="2"/><integer name="seed" value="4"/>"#,
+            ),
+            // Scratches with the default count (200 per 1024² µm², at least 1).
+            hf("scratched", r#"<integer name="size" value="16"/>"#),
+        ]
+        .join("\n"),
+    ));
+    assert_eq!(s.surfaces.len(), 7);
+    let sizes: Vec<(usize, usize, f64)> = s
+        .surfaces
+        .iter()
+        .map(|h| (h.width(), h.height(), h.texel()))
+        .collect();
+    assert_eq!(
+        sizes,
+        [
+            (32, 32, 0.5),
+            (32, 32, 1.0),
+            (48, 48, 1.0),
+            (16, 16, 2.0),
+            (32, 32, 0.5),
+            (32, 32, 0.5),
+            (16, 16, 1.0)
+        ]
+    );
+    let rms = |h: &Heightfield| {
+        let d = h.data();
+        let mean = d.iter().map(|&v| f64::from(v)).sum::<f64>() / d.len() as f64;
+        (d.iter()
+            .map(|&v| (f64::from(v) - mean).powi(2))
+            .sum::<f64>()
+            / d.len() as f64)
+            .sqrt()
+    };
+    for i in [0, 1, 2, 6] {
+        assert!(rms(&s.surfaces[i]) > 0.0, "surface {i} is flat");
+    }
+    assert!(s.surfaces[3].data().iter().all(|&h| h == 0.0));
+    assert_eq!(s.surfaces[0], s.surfaces[4]);
+    assert_ne!(s.surfaces[0], s.surfaces[5]);
+    // Each shape's wave bsdf points at its own surface.
+    for i in 0..7 {
+        match &material(&s, i).bsdf {
+            Bsdf::Wave(w) => assert_eq!(w.micro.surface, i),
+            other => panic!("{other:?}"),
+        }
+    }
+}
+
+#[test]
+fn glint_bsdf() {
+    let s = load(&scene(
+        &[
+            rect(&format!("<bsdf type=\"glint\">{}</bsdf>", flat(16))),
+            rect(&format!(
+                r#"<bsdf type="glint"><float name="roughness" value="0.02"/><float name="coherence" value="5"/><float name="uv_scale" value="100"/><string name="material" value="Fe"/>{}</bsdf>"#,
+                flat(32)
+            )),
+        ]
+        .join("\n"),
+    ));
+    let g = |i| match &material(&s, i).bsdf {
+        Bsdf::Glint(g) => g.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(g(0).roughness, None);
+    assert_eq!(g(0).coherence, 10.0);
+    assert_eq!(g(0).micro.uv_scale, 10_000.0);
+    assert_eq!(g(0).fresnel.ior, Ior::Metal(Metal::Al));
+    assert_eq!(g(1).roughness, Some(0.02));
+    assert_eq!(g(1).coherence, 5.0);
+    assert_eq!(g(1).micro.uv_scale, 100.0);
+    assert_eq!(g(1).micro.surface, 1);
+    assert_eq!(g(1).fresnel.ior, Ior::Metal(Metal::Fe));
+    assert_eq!(s.surfaces[1].width(), 32);
+}
+
+#[test]
+fn heightfield_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let hf = Heightfield::from_fn(24, 16, 0.5, |x, y| 0.01 * x - 0.02 * y).unwrap();
+    hf.save(&dir.path().join("hf.exr")).unwrap();
+    let xml = scene(
+        &[
+            // The file's own texel, 0.5 µm.
+            rect(r#"<bsdf type="wave"><string name="filename" value="hf.exr"/></bsdf>"#),
+            // Texel and vertical scale given.
+            rect(
+                r#"<bsdf type="glint"><string name="filename" value="hf.exr"/><float name="texel" value="2"/><float name="vertical_scale" value="3"/></bsdf>"#,
+            ),
+            // A nested heightfield of type file.
+            rect(
+                r#"<bsdf type="wave"><heightfield type="file"><string name="filename" value="hf.exr"/><float name="texel" value="0.25"/></heightfield></bsdf>"#,
+            ),
+        ]
+        .join("\n"),
+    );
+    let s = Scene::from_str(&xml, &dir.path().join(FILE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.surfaces.len(), 3);
+    assert_eq!(s.surfaces[0], hf);
+    assert_eq!(
+        s.surfaces[1],
+        hf.clone().with_texel(2.0).unwrap().scaled(3.0).unwrap()
+    );
+    assert_eq!(s.surfaces[2], hf.clone().with_texel(0.25).unwrap());
+    match &material(&s, 1).bsdf {
+        Bsdf::Glint(g) => assert_eq!(g.micro.surface, 1),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_shared_bsdf_is_one_material_and_one_heightfield() {
+    let s = load(&scene(&format!(
+        r#"<bsdf type="wave" id="metal">
+    <float name="coherence" value="5"/>
+    <heightfield type="isotropic"><integer name="size" value="32"/></heightfield>
+</bsdf>
+<heightfield type="brushed" id="grooves"><integer name="size" value="32"/><float name="length_along" value="16"/></heightfield>
+<shape type="rectangle"><ref id="metal"/></shape>
+<shape type="disk"><ref id="metal"/></shape>
+<shape type="sphere"><bsdf type="wave"><ref id="grooves"/></bsdf></shape>
+<shape type="sphere"><bsdf type="glint"><ref id="grooves"/></bsdf></shape>
+<bsdf type="twosided" id="two">{}</bsdf>
+<shape type="rectangle"><ref id="two"/></shape>
+<shape type="rectangle"><ref id="two"/></shape>"#,
+        wave("")
+    )));
+    assert_eq!(s.shape_material.len(), 6);
+    assert_eq!(s.shape_material[0], s.shape_material[1]);
+    assert_eq!(s.shape_material[4], s.shape_material[5]);
+    // metal, the two bsdfs on grooves, two.
+    assert_eq!(s.materials.len(), 4);
+    // metal's, grooves, two's.
+    assert_eq!(s.surfaces.len(), 3);
+    let surface = |i| match &material(&s, i).bsdf {
+        Bsdf::Wave(w) => w.micro.surface,
+        Bsdf::Glint(g) => g.micro.surface,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(surface(2), surface(3));
+    assert_ne!(surface(0), surface(2));
+    assert!(material(&s, 4).two_sided);
+}
+
+/// Mitsuba scenes often write `<ref name="bsdf" id="..."/>`: renaming the
+/// reference must not duplicate the material or its heightfield.
+#[test]
+fn a_shared_bsdf_referenced_by_name_is_still_one_material() {
+    let s = load(&scene(
+        r#"<bsdf type="wave" id="metal">
+    <heightfield type="isotropic" id="bumps"><integer name="size" value="32"/></heightfield>
+</bsdf>
+<shape type="rectangle"><ref name="bsdf" id="metal"/></shape>
+<shape type="disk"><ref name="bsdf" id="metal"/></shape>
+<shape type="sphere"><bsdf type="glint"><ref name="surface" id="bumps"/></bsdf></shape>"#,
+    ));
+    assert_eq!(s.shape_material[0], s.shape_material[1]);
+    assert_eq!(s.materials.len(), 2);
+    assert_eq!(s.surfaces.len(), 1);
+}
+
+#[test]
+fn defaults_and_overrides() {
+    let xml = r#"<scene version="3.0.0">
+    <default name="w" value="32"/>
+    <default name="fov" value="20"/>
+    <default name="model" value="ghs"/>
+    <default name="size" value="16"/>
+    <sensor type="perspective">
+        <float name="fov" value="$fov"/>
+        <film type="hdrfilm"><integer name="width" value="$w"/><integer name="height" value="$w"/></film>
+    </sensor>
+    <shape type="rectangle">
+        <bsdf type="wave">
+            <string name="model" value="$model"/>
+            <heightfield type="flat"><integer name="size" value="$size"/></heightfield>
+        </bsdf>
+    </shape>
+</scene>"#;
+    let model = |s: &Scene| match &material(s, 0).bsdf {
+        Bsdf::Wave(w) => w.settings.model,
+        other => panic!("{other:?}"),
+    };
+    let s = load(xml);
+    assert_eq!((s.film.width, s.film.height), (32, 32));
+    assert_eq!(model(&s), Model::Ghs);
+    assert_eq!(s.surfaces[0].width(), 16);
+    let t = (10.0f64).to_radians().tan();
+    assert_dir(&s.camera, (0.0, 0.5), DVec3::new(t, 0.0, 1.0));
+
+    let s = load_with(xml, &[("w", "12"), ("model", "kirchhoff"), ("size", "24")]);
+    assert_eq!((s.film.width, s.film.height), (12, 12));
+    assert_eq!(model(&s), Model::Kirchhoff);
+    assert_eq!(s.surfaces[0].width(), 24);
+    // An override that makes the scene wrong fails where it is used.
+    let e = match Scene::from_str(xml, Path::new(FILE), &[("model".into(), "xhs".into())]) {
+        Ok(_) => panic!("an unknown model loaded"),
+        Err(e) => e.to_string(),
+    };
+    assert_at(&e, FILE, line_of(xml, "type=\"wave\""), &["xhs"]);
+}
+
+#[test]
+fn includes() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("camera.xml"),
+        format!(
+            "<scene version=\"3.0.0\">\n<default name=\"w\" value=\"10\"/>\n{}\n</scene>\n",
+            r#"<sensor type="perspective"><float name="fov" value="30"/><film type="hdrfilm"><integer name="width" value="$w"/><integer name="height" value="5"/></film></sensor>"#
+        ),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("bad.xml"),
+        "<scene version=\"3.0.0\">\n\n<shape type=\"cube\"/>\n</scene>\n",
+    )
+    .unwrap();
+    let main = dir.path().join("main.xml");
+    std::fs::write(
+        &main,
+        r#"<scene version="3.0.0">
+    <include filename="camera.xml"/>
+    <emitter type="point"><point name="position" x="0" y="0" z="1"/></emitter>
+</scene>"#,
+    )
+    .unwrap();
+    let s = Scene::load(&main, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((s.film.width, s.film.height), (10, 5));
+    assert_eq!(s.lights.len(), 1);
+    let s = Scene::load(&main, &[("w".into(), "7".into())]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.film.width, 7);
+
+    // An error in an included file names that file and its line.
+    std::fs::write(
+        &main,
+        "<scene version=\"3.0.0\">\n<include filename=\"camera.xml\"/>\n<include filename=\"bad.xml\"/>\n</scene>\n",
+    )
+    .unwrap();
+    let e = match Scene::load(&main, &[]) {
+        Ok(_) => panic!("loaded a cube"),
+        Err(e) => e.to_string(),
+    };
+    let bad = dir.path().join("bad.xml");
+    assert_at(
+        &e,
+        &bad.display().to_string(),
+        3,
+        &["<shape type=\"cube\">", "unknown shape type"],
+    );
+
+    // A missing scene file names itself.
+    let missing = dir.path().join("nope.xml");
+    let e = match Scene::load(&missing, &[]) {
+        Ok(_) => panic!("loaded a missing file"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("nope.xml"), "{e}");
+}
+
+// ---- errors ---------------------------------------------------------------
+
+#[test]
+fn unknown_plugin_types() {
+    fails_at(
+        &scene(r#"<shape type="cube"/>"#),
+        "cube",
+        &["<shape type=\"cube\">", "unknown shape type \"cube\""],
+    );
+    fails_at(
+        &scene(&rect(r#"<bsdf type="plastic"/>"#)),
+        "plastic",
+        &["<bsdf type=\"plastic\">", "unknown bsdf type \"plastic\""],
+    );
+    fails_at(
+        &scene(r#"<emitter type="spot"/>"#),
+        "spot",
+        &["<emitter type=\"spot\">", "unknown emitter type \"spot\""],
+    );
+    let sensor = r#"<scene version="3.0.0">
+    <sensor type="orthographic">
+        <float name="fov" value="40"/>
+    </sensor>
+</scene>"#;
+    fails_at(
+        sensor,
+        "orthographic",
+        &["<sensor type=\"orthographic\">", "unknown sensor type"],
+    );
+    let inner = |inside: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n<sensor type=\"perspective\">\n<float name=\"fov\" value=\"40\"/>\n{inside}\n</sensor>\n</scene>"
+        )
+    };
+    fails_at(
+        &inner(r#"<sampler type="multijitter"/>"#),
+        "multijitter",
+        &["<sampler type=\"multijitter\">", "unknown sampler type"],
+    );
+    fails_at(
+        &inner(r#"<film type="specfilm"/>"#),
+        "specfilm",
+        &["<film type=\"specfilm\">", "unknown film type"],
+    );
+    fails_at(
+        &inner(r#"<emitter type="point"/>"#),
+        "emitter",
+        &["<emitter type=\"point\">", "not allowed inside a sensor"],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"wave\">\n<heightfield type=\"perlin\"/>\n</bsdf>",
+        )),
+        "perlin",
+        &["<heightfield type=\"perlin\">", "unknown heightfield type"],
+    );
+    fails_at(
+        &scene(r#"<integrator type="volpath"/>"#),
+        "volpath",
+        &["<integrator type=\"volpath\">", "unknown integrator"],
+    );
+    fails_at(
+        &scene(&rect(
+            r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#,
+        )),
+        "phong",
+        &["<bsdf type=\"roughconductor\">", "phong"],
+    );
+    fails_at(
+        &scene(&rect(
+            r#"<bsdf type="twosided"><bsdf type="twosided"><bsdf type="diffuse"/></bsdf></bsdf>"#,
+        )),
+        "twosided",
+        &["twosided"],
+    );
+    fails_at(
+        &scene(r#"<shape type="rectangle"><bsdf type="diffuse"/><bsdf type="diffuse"/></shape>"#),
+        "rectangle",
+        &["<bsdf type=\"diffuse\">", "one bsdf"],
+    );
+}
+
+#[test]
+fn unknown_parameters_name_themselves_at_their_line() {
+    let xml = scene(&rect(&wave(
+        r#"<float name="coherence" value="5"/>
+<float name="coherance" value="5"/>"#,
+    )));
+    fails_at(
+        &xml,
+        "coherance",
+        &[
+            "<bsdf type=\"wave\">",
+            "unknown parameter \"coherance\"",
+            "coherence",
+        ],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"diffuse\">\n<rgb name=\"reflectence\" value=\"0.5\"/>\n</bsdf>",
+        )),
+        "reflectence",
+        &["unknown parameter \"reflectence\"", "reflectance"],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"wave\">\n<heightfield type=\"isotropic\">\n<integer name=\"size\" value=\"16\"/>\n<float name=\"rms\" value=\"0.1\"/>\n</heightfield>\n</bsdf>",
+        )),
+        "rms",
+        &["<heightfield type=\"isotropic\">", "unknown parameter \"rms\""],
+    );
+    fails_at(
+        &scene("<shape type=\"sphere\">\n<float name=\"radus\" value=\"2\"/>\n</shape>"),
+        "radus",
+        &["<shape type=\"sphere\">", "\"radus\""],
+    );
+    fails_at(
+        &scene("<emitter type=\"point\">\n<rgb name=\"radiance\" value=\"1\"/>\n</emitter>"),
+        "radiance",
+        &["<emitter type=\"point\">", "\"radiance\""],
+    );
+    // A parameter of the wrong type, at its own line.
+    fails_at(
+        &scene(&rect(&wave(r#"<string name="coherence" value="5"/>"#))),
+        "name=\"coherence\"",
+        &["\"coherence\"", "a float"],
+    );
+}
+
+#[test]
+fn wave_heightfield_errors() {
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"wave\">\n<float name=\"coherence\" value=\"5\"/>\n</bsdf>",
+        )),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "heightfield", "filename"],
+    );
+    fails_at(
+        &scene(&rect("<bsdf type=\"glint\"/>")),
+        "type=\"glint\"",
+        &["<bsdf type=\"glint\">", "heightfield"],
+    );
+    fails_at(
+        &scene(&rect(&format!(
+            "<bsdf type=\"wave\">\n<string name=\"filename\" value=\"hf.exr\"/>\n{}\n</bsdf>",
+            flat(16)
+        ))),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "one heightfield"],
+    );
+    fails_at(
+        &scene(&rect(&format!(
+            "<bsdf type=\"wave\">\n{}\n{}\n</bsdf>",
+            flat(16),
+            flat(16)
+        ))),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "one heightfield"],
+    );
+    // A missing heightfield file names it.
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"wave\">\n<string name=\"filename\" value=\"missing.exr\"/>\n</bsdf>",
+        )),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "missing.exr"],
+    );
+    fails_at(
+        &scene(&rect(&format!(
+            "<bsdf type=\"wave\">\n{}\n<bsdf type=\"diffuse\"/>\n</bsdf>",
+            flat(16)
+        ))),
+        "type=\"diffuse\"",
+        &[
+            "<bsdf type=\"diffuse\">",
+            "not allowed inside a wave or glint",
+        ],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"wave\">\n<heightfield type=\"flat\">\n<integer name=\"size\" value=\"2\"/>\n</heightfield>\n</bsdf>",
+        )),
+        "type=\"flat\"",
+        &["<heightfield type=\"flat\">", "size = 2"],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"wave\">\n<heightfield type=\"flat\">\n<integer name=\"size\" value=\"16\"/>\n<float name=\"texel\" value=\"-1\"/>\n</heightfield>\n</bsdf>",
+        )),
+        "type=\"flat\"",
+        &["<heightfield type=\"flat\">", "-1"],
+    );
+    // texel and vertical_scale on the bsdf only go with its filename: with a
+    // nested heightfield they would be silently ignored.
+    fails_at(
+        &scene(&rect(&format!(
+            "<bsdf type=\"wave\">\n<float name=\"texel\" value=\"0.5\"/>\n{}\n</bsdf>",
+            flat(16)
+        ))),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "texel"],
+    );
+}
+
+#[test]
+fn mesh_file_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("broken.ply"),
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1 2\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("broken.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n",
+    )
+    .unwrap();
+    let file = dir.path().join(FILE);
+    let file_name = file.display().to_string();
+    let check = |xml: &str, at: &str, parts: &[&str]| {
+        let e = match Scene::from_str(xml, &file, &[]) {
+            Ok(_) => panic!("loaded:\n{xml}"),
+            Err(e) => e.to_string(),
+        };
+        assert_at(&e, &file_name, line_of(xml, at), parts);
+    };
+    let missing = dir.path().join("missing.obj").display().to_string();
+    check(
+        &scene("<shape type=\"obj\">\n<string name=\"filename\" value=\"missing.obj\"/>\n</shape>"),
+        "type=\"obj\"",
+        &["<shape type=\"obj\">", &missing],
+    );
+    check(
+        &scene("<shape type=\"ply\">\n<string name=\"filename\" value=\"missing.ply\"/>\n</shape>"),
+        "type=\"ply\"",
+        &["<shape type=\"ply\">", "missing.ply"],
+    );
+    check(
+        &scene("<shape type=\"ply\">\n<string name=\"filename\" value=\"broken.ply\"/>\n</shape>"),
+        "type=\"ply\"",
+        &["<shape type=\"ply\">", "broken.ply"],
+    );
+    check(
+        &scene("<shape type=\"obj\">\n<string name=\"filename\" value=\"broken.obj\"/>\n</shape>"),
+        "type=\"obj\"",
+        &["<shape type=\"obj\">", "broken.obj"],
+    );
+    check(
+        &scene("<shape type=\"obj\">\n<boolean name=\"face_normals\" value=\"true\"/>\n</shape>"),
+        "type=\"obj\"",
+        &["<shape type=\"obj\">", "filename"],
+    );
+}
+
+#[test]
+fn bad_values() {
+    fails_at(
+        &scene(&rect(&wave(r#"<string name="model" value="hs"/>"#))),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "unknown model 'hs'"],
+    );
+    fails_at(
+        &scene("<shape type=\"sphere\">\n<float name=\"radius\" value=\"-1\"/>\n</shape>"),
+        "type=\"sphere\"",
+        &["<shape type=\"sphere\">", "radius = -1"],
+    );
+    fails_at(
+        &scene("<shape type=\"cylinder\">\n<float name=\"radius\" value=\"0\"/>\n</shape>"),
+        "type=\"cylinder\"",
+        &["<shape type=\"cylinder\">", "radius = 0"],
+    );
+    fails_at(
+        &scene(
+            r#"<shape type="cylinder"><point name="p0" value="1, 1, 1"/><point name="p1" value="1, 1, 1"/></shape>"#,
+        ),
+        "type=\"cylinder\"",
+        &["p0 and p1"],
+    );
+    fails_at(
+        &scene(&rect(&wave(r#"<float name="coherence" value="-3"/>"#))),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "coherence = -3"],
+    );
+    fails_at(
+        &scene(&rect(&format!(
+            "<bsdf type=\"glint\">\n<float name=\"coherence\" value=\"-3\"/>\n{}\n</bsdf>",
+            flat(16)
+        ))),
+        "type=\"glint\"",
+        &["<bsdf type=\"glint\">", "coherence = -3"],
+    );
+    fails_at(
+        &scene(&rect(&wave(r#"<integer name="subdivide" value="9"/>"#))),
+        "type=\"wave\"",
+        &["subdivide = 9"],
+    );
+    fails_at(
+        &scene(&rect(&wave(r#"<float name="uv_scale" value="0"/>"#))),
+        "type=\"wave\"",
+        &["uv_scale = 0"],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"roughconductor\">\n<float name=\"alpha_u\" value=\"-0.1\"/>\n</bsdf>",
+        )),
+        "type=\"roughconductor\"",
+        &["alpha_u = -0.1"],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"diffuse\">\n<rgb name=\"reflectance\" value=\"0.5, -1, 0.5\"/>\n</bsdf>",
+        )),
+        "type=\"diffuse\"",
+        &["reflectance"],
+    );
+    fails_at(
+        &scene("<emitter type=\"point\">\n<rgb name=\"intensity\" value=\"-1\"/>\n</emitter>"),
+        "type=\"point\"",
+        &["<emitter type=\"point\">", "intensity"],
+    );
+    for bsdf in ["conductor", "roughconductor"] {
+        fails_at(
+            &scene(&rect(&format!(
+                "<bsdf type=\"{bsdf}\">\n<string name=\"material\" value=\"unobtainium\"/>\n</bsdf>"
+            ))),
+            &format!("type=\"{bsdf}\""),
+            &[&format!("<bsdf type=\"{bsdf}\">"), "unobtainium"],
+        );
+    }
+    fails_at(
+        &scene(&rect(&wave(r#"<string name="material" value="Pt"/>"#))),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "Pt"],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"conductor\">\n<string name=\"material\" value=\"Au\"/>\n<float name=\"eta\" value=\"0.2\"/>\n</bsdf>",
+        )),
+        "type=\"conductor\"",
+        &["<bsdf type=\"conductor\">", "material", "eta", "not both"],
+    );
+    fails_at(
+        &scene(&rect(&wave(
+            r#"<string name="material" value="Al"/><float name="eta" value="1.2"/><float name="k" value="7"/>"#,
+        ))),
+        "type=\"wave\"",
+        &["<bsdf type=\"wave\">", "not both"],
+    );
+    let sensor = |params: &str, film: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n<sensor type=\"perspective\">\n{params}\n{film}\n</sensor>\n</scene>"
+        )
+    };
+    fails_at(
+        &sensor("", ""),
+        "perspective",
+        &["<sensor type=\"perspective\">", "fov"],
+    );
+    fails_at(
+        &sensor(r#"<float name="fov" value="180"/>"#, ""),
+        "perspective",
+        &["<sensor type=\"perspective\">", "fov = 180"],
+    );
+    fails_at(
+        &sensor(
+            r#"<float name="fov" value="40"/><string name="fov_axis" value="z"/>"#,
+            "",
+        ),
+        "perspective",
+        &["<sensor type=\"perspective\">", "fov_axis \"z\""],
+    );
+    fails_at(
+        &sensor(
+            r#"<float name="fov" value="40"/>"#,
+            "<film type=\"hdrfilm\">\n<integer name=\"width\" value=\"0\"/>\n</film>",
+        ),
+        "hdrfilm",
+        &["<film type=\"hdrfilm\">", "width = 0"],
+    );
+    fails_at(
+        &sensor(
+            r#"<float name="fov" value="40"/>"#,
+            "<sampler type=\"independent\">\n<integer name=\"sample_count\" value=\"0\"/>\n</sampler>",
+        ),
+        "independent",
+        &["<sampler type=\"independent\">", "sample_count = 0"],
+    );
+}
+
+#[test]
+fn structural_errors() {
+    // An area emitter inside a shape, at the emitter's line.
+    fails_at(
+        &scene("<shape type=\"rectangle\">\n<emitter type=\"area\"/>\n</shape>"),
+        "type=\"area\"",
+        &["<emitter type=\"area\">", "area emitters"],
+    );
+    // No sensor: at the <scene>.
+    let xml = "<!-- a comment -->\n<scene version=\"3.0.0\">\n<shape type=\"sphere\"/>\n</scene>";
+    fails_at(xml, "<scene", &["<scene>", "no <sensor>"]);
+    // Two sensors: at the second.
+    let xml = format!(
+        "<scene version=\"3.0.0\">\n{SENSOR}\n<shape type=\"sphere\"/>\n<sensor type=\"perspective\" id=\"second\">\n<float name=\"fov\" value=\"40\"/>\n</sensor>\n</scene>"
+    );
+    fails_at(
+        &xml,
+        "second",
+        &["<sensor type=\"perspective\">", "second sensor"],
+    );
+    // Objects where they do not belong.
+    fails_at(
+        &scene(r#"<film type="hdrfilm"/>"#),
+        "hdrfilm\"/>",
+        &["<film type=\"hdrfilm\">", "top level"],
+    );
+    fails_at(
+        &scene("<shape type=\"sphere\">\n<shape type=\"disk\"/>\n</shape>"),
+        "disk",
+        &["<shape type=\"disk\">", "not allowed inside a shape"],
+    );
+    fails_at(
+        &scene(&rect("<bsdf type=\"twosided\"/>")),
+        "twosided",
+        &["<bsdf type=\"twosided\">", "one nested bsdf"],
+    );
+}
