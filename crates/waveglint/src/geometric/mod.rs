@@ -78,7 +78,12 @@
 //! # Pruning
 //! See [`NormalHierarchy`]: a node is skipped when its texel centres all miss
 //! the disc `|m_k − x_c| ≤ R` in every periodic copy of the tile, or when s
-//! lies outside its box of reachable normals.
+//! lies outside its box of reachable normals. Inside a leaf the boxes keep,
+//! each element is tested in f32 (8 lanes) against its own Mahalanobis
+//! distance from s, and skipped beyond 6 standard deviations (`ndf.rs`):
+//! with narrow elements most of a kept leaf adds nothing, and the test is far
+//! cheaper than a term. The terms kept are evaluated in f64 in vectorised
+//! batches (`terms.rs`).
 
 mod binned_lobe;
 mod binning;
@@ -86,6 +91,7 @@ mod element;
 mod hierarchy;
 mod ndf;
 mod settings;
+mod terms;
 
 pub use binned_lobe::binned_lobe;
 pub use binning::binned_ndf;

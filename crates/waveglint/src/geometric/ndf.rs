@@ -9,6 +9,7 @@
 
 use super::element::{Element, FootprintConstants};
 use super::hierarchy::{NormalHierarchy, LEAF};
+use super::terms::{exp, Pending, TermConstants};
 use crate::heightfield::Heightfield;
 use crate::quadtree::{periodic_copies, range_meets_disc};
 
@@ -29,6 +30,8 @@ fn in_disc(dx: f64, dy: f64, r2: f64) -> bool {
 /// `Σ_k A_k` over the disc, `A_k = exp(−|d_k|²/2(σ_c² + σ_h²))`, in O(R/l):
 /// A_k factors into `a(dx) a(dy)`, and the columns of one row inside the disc
 /// are a contiguous run, so each row is one difference of prefix sums of a(dx).
+/// The exponentials are [`exp`]'s inlined polynomial (2 ulp) rather than a
+/// libm call: a few percent of a query.
 #[must_use]
 pub(crate) fn weight_sum(hf: &Heightfield, k: &FootprintConstants, center: [f64; 2]) -> f64 {
     let l = hf.texel();
@@ -42,7 +45,7 @@ pub(crate) fn weight_sum(hf: &Heightfield, k: &FootprintConstants, center: [f64;
     prefix.push(0.0);
     let mut acc = 0.0;
     for &dx in &dxs {
-        acc += (-dx * dx * k.inv_two_var).exp();
+        acc += exp(-dx * dx * k.inv_two_var);
         prefix.push(acc);
     }
     // dx increases with the index; |dx| falls until `mid`, then rises.
@@ -53,7 +56,7 @@ pub(crate) fn weight_sum(hf: &Heightfield, k: &FootprintConstants, center: [f64;
         let lo = dxs[..mid].partition_point(|&dx| !in_disc(dx, dy, r2));
         let hi = mid + dxs[mid..].partition_point(|&dx| in_disc(dx, dy, r2));
         if hi > lo {
-            total += (-dy * dy * k.inv_two_var).exp() * (prefix[hi] - prefix[lo]);
+            total += exp(-dy * dy * k.inv_two_var) * (prefix[hi] - prefix[lo]);
         }
     }
     total
@@ -89,10 +92,16 @@ pub(crate) fn brute(
     (num, den, count)
 }
 
-/// `Σ_k A_k N(s; ŝ_k, Σ_k)` over the elements that survive pruning, with their
-/// number. A node is skipped when its texel centres all miss the disc (in each
-/// periodic copy of the heightfield that meets it) or when s lies outside its
-/// normal box; a leaf evaluates every element of its block inside the disc.
+/// `Σ_k A_k N(s; ŝ_k, Σ_k)` over the elements that survive pruning, with the
+/// number of elements whose term was evaluated. A node is skipped when its
+/// texel centres all miss the disc (in each periodic copy of the heightfield
+/// that meets it) or when s lies outside its normal box; in a leaf, an element
+/// is skipped when it misses the disc or fails [`element_cut`].
+///
+/// The traversal and the leaves are compiled twice, for AVX2 + FMA (detected
+/// at run time) and the baseline, so that the element test runs on 8-wide
+/// vectors where it can. Both give the same results: the test uses no fused
+/// operations, and the terms kept are evaluated in the same f64 code.
 #[must_use]
 pub(crate) fn pruned(
     hf: &Heightfield,
@@ -100,6 +109,39 @@ pub(crate) fn pruned(
     k: &FootprintConstants,
     center: [f64; 2],
     s: [f64; 2],
+) -> (f64, u64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the features the function is compiled for were just detected.
+            return unsafe { pruned_avx2(hf, tree, k, center, s) };
+        }
+    }
+    pruned_impl(hf, tree, k, center, s, ELEMENT_CUT_SIGMAS)
+}
+
+/// [`pruned`] compiled with AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn pruned_avx2(
+    hf: &Heightfield,
+    tree: &NormalHierarchy,
+    k: &FootprintConstants,
+    center: [f64; 2],
+    s: [f64; 2],
+) -> (f64, u64) {
+    pruned_impl(hf, tree, k, center, s, ELEMENT_CUT_SIGMAS)
+}
+
+/// [`pruned`] with the element test at `cut_sigmas` (infinite: no element test).
+#[inline(always)]
+fn pruned_impl(
+    hf: &Heightfield,
+    tree: &NormalHierarchy,
+    k: &FootprintConstants,
+    center: [f64; 2],
+    s: [f64; 2],
+    cut_sigmas: f64,
 ) -> (f64, u64) {
     let [ex, ey] = hf.extent();
     let l = hf.texel();
@@ -109,8 +151,9 @@ pub(crate) fn pruned(
     let r_node = r + 1e-9 * (r + ex + ey + center[0].abs() + center[1].abs());
     let (sx, sy) = (s[0] as f32, s[1] as f32);
     let (w, h) = (hf.width() as i64, hf.height() as i64);
-    let mut num = 0.0;
-    let mut count = 0;
+    let cut = ElementCut::new(hf, k, s, cut_sigmas);
+    let terms = TermConstants::new(k, l, s);
+    let mut pending = Pending::new();
     let mut stack = Vec::with_capacity(64);
     for ([px, py], local) in periodic_copies([ex, ey], center, r) {
         stack.push(tree.root());
@@ -125,27 +168,153 @@ pub(crate) fn pruned(
                 continue;
             }
             if n.level == 0 {
-                let (n_leaf, c_leaf) = leaf(hf, k, range, [px * w, py * h], center, s);
-                num += n_leaf;
-                count += c_leaf;
+                let shift = [px * w, py * h];
+                leaf(hf, k, &cut, &terms, &mut pending, range, shift, center);
             } else {
                 stack.extend(tree.children(n));
             }
         }
     }
-    (num, count)
+    pending.finish(&terms)
 }
 
-/// The terms of the elements of one leaf block inside the disc, for the
-/// periodic copy whose first texel has unwrapped index `shift` = (col, row).
-fn leaf(
-    hf: &Heightfield,
+/// The relative rounding margin of [`element_cut`]: its f32 quadratic form can
+/// be off by a few tens of f32 epsilons (6·10⁻⁸) of `tr(Σ_k)·|e|²` when Σ_k is
+/// ill-conditioned (a sharp ridge at σ_r → 0 cancels in the adjugate), so an
+/// element is skipped only when it fails the cut by more than 10⁻⁴ of that.
+const CUT_MARGIN: f32 = 1e-4;
+
+/// What [`element_cut`] needs besides the element, in f32.
+struct ElementCut {
+    s: [f32; 2],
+    beta: f32,
+    tau2: f32,
+    rough2: f32,
+    /// The cut squared, ELEMENT_CUT_SIGMAS² (∞: keep every element).
+    cut2: f32,
+    /// 1/2l, 1/l² and 1/4l²: central differences in f32.
+    inv_2l: f32,
+    inv_l2: f32,
+    inv_4l2: f32,
+}
+
+impl ElementCut {
+    fn new(hf: &Heightfield, k: &FootprintConstants, s: [f64; 2], cut_sigmas: f64) -> Self {
+        let l = hf.texel();
+        Self {
+            s: [s[0] as f32, s[1] as f32],
+            beta: k.beta as f32,
+            tau2: k.tau2 as f32,
+            rough2: k.rough2 as f32,
+            cut2: (cut_sigmas * cut_sigmas) as f32,
+            inv_2l: (0.5 / l) as f32,
+            inv_l2: (1.0 / (l * l)) as f32,
+            inv_4l2: (0.25 / (l * l)) as f32,
+        }
+    }
+}
+
+/// The element test of the leaves skips an element when s lies more than
+/// this many standard deviations of Σ_k from its mean (Mahalanobis distance),
+/// where it adds below `exp(−6²/2) = 1.5·10⁻⁸` of its own peak.
+///
+/// Six rather than the boxes' [`NORMAL_CUT_SIGMAS`](super::NORMAL_CUT_SIGMAS)
+/// = 4: the boxes apply their bound along the widest axis of Σ_k and after
+/// the largest shift β R ‖J_k‖ any offset in the disc can give, so what they
+/// skip lies far beyond 4σ in practice; the element test measures the exact
+/// distance, and at 4 it would skip elements the boxes keep at a level the
+/// tests can see (pruned vs brute force moved by 4·10⁻⁴ relative where D_P is
+/// small, against the 10⁻⁶ the tests ask). At 6 the elements skipped add
+/// 10⁻⁸ of their peaks, and the test still skips most elements of the leaves
+/// the boxes keep when the elements are narrow (Patch scene, scratched:
+/// 480 of 2,700 elements a query evaluated, against 285 at 4).
+pub(crate) const ELEMENT_CUT_SIGMAS: f64 = 6.0;
+
+/// Whether each element of one leaf row may contribute at s: false when s
+/// lies more than [`ELEMENT_CUT_SIGMAS`] standard deviations of Σ_k from the
+/// element's mean ŝ_k = s_k − β J_k d (Mahalanobis distance
+/// `eᵀ Σ_k⁻¹ e > cut²`, e = s − ŝ_k).
+///
+/// The boxes of [`NormalHierarchy`] prune by the same kind of bound, per
+/// block: they keep `s_k ± (β R ‖J_k,i‖ + 4σ̄_k)` per axis, σ̄_k ≥ √λ_max, so
+/// an element they skip is more than 4 standard deviations from ŝ_k at any
+/// offset in the disc. Here each element is measured at its own offset and
+/// along the direction of s − ŝ_k, which is what makes the test sharp: with
+/// σ_r ≈ 0.003 most elements of a kept leaf fail it, and it costs ≈ 50 f32
+/// operations on 8 lanes, against a term's two f64 divisions, two square
+/// roots and an exp.
+///
+/// Lane j is the texel whose 3×3 neighbourhood is `line[dr][j + dc]`
+/// (heights as [`Element::from_neighbourhood`] takes them) at offset
+/// `(dx[j], dy)`. Straight-line f32 arithmetic over the lanes so that it
+/// vectorises: differences of neighbours first, so that large height offsets
+/// cancel exactly, and the quadratic form compared with `cut²·det Σ_k`
+/// rather than divided by it. A NaN anywhere keeps the element, for the exact
+/// f64 path to see.
+#[inline(always)]
+fn element_cut(
+    c: &ElementCut,
+    line: [&[f32; LEAF + 2]; 3],
+    dx: &[f32; LEAF],
+    dy: f32,
+) -> [bool; LEAF] {
+    let mut keep = [true; LEAF];
+    let (t, r2) = (c.tau2, c.rough2);
+    for j in 0..LEAF {
+        let (h00, h01, h02) = (line[0][j], line[0][j + 1], line[0][j + 2]);
+        let (h10, h11, h12) = (line[1][j], line[1][j + 1], line[1][j + 2]);
+        let (h20, h21, h22) = (line[2][j], line[2][j + 1], line[2][j + 2]);
+        let gx = (h12 - h10) * c.inv_2l;
+        let gy = (h21 - h01) * c.inv_2l;
+        let hxx = ((h12 - h11) - (h11 - h10)) * c.inv_l2;
+        let hyy = ((h21 - h11) - (h11 - h01)) * c.inv_l2;
+        let hxy = ((h22 - h20) - (h02 - h00)) * c.inv_4l2;
+        let inv_q2 = 1.0 / (1.0 + gx * gx + gy * gy);
+        let inv_q = inv_q2.sqrt();
+        let p00 = (1.0 - gx * gx * inv_q2) * inv_q;
+        let p01 = -gx * gy * inv_q2 * inv_q;
+        let p11 = (1.0 - gy * gy * inv_q2) * inv_q;
+        let j00 = -(p00 * hxx + p01 * hxy);
+        let j01 = -(p00 * hxy + p01 * hyy);
+        let j10 = -(p01 * hxx + p11 * hxy);
+        let j11 = -(p01 * hxy + p11 * hyy);
+        let ex = c.s[0] + gx * inv_q + c.beta * (j00 * dx[j] + j01 * dy);
+        let ey = c.s[1] + gy * inv_q + c.beta * (j10 * dx[j] + j11 * dy);
+        let jx = j00 * j00 + j01 * j01;
+        let jy = j10 * j10 + j11 * j11;
+        let a = r2 + t * jx;
+        let b = t * (j00 * j10 + j01 * j11);
+        let cc = r2 + t * jy;
+        // det J = det(∂s/∂g) det(Hess H) = det(Hess H)/q⁴: no cancellation in J.
+        let det_j = (hxx * hyy - hxy * hxy) * (inv_q2 * inv_q2);
+        let det = r2 * (r2 + t * (jx + jy)) + t * t * det_j * det_j;
+        let quad = cc * ex * ex - 2.0 * b * ex * ey + a * ey * ey;
+        let slack = CUT_MARGIN * (a + cc) * (ex * ex + ey * ey);
+        // Skip only on a definite answer: NaN compares false and keeps the element.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let kept = !(quad - slack > c.cut2 * det);
+        keep[j] = kept;
+    }
+    keep
+}
+
+/// Queues the elements of one leaf block inside the disc that pass
+/// [`element_cut`], for the periodic copy whose first texel has unwrapped
+/// index `shift` = (col, row). Each row of the block is tested in one pass
+/// over its (up to) LEAF lanes in f32; the elements kept are fitted and
+/// evaluated in f64 by [`Pending`], in batches.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn leaf<'a>(
+    hf: &'a Heightfield,
     k: &FootprintConstants,
+    cut: &ElementCut,
+    terms: &TermConstants,
+    pending: &mut Pending,
     (c0, c1, r0, r1): (usize, usize, usize, usize),
     shift: [i64; 2],
     center: [f64; 2],
-    s: [f64; 2],
-) -> (f64, u64) {
+) {
     debug_assert!(c1 - c0 <= LEAF && r1 - r0 <= LEAF);
     let l = hf.texel();
     let r2 = k.radius * k.radius;
@@ -157,24 +326,63 @@ fn leaf(
         1 if i + 1 == n => 0,
         _ => (i as isize + d) as usize,
     };
-    let cols: [[usize; 3]; LEAF] =
-        std::array::from_fn(|j| [-1, 0, 1].map(|d| wrap((c0 + j).min(w - 1), w, d)));
-    let (mut num, mut count) = (0.0, 0);
+    // Columns c0 − 1 ..= c0 + LEAF, wrapped; lanes past c1 read valid columns
+    // and are masked out by an infinite offset.
+    let cols: [usize; LEAF + 2] = std::array::from_fn(|j| (c0 + j + w - 1) % w);
+    let contiguous = c0 >= 1 && c0 + LEAF < w;
+    let dxs: [f64; LEAF] = std::array::from_fn(|j| {
+        if c0 + j < c1 {
+            ((c0 as i64 + j as i64 + shift[0]) as f64 + 0.5) * l - center[0]
+        } else {
+            f64::INFINITY
+        }
+    });
+    let dxs32: [f32; LEAF] = dxs.map(|dx| if dx.is_finite() { dx as f32 } else { 0.0 });
+    // |d|² as `in_disc` sums it, so that the disc holds the same elements as in `brute`.
+    let dx2: [f64; LEAF] = dxs.map(|dx| dx * dx);
     for r in r0..r1 {
         let dy = ((r as i64 + shift[1]) as f64 + 0.5) * l - center[1];
-        let rows = [-1, 0, 1].map(|d| &data[wrap(r, h, d) * w..][..w]);
-        for (c, nb) in (c0..c1).zip(&cols) {
-            let dx = ((c as i64 + shift[0]) as f64 + 0.5) * l - center[0];
-            if !in_disc(dx, dy, r2) {
-                continue;
+        if dy * dy > r2 {
+            continue;
+        }
+        let rows = [
+            &data[wrap(r, h, -1) * w..][..w],
+            &data[r * w..][..w],
+            &data[wrap(r, h, 1) * w..][..w],
+        ];
+        // Interior blocks read the heightfield's rows in place; the others
+        // (and blocks at a seam) gather their wrapped columns first. Fixed-
+        // length views: static indices below, so the lane loops vectorise.
+        let mut line = [[0f32; LEAF + 2]; 3];
+        let lines: [&[f32; LEAF + 2]; 3] = if contiguous {
+            let view = |row: &'a [f32]| -> &'a [f32; LEAF + 2] {
+                row[c0 - 1..c0 + LEAF + 1]
+                    .try_into()
+                    .expect("LEAF + 2 heights")
+            };
+            [view(rows[0]), view(rows[1]), view(rows[2])]
+        } else {
+            for (out, row) in line.iter_mut().zip(&rows) {
+                for (v, &i) in out.iter_mut().zip(&cols) {
+                    *v = row[i];
+                }
             }
-            let n = rows.map(|row| nb.map(|i| row[i]));
-            let e = Element::from_neighbourhood(&n, l);
-            num += k.term(&e, [dx, dy], s);
-            count += 1;
+            [&line[0], &line[1], &line[2]]
+        };
+        let keep = element_cut(cut, lines, &dxs32, dy as f32);
+        // The lanes kept as a bit mask, visited in order without a branch per lane.
+        let dy2 = dy * dy;
+        let mut mask = 0u32;
+        for j in 0..LEAF {
+            mask |= u32::from(keep[j] & (dx2[j] + dy2 <= r2)) << j;
+        }
+        while mask != 0 {
+            let j = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let n = std::array::from_fn(|dr| std::array::from_fn(|dc| lines[dr][j + dc]));
+            pending.push(terms, n, [dxs[j], dy]);
         }
     }
-    (num, count)
 }
 
 #[cfg(test)]
@@ -201,5 +409,82 @@ mod tests {
                 "σ_c {sc}, centre {c:?}: separable {fast} vs direct {slow} over {count} elements"
             );
         }
+    }
+
+    /// The element test is an approximation: it skips elements that add below
+    /// `exp(−ELEMENT_CUT_SIGMAS²/2)` of their peak. In the regime it is made
+    /// for (narrow elements: the wave-matching roughness λ/(4√2πσ_c) = 0.0028
+    /// at σ_c = 10 µm, λ = 0.5 µm), on generated scratched and isotropic
+    /// surfaces, over s from the peak of D_P to its far tail, the error it
+    /// adds to the node pruning's is measured ≤ 9·10⁻⁹ of the peak of D_P
+    /// (bound 2·10⁻⁸) and ≤ 4·10⁻⁶ relative wherever D_P exceeds 10⁻³ of its
+    /// peak (bound 2·10⁻⁵); the total against the brute-force oracle
+    /// `ndf_brute` stays that of the node pruning, ≤ 4.4·10⁻⁶ of the peak
+    /// (bound 2·10⁻⁵), set by the boxes' 4σ bound, hundreds of times the
+    /// element test's. And it must skip most of the elements, or it would
+    /// not pay.
+    #[test]
+    fn element_cut_error_against_brute_force() {
+        use crate::geometric::{GeometricBrdf, GeometricSettings};
+        use crate::heightfield::{Isotropic, Scratched};
+        let scratched = Scratched {
+            count: 40,
+            depth: 0.2,
+            width: 1.0,
+            length: 60.0,
+            noise_rms: 0.05,
+            noise_correlation: 5.0,
+        }
+        .generate(128, 128, 1.0, 3)
+        .unwrap();
+        let iso = Isotropic {
+            rms_height: 0.2,
+            correlation: 10.0,
+        }
+        .generate(128, 128, 1.0, 8)
+        .unwrap();
+        let settings = GeometricSettings::matching_wave(10.0, 0.5);
+        let (mut n_cut, mut n_nodes) = (0u64, 0u64);
+        for (name, hf) in [("scratched", &scratched), ("isotropic", &iso)] {
+            let b = GeometricBrdf::new(hf, settings).unwrap();
+            let k = &b.k;
+            for c in [[64.3, 60.9], [3.1, 125.2], [100.0, 20.5]] {
+                let den = weight_sum(hf, k, c);
+                // (with the element test, nodes only, brute force)
+                let mut vals = Vec::new();
+                for row in 0..25 {
+                    for col in 0..25 {
+                        let s = [(col as f64 - 12.0) * 0.006, (row as f64 - 12.0) * 0.006];
+                        let (p, np) = pruned(hf, &b.tree, k, c, s);
+                        let (q, nq) = pruned_impl(hf, &b.tree, k, c, s, f64::INFINITY);
+                        n_cut += np;
+                        n_nodes += nq;
+                        vals.push((p / den, q / den, b.ndf_brute(c, s)));
+                    }
+                }
+                let peak = vals.iter().map(|v| v.2).fold(0.0, f64::max);
+                let max =
+                    |f: &dyn Fn(&(f64, f64, f64)) -> f64| vals.iter().map(f).fold(0.0, f64::max);
+                let added = max(&|v| (v.0 - v.1).abs()) / peak;
+                let rel = max(&|v| {
+                    if v.1 > 1e-3 * peak {
+                        (v.0 - v.1).abs() / v.1
+                    } else {
+                        0.0
+                    }
+                });
+                let total = max(&|v| (v.0 - v.2).abs()) / peak;
+                let nodes = max(&|v| (v.1 - v.2).abs()) / peak;
+                eprintln!(
+                    "{name}, centre {c:?}: element test adds {added:.1e} of the peak \
+                     ({rel:.1e} relative); against brute force {total:.1e} (nodes only {nodes:.1e})"
+                );
+                assert!(added <= 2e-8, "{name} {c:?}: added {added:e} of the peak");
+                assert!(rel <= 2e-5, "{name} {c:?}: added {rel:e} relative");
+                assert!(total <= 2e-5, "{name} {c:?}: {total:e} of the peak");
+            }
+        }
+        eprintln!("elements evaluated: {n_cut} with the element test, {n_nodes} without");
+        assert!(n_cut * 3 < n_nodes, "{n_cut} of {n_nodes}");
     }
 }
