@@ -58,9 +58,10 @@ impl<'s> Integrator<'s> {
         let mut prepared = Vec::with_capacity(scene.materials.len());
         for m in &scene.materials {
             prepared.push(match (&m.bsdf, settings.optics) {
-                (Bsdf::Wave(w), SurfaceOptics::Wave) => {
-                    Prepared::Wave(w.prepare(&scene.surfaces[w.micro.surface])?)
-                }
+                (Bsdf::Wave(w), SurfaceOptics::Wave) => Prepared::Wave(w.prepare(
+                    &scene.surfaces[w.micro.surface],
+                    settings.wavelengths.values(),
+                )?),
                 (Bsdf::Wave(w), SurfaceOptics::Geometric) => {
                     let g = Glint {
                         micro: w.micro,

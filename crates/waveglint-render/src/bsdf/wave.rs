@@ -41,9 +41,12 @@ pub struct Wave {
 }
 
 impl Wave {
-    /// Builds the pruning hierarchy over `hf`, the heightfield of `self.micro`.
-    pub fn prepare<'a>(&self, hf: &'a Heightfield) -> Result<WaveBrdf<'a>> {
-        Ok(WaveBrdf::subdivided(hf, self.settings, self.subdivide)?)
+    /// Builds the pruning hierarchy over `hf`, the heightfield of `self.micro`,
+    /// and the per-texel phase tables of the render's `wavelengths`
+    /// ([`WaveBrdf::with_wavelengths`]: OHS and R-OHS, within its memory
+    /// budget), which every query of the render then uses.
+    pub fn prepare<'a>(&self, hf: &'a Heightfield, wavelengths: &[f64]) -> Result<WaveBrdf<'a>> {
+        Ok(WaveBrdf::subdivided(hf, self.settings, self.subdivide)?.with_wavelengths(wavelengths))
     }
 
     /// `f_r(ω_i, ω_o; λ) F(λ, θ_d)` at texture coordinates `uv`, in linear

@@ -517,6 +517,7 @@ fn fresnel(e: &Element, default_material: &str) -> Result<ConductorFresnel> {
             "none" => Ior::Perfect,
             name => Ior::Metal(name.parse::<Metal>().map_err(|err| e.error(err))?),
         },
+        (None, Some(_), None) => return Err(e.error("\"k\" needs an \"eta\" beside it")),
         _ => return Err(e.error("give either \"material\" or \"eta\" (and \"k\"), not both")),
     };
     Ok(ConductorFresnel {

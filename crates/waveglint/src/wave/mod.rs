@@ -26,6 +26,7 @@ use rayon::prelude::*;
 use crate::error::{Error, Result};
 use crate::heightfield::Heightfield;
 use crate::optics::Direction;
+use pruned::PhaseTables;
 use query::TermConstants;
 
 /// The vector instructions the Gabor leaf loops run with on this CPU.
@@ -95,7 +96,16 @@ pub struct WaveBrdf<'a> {
     hf: Cow<'a, Heightfield>,
     tree: Hierarchy,
     settings: WaveSettings,
+    /// Per-texel phase tables for the wavelengths of [`WaveBrdf::with_phase_tables`].
+    phases: Option<PhaseTables>,
 }
+
+/// The most memory [`WaveBrdf::with_phase_tables`] spends on its tables.
+pub const PHASE_TABLE_BUDGET: usize = 256 << 20;
+
+/// [`WaveBrdf::with_wavelengths`] tables at most this many wavelengths: a
+/// single one was measured faster with tables, eight slower.
+pub const MAX_TABLED_WAVELENGTHS: usize = 1;
 
 impl<'a> WaveBrdf<'a> {
     /// Builds the hierarchy of `hf` for queries with `settings`: one Gabor
@@ -119,7 +129,70 @@ impl<'a> WaveBrdf<'a> {
             hf: kernels,
             tree,
             settings,
+            phases: None,
         })
+    }
+
+    /// Prepares for queries at `wavelengths` (µm), e.g. the fixed samples of
+    /// a renderer: [`WaveBrdf::with_phase_tables`] where the tables pay, that
+    /// is for at most [`MAX_TABLED_WAVELENGTHS`] wavelengths; otherwise none
+    /// (earlier tables dropped). Each wavelength adds 8 bytes a kernel that a query
+    /// reads from wherever its x_c falls: with 8 wavelengths (72 MB for a
+    /// 1024² surface) the memory traffic of a renderer's scattered queries
+    /// cost more than the sine/cosine pairs saved (BENCHMARKS.md, "Phase
+    /// tables / spans").
+    #[must_use]
+    pub fn with_wavelengths(self, wavelengths: &[f64]) -> Self {
+        if wavelengths.len() <= MAX_TABLED_WAVELENGTHS {
+            self.with_phase_tables(wavelengths)
+        } else {
+            self.with_phase_tables(&[])
+        }
+    }
+
+    /// Tables, for models whose ξ3 does not depend on the directions (OHS
+    /// and R-OHS, ξ3 = 2), every kernel's `e^{−i2πξ3H_k/λ}` at each of
+    /// `wavelengths` (µm) and its slope, so that the Gabor evaluator factors
+    /// each term's phase (PHYSICS.md, "Gabor kernels"; paper eqs. 7–17) into
+    /// that table times row and column phasors of the query,
+    /// `e^{−i2πψ̄·(m_k − x_c)/λ}`, and spends one exponential a kernel instead
+    /// of an exponential and a sine/cosine pair. Results equal the untabled
+    /// evaluator's to float rounding. Queries whose wavelengths are not all
+    /// among these (compared exactly), and other models, take the untabled
+    /// path. Nothing is tabled when the tables would exceed
+    /// [`PHASE_TABLE_BUDGET`] (8 bytes a kernel, plus 8 a kernel and
+    /// wavelength), or for invalid wavelengths, which no query accepts
+    /// anyway. Replaces earlier tables.
+    #[must_use]
+    pub fn with_phase_tables(mut self, wavelengths: &[f64]) -> Self {
+        self.phases = None;
+        let valid: Vec<f64> = wavelengths
+            .iter()
+            .copied()
+            .filter(|l| l.is_finite() && *l > 0.0)
+            .collect();
+        let constant_xi3 = !self.settings.model.depends_on_directions();
+        if constant_xi3
+            && !valid.is_empty()
+            && PhaseTables::bytes_for(&self.hf, valid.len()) <= PHASE_TABLE_BUDGET
+        {
+            // ξ3 does not depend on the directions: any pair gives the constant.
+            let xi3 = self.settings.model.xi3(1.0, 1.0);
+            self.phases = Some(PhaseTables::build(&self.hf, xi3, &valid));
+        }
+        self
+    }
+
+    /// The wavelengths tabled (empty if none).
+    #[must_use]
+    pub fn tabled_wavelengths(&self) -> &[f64] {
+        self.phases.as_ref().map_or(&[], |p| p.wavelengths())
+    }
+
+    /// Bytes held by the phase tables.
+    #[must_use]
+    pub fn phase_table_bytes(&self) -> usize {
+        self.phases.as_ref().map_or(0, PhaseTables::memory_bytes)
     }
 
     /// The surface.
@@ -147,7 +220,14 @@ impl<'a> WaveBrdf<'a> {
         Ok(match optics {
             Optics::Wave => {
                 let mut f = [0.0];
-                let n = pruned::eval(&self.hf, &self.tree, q.center, &[t], &mut f);
+                let n = pruned::eval(
+                    &self.hf,
+                    &self.tree,
+                    q.center,
+                    &[t],
+                    &mut f,
+                    self.phases.as_ref(),
+                );
                 (f[0], n)
             }
             Optics::Brute => brute::eval(&self.hf, q.center, &t),
@@ -197,7 +277,14 @@ impl<'a> WaveBrdf<'a> {
                     match optics {
                         Optics::Wave => {
                             let mut f = [0.0];
-                            pruned::eval(&self.hf, &self.tree, center, &[t], &mut f);
+                            pruned::eval(
+                                &self.hf,
+                                &self.tree,
+                                center,
+                                &[t],
+                                &mut f,
+                                self.phases.as_ref(),
+                            );
                             f[0]
                         }
                         _ => brute::eval(&self.hf, center, &t).0,
@@ -240,7 +327,14 @@ impl<'a> WaveBrdf<'a> {
                     .collect();
                 let mut f = vec![0.0; t.len()];
                 if !t.is_empty() {
-                    pruned::eval(&self.hf, &self.tree, center, &t, &mut f);
+                    pruned::eval(
+                        &self.hf,
+                        &self.tree,
+                        center,
+                        &t,
+                        &mut f,
+                        self.phases.as_ref(),
+                    );
                 }
                 f
             }

@@ -1,11 +1,13 @@
 //! The `wave` evaluator: Gabor kernels with hierarchical pruning (paper §5),
 //! for one wavelength or several sharing one traversal.
 
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 use super::hierarchy::{Hierarchy, BLOCK};
 use super::lanes;
 use super::query::{TermConstants, CUT_SIGMAS};
+use rayon::prelude::*;
+
 use crate::heightfield::Heightfield;
 use crate::quadtree::{periodic_copies, range_meets_disc, Quadtree};
 
@@ -30,15 +32,16 @@ pub(crate) fn eval(
     center: [f64; 2],
     t: &[TermConstants],
     out: &mut [f64],
+    tables: Option<&PhaseTables>,
 ) -> u64 {
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
             // SAFETY: the features the function is compiled for were just detected.
-            return unsafe { eval_avx2(hf, tree, center, t, out) };
+            return unsafe { eval_avx2(hf, tree, center, t, out, tables) };
         }
     }
-    eval_impl(hf, tree, center, t, out)
+    eval_impl(hf, tree, center, t, out, tables)
 }
 
 /// [`eval`] compiled with AVX2 and FMA, so that the lane loops use 8-wide vectors.
@@ -50,8 +53,9 @@ unsafe fn eval_avx2(
     center: [f64; 2],
     t: &[TermConstants],
     out: &mut [f64],
+    tables: Option<&PhaseTables>,
 ) -> u64 {
-    eval_impl(hf, tree, center, t, out)
+    eval_impl(hf, tree, center, t, out, tables)
 }
 
 #[inline(always)]
@@ -61,8 +65,12 @@ fn eval_impl(
     center: [f64; 2],
     t: &[TermConstants],
     out: &mut [f64],
+    tables: Option<&PhaseTables>,
 ) -> u64 {
     debug_assert_eq!(t.len(), out.len());
+    // The tabled leaf loop serves a query only when every wavelength has its table.
+    let tabled = tables.and_then(|tb| tb.lookup(t).map(|idx| (tb, idx)));
+    let mut axes = Axes::default();
     let sigma_k = 0.5 * hf.texel();
     let t0 = &t[0];
     let r = t0.radius;
@@ -73,11 +81,19 @@ fn eval_impl(
     let grow_max = grows.iter().cloned().fold(0.0, f64::max);
     let consts = LeafConstants::new(t);
     let mut acc = vec![[0f64; 2]; t.len()];
+    let mut acc8 = vec![[[0f64; BLOCK]; 2]; t.len()];
     let mut lanes = vec![[[0f32; BLOCK]; 2]; t.len()];
     let mut active = Vec::with_capacity(t.len());
     let mut count = 0;
     let mut stack = Vec::with_capacity(64);
+    let mut leaves = Vec::with_capacity(128);
     for (_, local) in periodic_copies(hf.extent(), center, r) {
+        if tabled.is_some() {
+            axes.build(hf, local, r, t);
+        }
+        // The leaves that survive, first: the tabled loop then fetches each
+        // leaf's data while it evaluates the one before.
+        leaves.clear();
         stack.push(tree.root());
         while let Some(n) = stack.pop() {
             let range = Quadtree::texel_range(hf, n);
@@ -90,19 +106,51 @@ fn eval_impl(
             }
             if n.level > 0 {
                 stack.extend(tree.children(n));
-                continue;
+            } else {
+                leaves.push((range, b));
             }
+        }
+        for (k, &(range, b)) in leaves.iter().enumerate() {
             active.clear();
             active.extend((0..t.len()).filter(|&j| direction_meets_box(&t[j], b, grows[j])));
             for &j in &active {
                 lanes[j] = [[0.0; BLOCK]; 2];
             }
-            count += leaf(hf, range, local, r, &consts, &active, &mut lanes);
-            for &j in &active {
-                acc[j][0] += lanes[j][0].iter().sum::<f32>() as f64;
-                acc[j][1] += lanes[j][1].iter().sum::<f32>() as f64;
+            if let Some((tb, idx)) = &tabled {
+                if let Some(&([c0, _, r0, _], _)) = leaves.get(k + 1) {
+                    tb.prefetch(c0, r0, idx);
+                }
+                count += leaf_tabled(
+                    tb, idx, hf, range, local, r, &consts, &active, &mut lanes, &axes,
+                );
+                // Σ_lanes (column phasor) × (lane sum over the rows), lane by
+                // lane into f64 accumulators.
+                for &j in &active {
+                    let (cr, ci) = axes.cols(j, range[0]);
+                    let [re, im] = &lanes[j];
+                    let (mut pr, mut pi) = ([0f32; BLOCK], [0f32; BLOCK]);
+                    for i in 0..BLOCK {
+                        pr[i] = cr[i].mul_add(re[i], -ci[i] * im[i]);
+                        pi[i] = cr[i].mul_add(im[i], ci[i] * re[i]);
+                    }
+                    let [ar, ai] = &mut acc8[j];
+                    for i in 0..BLOCK {
+                        ar[i] += pr[i] as f64;
+                        ai[i] += pi[i] as f64;
+                    }
+                }
+            } else {
+                count += leaf(hf, range, local, r, &consts, &active, &mut lanes);
+                for &j in &active {
+                    acc[j][0] += lanes[j][0].iter().sum::<f32>() as f64;
+                    acc[j][1] += lanes[j][1].iter().sum::<f32>() as f64;
+                }
             }
         }
+    }
+    for (a, a8) in acc.iter_mut().zip(&acc8) {
+        a[0] += a8[0].iter().sum::<f64>();
+        a[1] += a8[1].iter().sum::<f64>();
     }
     for ((o, a), tj) in out.iter_mut().zip(&acc).zip(t) {
         *o = tj.xi1 * tj.norm2 * (a[0] * a[0] + a[1] * a[1]);
@@ -241,4 +289,351 @@ fn leaf(
         }
     }
     count as u64
+}
+
+/// Per-texel tables for queries at wavelengths known beforehand, for models
+/// whose ξ3 is one constant for every pair of directions (OHS and R-OHS:
+/// ξ3 = 2, PHYSICS.md's table). The phase of a term (PHYSICS.md, "Gabor
+/// kernels", paper eqs. 7–17), `−2π(ξ3 H_k + ψ̄·d_k)/λ` with `d_k = m_k − x_c`,
+/// then factors exactly into
+///
+/// `e^{−i2πξ3 H_k/λ}` (per texel and λ: this table) ×
+/// `e^{−i2πψ̄x dx/λ}` (per column of the disc) × `e^{−i2πψ̄y dy/λ}` (per row),
+///
+/// so that a kernel costs one exponential and complex multiplies instead of an
+/// exponential and a sine/cosine pair. The amplitude stays as the fallback
+/// path computes it, `exp(−|d|²/2σ_c² − 2π²σ_k²|ψ̄ + ξ3H'_k|²/λ²)`, in one
+/// exponent: splitting `|ψ̄ + ξ3H'|²` into query and texel parts would
+/// overflow f32 for steep slopes far from the mirror direction.
+pub(crate) struct PhaseTables {
+    xi3: f64,
+    wavelengths: Vec<f64>,
+    /// Leaf blocks per row of blocks.
+    blocks_per_row: usize,
+    /// f32s a block takes: `BLOCK²` slopes H'x, `BLOCK²` H'y, then per
+    /// wavelength `BLOCK²` real and `BLOCK²` imaginary parts of
+    /// `e^{−i2πξ3H_k/λ}`, each row-major within the block, zero past the
+    /// heightfield's edge. One leaf's data is thus contiguous (and
+    /// prefetched): row-major tables cost a cache miss per row and array on a
+    /// renderer's scattered queries, and were slower than no tables at all.
+    stride: usize,
+    data: Vec<f32>,
+}
+
+/// Texels of a leaf block.
+const BLOCK2: usize = BLOCK * BLOCK;
+
+impl PhaseTables {
+    /// Bytes the tables of `hf` take for `n` wavelengths.
+    #[must_use]
+    pub fn bytes_for(hf: &Heightfield, n: usize) -> usize {
+        let (bc, br) = Quadtree::leaf_grid(hf);
+        bc * br * BLOCK2 * 4 * (2 + 2 * n)
+    }
+
+    /// The tables of `hf` for the model constant `xi3` at `wavelengths`
+    /// (positive, finite; duplicates kept once). Slopes are the f32 central
+    /// differences the untabled leaf loop and the hierarchy use, so that both
+    /// paths prune and weight identically; phasors are computed in f64.
+    pub fn build(hf: &Heightfield, xi3: f64, wavelengths: &[f64]) -> Self {
+        let (w, h) = (hf.width(), hf.height());
+        let data = hf.data();
+        let inv_2l = (0.5 / hf.texel()) as f32;
+        let mut wl: Vec<f64> = Vec::with_capacity(wavelengths.len());
+        for &lambda in wavelengths {
+            if !wl.contains(&lambda) {
+                wl.push(lambda);
+            }
+        }
+        let (bw, bh) = Quadtree::leaf_grid(hf);
+        let stride = BLOCK2 * (2 + 2 * wl.len());
+        let ks: Vec<f64> = wl.iter().map(|&lambda| -TAU * xi3 / lambda).collect();
+        let mut table = vec![0f32; bw * bh * stride];
+        table
+            .par_chunks_mut(bw * stride)
+            .enumerate()
+            .for_each(|(br, out)| {
+                for row in br * BLOCK..((br + 1) * BLOCK).min(h) {
+                    let up = &data[(if row + 1 == h { 0 } else { row + 1 }) * w..][..w];
+                    let down = &data[(if row == 0 { h - 1 } else { row - 1 }) * w..][..w];
+                    let cur = &data[row * w..][..w];
+                    for c in 0..w {
+                        let right = if c + 1 == w { 0 } else { c + 1 };
+                        let left = if c == 0 { w - 1 } else { c - 1 };
+                        let block = &mut out[c / BLOCK * stride..][..stride];
+                        let i = (row % BLOCK) * BLOCK + c % BLOCK;
+                        block[i] = (cur[right] - cur[left]) * inv_2l;
+                        block[BLOCK2 + i] = (up[c] - down[c]) * inv_2l;
+                        for (j, k) in ks.iter().enumerate() {
+                            let (sn, cs) = (k * cur[c] as f64).sin_cos();
+                            block[(2 + 2 * j) * BLOCK2 + i] = cs as f32;
+                            block[(3 + 2 * j) * BLOCK2 + i] = sn as f32;
+                        }
+                    }
+                }
+            });
+        Self {
+            xi3,
+            wavelengths: wl,
+            blocks_per_row: bw,
+            stride,
+            data: table,
+        }
+    }
+
+    /// The data of the leaf block whose first texel is (`r0`, `c0`).
+    #[inline(always)]
+    fn block(&self, c0: usize, r0: usize) -> &[f32] {
+        let b = (r0 / BLOCK) * self.blocks_per_row + c0 / BLOCK;
+        &self.data[b * self.stride..][..self.stride]
+    }
+
+    /// Asks the cache for a leaf block's slopes and the phasors of the
+    /// wavelengths `idx` ahead of their use.
+    #[inline(always)]
+    fn prefetch(&self, c0: usize, r0: usize, idx: &[usize]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            let block = self.block(c0, r0);
+            let part = |p: usize| &block[p * BLOCK2..][..2 * BLOCK2];
+            for p in std::iter::once(0).chain(idx.iter().map(|&k| 2 + 2 * k)) {
+                for line in part(p).chunks(16) {
+                    // SAFETY: SSE is part of every x86_64 target; a prefetch
+                    // never faults, whatever the address.
+                    unsafe { _mm_prefetch::<_MM_HINT_T0>(line.as_ptr().cast()) };
+                }
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = (c0, r0, idx);
+    }
+
+    /// Bytes held.
+    #[must_use]
+    pub fn memory_bytes(&self) -> usize {
+        self.data.len() * 4
+    }
+
+    /// The wavelengths tabled.
+    #[must_use]
+    pub fn wavelengths(&self) -> &[f64] {
+        &self.wavelengths
+    }
+
+    /// For each term, the index of its wavelength's table; `None` unless
+    /// every wavelength is tabled and the query's ξ3 is the tables'.
+    fn lookup(&self, t: &[TermConstants]) -> Option<Vec<usize>> {
+        t.iter()
+            .map(|tj| {
+                if tj.xi3 != self.xi3 {
+                    return None;
+                }
+                self.wavelengths.iter().position(|&l| l == tj.wavelength)
+            })
+            .collect()
+    }
+}
+
+/// The row and column phasors of one periodic copy of the disc, per
+/// wavelength: `e^{−i2πψ̄x dx/λ}` for the columns and `e^{−i2πψ̄y dy/λ}` for
+/// the rows that the leaves meeting the disc cover (whole leaves, one leaf of
+/// margin each side, clipped to the tile), in f64 by recurrence
+/// (one complex multiply per entry; the error grows by a few ulp a step).
+#[derive(Default)]
+struct Axes {
+    c_base: usize,
+    c_len: usize,
+    r_base: usize,
+    r_len: usize,
+    /// `c_len` entries per wavelength (a multiple of BLOCK), real and
+    /// imaginary parts apart, in f32 for the lanes.
+    col_re: Vec<f32>,
+    col_im: Vec<f32>,
+    /// `r_len` entries per wavelength, in f32 for the leaf loop.
+    row: Vec<[f32; 2]>,
+}
+
+impl Axes {
+    fn build(&mut self, hf: &Heightfield, local: [f64; 2], r: f64, t: &[TermConstants]) {
+        let l = hf.texel();
+        let span = |x: f64, n: usize| -> (usize, usize) {
+            let lo = ((x - r) / l - 0.5).ceil().clamp(0.0, n as f64) as usize;
+            let hi = ((x + r) / l - 0.5).floor().clamp(0.0, n as f64) as usize;
+            let base = (lo / BLOCK * BLOCK).saturating_sub(BLOCK);
+            let end = ((hi / BLOCK + 2) * BLOCK).min(n.next_multiple_of(BLOCK));
+            (base, end.max(base))
+        };
+        let (c_base, c_end) = span(local[0], hf.width());
+        let (r_base, r_end) = span(local[1], hf.height());
+        self.c_base = c_base;
+        self.c_len = c_end - c_base;
+        self.r_base = r_base;
+        self.r_len = r_end - r_base;
+        fn fill<T>(
+            out: &mut Vec<T>,
+            t: &[TermConstants],
+            (base, len, l): (usize, usize, f64),
+            x: f64,
+            axis: usize,
+            conv: impl Fn([f64; 2]) -> T,
+        ) {
+            out.clear();
+            for tj in t {
+                // e^{−i2π ψ̄ (m − x)/λ} at m = (base + ½) l + (BLOCK a + b) l, as
+                // a product of a block phasor (a recurrence over ≤ 12 blocks)
+                // and one of BLOCK fine phasors: short dependency chains, few
+                // sin/cos calls, a few ulp of f64 error.
+                let k = -TAU * tj.psi[axis] * tj.inv_lambda;
+                let mul = |a: [f64; 2], b: [f64; 2]| {
+                    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
+                };
+                let (ss, cs) = (k * l).sin_cos();
+                let mut fine = [[1.0, 0.0]; BLOCK];
+                for b in 1..BLOCK {
+                    fine[b] = mul(fine[b - 1], [cs, ss]);
+                }
+                let step = mul(fine[BLOCK - 1], [cs, ss]);
+                let (s, c) = (k * ((base as f64 + 0.5) * l - x)).sin_cos();
+                let mut coarse = [c, s];
+                for a in 0..len.div_ceil(BLOCK) {
+                    for &f in &fine[..(len - a * BLOCK).min(BLOCK)] {
+                        out.push(conv(mul(coarse, f)));
+                    }
+                    coarse = mul(coarse, step);
+                }
+            }
+        }
+        fill(
+            &mut self.col_re,
+            t,
+            (c_base, self.c_len, l),
+            local[0],
+            0,
+            |q| q[0] as f32,
+        );
+        fill(
+            &mut self.col_im,
+            t,
+            (c_base, self.c_len, l),
+            local[0],
+            0,
+            |q| q[1] as f32,
+        );
+        fill(
+            &mut self.row,
+            t,
+            (r_base, self.r_len, l),
+            local[1],
+            1,
+            |q| q.map(|v| v as f32),
+        );
+    }
+
+    /// The column phasors of wavelength `j` for columns `c0..c0 + BLOCK`.
+    #[inline(always)]
+    fn cols(&self, j: usize, c0: usize) -> (&[f32; BLOCK], &[f32; BLOCK]) {
+        let at = j * self.c_len + c0 - self.c_base;
+        (
+            self.col_re[at..at + BLOCK].try_into().expect("BLOCK wide"),
+            self.col_im[at..at + BLOCK].try_into().expect("BLOCK wide"),
+        )
+    }
+
+    /// The row phasors of wavelength `j` from `r0` on.
+    #[inline(always)]
+    fn rows(&self, j: usize, r0: usize) -> &[[f32; 2]] {
+        &self.row[j * self.r_len + r0 - self.r_base..(j + 1) * self.r_len]
+    }
+}
+
+/// [`leaf`] with the phase from [`PhaseTables`] (OHS, R-OHS; ξ2 = 1): adds
+/// to each active wavelength's lanes `Σ_rows q_row · amp_k · P_k`, with
+/// `amp_k` the exponential of the fallback path, `P_k = e^{−i2πξ3H_k/λ}` from
+/// the table and `q_row = e^{−i2πψ̄y dy/λ}`; lane i holds column c0 + i, whose
+/// phasor the caller multiplies in once per leaf. Same texels, same disc test
+/// and same exponent as [`leaf`], so the same sum to float rounding.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn leaf_tabled(
+    tb: &PhaseTables,
+    idx: &[usize],
+    hf: &Heightfield,
+    [c0, c1, r0, r1]: [usize; 4],
+    center: [f64; 2],
+    r: f64,
+    c: &LeafConstants,
+    active: &[usize],
+    lanes: &mut [[[f32; BLOCK]; 2]],
+    axes: &Axes,
+) -> u64 {
+    let l = hf.texel();
+    let lf = l as f32;
+    let r2 = (r * r) as f32;
+    let n = c1 - c0;
+    let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
+    let [px, py, _] = c.psi;
+    let mut valid = [0f32; BLOCK];
+    valid[..n].fill(1.0);
+    let block = tb.block(c0, r0);
+    let row8 = |part: usize, k: usize| -> &[f32; BLOCK] {
+        block[part * BLOCK2 + k * BLOCK..][..BLOCK]
+            .try_into()
+            .expect("BLOCK wide")
+    };
+    // First the wavelength-independent part of every kept row, then each
+    // wavelength over the kept rows with its accumulators in registers.
+    let mut kept = [0usize; BLOCK];
+    let mut n_kept = 0;
+    let (mut e_pos, mut e_dir, mut inside) = (
+        [[0f32; BLOCK]; BLOCK],
+        [[0f32; BLOCK]; BLOCK],
+        [[0f32; BLOCK]; BLOCK],
+    );
+    // Per lane, so that the count is no serial chain through the rows.
+    let mut count = [0f32; BLOCK];
+    for row in r0..r1 {
+        let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
+        let nearest = dx0.max(0.0).min(dx0 + (n - 1) as f32 * lf);
+        if nearest * nearest + dy * dy > r2 {
+            continue;
+        }
+        let k = row - r0;
+        let (sx, sy) = (row8(0, k), row8(1, k));
+        let (e_pos, e_dir, inside) = (&mut e_pos[n_kept], &mut e_dir[n_kept], &mut inside[n_kept]);
+        for i in 0..BLOCK {
+            let dx = dx0 + i as f32 * lf;
+            let d2 = dx * dx + dy * dy;
+            inside[i] = if d2 <= r2 { valid[i] } else { 0.0 };
+            count[i] += inside[i];
+            let ex = px + c.xi3 * sx[i];
+            let ey = py + c.xi3 * sy[i];
+            e_pos[i] = -d2 * c.k_pos;
+            e_dir[i] = -(ex * ex + ey * ey);
+        }
+        kept[n_kept] = k;
+        n_kept += 1;
+    }
+    for &j in active {
+        let dir_factor = c.dir_factor[j];
+        let rows = axes.rows(j, r0);
+        let (part_re, part_im) = (2 + 2 * idx[j], 3 + 2 * idx[j]);
+        let (mut re, mut im) = ([0f32; BLOCK], [0f32; BLOCK]);
+        for m in 0..n_kept {
+            let k = kept[m];
+            let [qr, qi] = rows[k];
+            let (pr, pi) = (row8(part_re, k), row8(part_im, k));
+            let (e_pos, e_dir, inside) = (&e_pos[m], &e_dir[m], &inside[m]);
+            for i in 0..BLOCK {
+                let amp = inside[i] * lanes::exp(dir_factor.mul_add(e_dir[i], e_pos[i]));
+                let (tr, ti) = (amp * pr[i], amp * pi[i]);
+                re[i] = qr.mul_add(tr, re[i]);
+                re[i] = (-qi).mul_add(ti, re[i]);
+                im[i] = qr.mul_add(ti, im[i]);
+                im[i] = qi.mul_add(tr, im[i]);
+            }
+        }
+        lanes[j] = [re, im];
+    }
+    count.iter().sum::<f32>() as u64
 }

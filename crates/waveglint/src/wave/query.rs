@@ -86,6 +86,8 @@ pub(crate) struct TermConstants {
     pub psi: [f64; 3],
     pub xi1: f64,
     pub xi3: f64,
+    /// λ, in µm: the key of the per-texel phase tables.
+    pub wavelength: f64,
     pub inv_lambda: f64,
     /// 1 / (2σ_c²), the coherence kernel's exponent factor.
     pub inv_two_sigma_c2: f64,
@@ -109,6 +111,7 @@ impl TermConstants {
             psi: q.psi(),
             xi1: settings.model.xi1(ci, co, lambda),
             xi3: settings.model.xi3(ci, co),
+            wavelength: lambda,
             inv_lambda: 1.0 / lambda,
             inv_two_sigma_c2: 0.5 / (sc * sc),
             dir_factor: 2.0 * PI * PI * sigma_k * sigma_k / (lambda * lambda),
