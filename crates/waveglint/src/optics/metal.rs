@@ -149,15 +149,7 @@ fn parse_table(name: &str, text: &str) -> Table {
         nm: Vec::new(),
         ior: Vec::new(),
     };
-    for line in text.lines().map(str::trim) {
-        if line.is_empty() || line.starts_with('#') || line.starts_with("wavelength") {
-            continue;
-        }
-        let v: Vec<f64> = line
-            .split(',')
-            .map(|f| f.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .unwrap_or_else(|e| panic!("{name}.csv: bad row {line:?}: {e}"));
+    for (line, v) in super::table::rows(&format!("{name}.csv"), text) {
         assert!(v.len() == 3, "{name}.csv: row {line:?} is not λ,η,κ");
         if let Some(&prev) = t.nm.last() {
             assert!(

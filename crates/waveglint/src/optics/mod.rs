@@ -6,6 +6,7 @@ mod fresnel;
 mod metal;
 mod model;
 mod spectrum;
+mod table;
 
 pub use direction::Direction;
 pub use fresnel::conductor_reflectance;

@@ -77,15 +77,7 @@ fn parse_cie(text: &str) -> Cie1931 {
         z: [0.0; CIE_ROWS],
     };
     let mut n = 0;
-    for line in text.lines().map(str::trim) {
-        if line.is_empty() || line.starts_with('#') || line.starts_with("wavelength") {
-            continue;
-        }
-        let f: Vec<f64> = line
-            .split(',')
-            .map(|s| s.trim().parse::<f64>())
-            .collect::<std::result::Result<_, _>>()
-            .unwrap_or_else(|e| panic!("CIE table: bad row '{line}': {e}"));
+    for (line, f) in super::table::rows("CIE table", text) {
         assert!(
             f.len() == 4 && n < CIE_ROWS && f[0] == (CIE_FIRST_NM + n) as f64,
             "CIE table: row '{line}' is not wavelength {} nm and three values",
