@@ -8,8 +8,26 @@ use waveglint::optics::Metal;
 use waveglint::wave::CUT_SIGMAS;
 use waveglint_render::{render, Crop, Image, RenderSettings, Scene, SurfaceOptics, Wavelengths};
 
+/// The paper's regular sub-pixel grid, one sample at each pixel's centre.
+const REGULAR: &str = r#"<sampler type="stratified">
+    <integer name="sample_count" value="1"/>
+    <boolean name="jitter" value="false"/>
+</sampler>"#;
+
 /// A 5 cm patch in z = 0 seen from `camera`, lit by one point light.
 fn patch(camera: DVec3, light: DVec3, size: (u32, u32), fov: f64, bsdf: &str) -> Scene {
+    patch_sampled(camera, light, size, fov, bsdf, REGULAR)
+}
+
+/// [`patch`] with the given `<sampler>`.
+fn patch_sampled(
+    camera: DVec3,
+    light: DVec3,
+    size: (u32, u32),
+    fov: f64,
+    bsdf: &str,
+    sampler: &str,
+) -> Scene {
     let xml = format!(
         r#"<scene version="3.0.0">
             <sensor type="perspective">
@@ -21,10 +39,7 @@ fn patch(camera: DVec3, light: DVec3, size: (u32, u32), fov: f64, bsdf: &str) ->
                     <integer name="width" value="{}"/>
                     <integer name="height" value="{}"/>
                 </film>
-                <sampler type="stratified">
-                    <integer name="sample_count" value="1"/>
-                    <boolean name="jitter" value="false"/>
-                </sampler>
+                {sampler}
             </sensor>
             <emitter type="point">
                 <point name="position" x="{}" y="{}" z="{}"/>
@@ -211,7 +226,9 @@ fn wave_and_glint_agree_on_large_features() {
 fn deterministic_and_crops_reassemble() {
     let camera = DVec3::new(0.0, -0.085, 0.085);
     let light = DVec3::new(0.0, 0.085, 0.085);
-    let scene = patch(
+    // Random sample positions, so that each depends on its pixel's own
+    // coordinates (not the tile's or the crop's).
+    let scene = patch_sampled(
         camera,
         light,
         (40, 30),
@@ -219,6 +236,7 @@ fn deterministic_and_crops_reassemble() {
         &bumpy("wave")
             .replace("80", "10")
             .replace("\"2\"", "\"0.25\""),
+        r#"<sampler type="independent"/>"#,
     );
     let settings = RenderSettings {
         sample_count: Some(4),
