@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use waveglint::geometric::GeometricSettings;
-use waveglint::optics::{Direction, Model, SpectralSampling};
+use waveglint::optics::{BinSpacing, Direction, Model, SpectralSampling};
 use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
@@ -126,6 +126,11 @@ pub fn samples(s: &str) -> Result<usize, String> {
     }
 }
 
+/// A spectral bin spacing: `wavenumber` or `wavelength`.
+pub fn spacing(s: &str) -> Result<BinSpacing, String> {
+    s.parse().map_err(|e: waveglint::Error| e.to_string())
+}
+
 /// A diffraction model name.
 pub fn model(s: &str) -> Result<Model, String> {
     s.parse().map_err(|e: waveglint::Error| e.to_string())
@@ -214,12 +219,15 @@ pub struct BrdfArgs {
     /// Gabor kernels per texel side, on the bicubic interpolant (paper Fig. 7): 2 is 4× the cost, more accurate on rough surfaces
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub subdivide: u32,
-    /// Evaluate K wavelengths over 0.36–0.83 µm (bin midpoints) instead of --wavelength
+    /// Evaluate K wavelengths over 0.36–0.83 µm (one a bin, see --spacing) instead of --wavelength
     #[arg(long, conflicts_with = "wavelength")]
     pub spectral: bool,
     /// K, the number of spectral samples (with --spectral)
     #[arg(long, default_value_t = 8, requires = "spectral", value_parser = samples)]
     pub samples: usize,
+    /// Spectral bins (with --spectral): wavenumber = equal in 1/λ, sampled at the 1/λ midpoints; wavelength = the paper's equal-λ bins, sampled at the λ midpoints
+    #[arg(long, value_name = "wavenumber|wavelength", default_value_t = BinSpacing::default(), requires = "spectral", value_parser = spacing)]
+    pub spacing: BinSpacing,
 }
 
 impl BrdfArgs {
@@ -248,10 +256,13 @@ impl BrdfArgs {
         }
     }
 
-    /// The spectral sampling, when `--spectral` was given.
+    /// The spectral sampling, when `--spectral` was given: `--samples` bins
+    /// spaced as `--spacing` says.
     pub fn sampling(&self) -> Option<SpectralSampling> {
-        self.spectral
-            .then(|| SpectralSampling::new(self.samples).expect("checked by the parser"))
+        self.spectral.then(|| {
+            SpectralSampling::with_spacing(self.samples, self.spacing)
+                .expect("checked by the parser")
+        })
     }
 
     pub fn settings(&self) -> WaveSettings {
@@ -285,5 +296,10 @@ mod tests {
         assert_eq!(size("300x170").unwrap(), [300, 170]);
         assert_eq!(size("64").unwrap(), [64, 64]);
         assert!(size("0").is_err());
+        assert_eq!(spacing("wavenumber").unwrap(), BinSpacing::Wavenumber);
+        assert_eq!(spacing("wavelength").unwrap(), BinSpacing::Wavelength);
+        assert!(spacing("lambda")
+            .unwrap_err()
+            .contains("wavenumber or wavelength"));
     }
 }

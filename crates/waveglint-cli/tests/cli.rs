@@ -541,6 +541,88 @@ fn spectral_and_geometric_evaluators_through_the_cli() {
     );
 }
 
+/// `--spacing` picks the spectral bins: the K values `eval --spectral` prints
+/// are f_r at the bins' 1/λ midpoints (wavenumber, the default) or λ
+/// midpoints (wavelength, the paper's); anything else is a usage error.
+#[test]
+fn spectral_bin_spacing_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let hf = surface(dir.path());
+    let eval = |extra: &[&str]| -> Vec<f64> {
+        let mut args = vec![
+            "eval",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0.2,0.1",
+            "--outgoing=-0.2,-0.1",
+        ];
+        args.extend_from_slice(extra);
+        let o = waveglint(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        stdout(&o)
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let k = 3;
+    let (lo, hi) = (0.36f64, 0.83f64);
+    let by_lambda: Vec<f64> = (0..k)
+        .map(|j| lo + (hi - lo) * (j as f64 + 0.5) / k as f64)
+        .collect();
+    let by_wavenumber: Vec<f64> = (0..k)
+        .map(|j| 1.0 / (1.0 / lo - (1.0 / lo - 1.0 / hi) * (j as f64 + 0.5) / k as f64))
+        .collect();
+    let spectral = |spacing: Option<&str>| {
+        let mut extra = vec!["--spectral", "--samples", "3"];
+        if let Some(s) = spacing {
+            extra.extend(["--spacing", s]);
+        }
+        eval(&extra)
+    };
+    let default = spectral(None);
+    for (spacing, lambdas) in [("wavenumber", &by_wavenumber), ("wavelength", &by_lambda)] {
+        let values = spectral(Some(spacing));
+        assert_eq!(values.len(), k, "{spacing}: {values:?}");
+        if spacing == "wavenumber" {
+            assert_eq!(values, default, "the default spacing is wavenumber");
+        }
+        for (&l, &v) in lambdas.iter().zip(&values) {
+            let single = eval(&["--wavelength", &format!("{l:.17}")]);
+            let rel = (v - single[0]).abs() / single[0].abs();
+            assert!(
+                v > 0.0 && rel <= 1e-4,
+                "{spacing}, λ = {l}: spectral {v:e}, single {:e}",
+                single[0]
+            );
+        }
+    }
+    let lobe = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = [
+            "lobe",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0,0",
+            "--out",
+            &p(dir.path(), "s.exr"),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    for bad in ["lambda", "Wave", "", "equal"] {
+        let args = lobe(&["--spectral", "--spacing", bad]);
+        let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        fails(&args, 2, "expected wavenumber or wavelength", None);
+    }
+    let args = lobe(&["--spacing", "wavelength"]);
+    let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+    fails(&args, 2, "required", None);
+}
+
 // ---- render -----------------------------------------------------------------
 
 /// A tiny scene in `dir`: a 5 cm wave patch with a small isotropic
@@ -633,6 +715,23 @@ fn render_writes_exr_and_png() {
     ]);
     assert!(o.status.success(), "render -D failed: {}", stderr(&o));
     assert_eq!(read_rgb_exr(&wide).0, 20);
+
+    // --spacing: the default is wavenumber; the paper's equal-λ bins colour
+    // the same highlight slightly differently.
+    let mut images = Vec::new();
+    for spacing in ["wavenumber", "wavelength"] {
+        let f = p(dir.path(), &format!("{spacing}.exr"));
+        let o = waveglint(&["render", &scene, "-o", &f, "--spacing", spacing]);
+        assert!(
+            o.status.success(),
+            "render --spacing {spacing}: {}",
+            stderr(&o)
+        );
+        images.push(read_rgb_exr(&f).2);
+    }
+    assert_eq!(images[0], px, "the default spacing is wavenumber");
+    assert_ne!(images[1], px, "the spacing changes nothing");
+    assert!(images[1].iter().flatten().all(|v| v.is_finite()));
 }
 
 #[test]
@@ -752,6 +851,28 @@ fn render_errors() {
         &["render", &scene, "-o", &out, "--wavelength=-0.4"],
         2,
         "wavelength",
+        Some(&out),
+    );
+    // --spacing: two names, and only for spectral renders.
+    fails(
+        &["render", &scene, "-o", &out, "--spacing", "lambda"],
+        2,
+        "expected wavenumber or wavelength",
+        Some(&out),
+    );
+    fails(
+        &[
+            "render",
+            &scene,
+            "-o",
+            &out,
+            "--wavelength",
+            "0.4",
+            "--spacing",
+            "wavelength",
+        ],
+        2,
+        "--spacing",
         Some(&out),
     );
     // A -D that breaks the scene is the scene's error.

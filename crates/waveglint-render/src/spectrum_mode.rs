@@ -1,13 +1,14 @@
 //! Which wavelengths a render evaluates, and how they become a colour.
 
 use glam::DVec3;
-use waveglint::optics::SpectralSampling;
+use waveglint::optics::{BinSpacing, SpectralSampling};
 
 /// The wavelengths of a render.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Wavelengths {
     /// K bins over 0.36–0.83 µm, integrated against CIE 1931 into linear
-    /// sRGB (paper §5; 8 bins by default).
+    /// sRGB (paper §5). By default 8 bins equal in wavenumber
+    /// ([`BinSpacing::Wavenumber`]); the paper's are equal in λ.
     Spectral(SpectralSampling),
     /// One wavelength in µm (the paper's middle row of Fig. 12 uses 0.4),
     /// shown as grey: R = G = B = the value at that wavelength.
@@ -15,8 +16,12 @@ pub enum Wavelengths {
 }
 
 impl Default for Wavelengths {
+    /// 8 bins equal in wavenumber 1/λ over 0.36–0.83 µm.
     fn default() -> Self {
-        Wavelengths::Spectral(SpectralSampling::default())
+        Wavelengths::Spectral(
+            SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::Wavenumber)
+                .expect("8 bins are valid"),
+        )
     }
 }
 

@@ -223,6 +223,87 @@ fn phase_tables_spectral_and_subdivided() {
     }
 }
 
+/// Wavenumbers in arithmetic progression (equal wavenumber bins) take the
+/// recurrence path of the spectral leaf loop: its results must equal separate
+/// single-wavelength queries and the f64 brute force, for every model, on a
+/// subdivided surface, in any order of the wavelengths, and where leaves are
+/// pruned for some wavelengths only (far from the mirror direction).
+#[test]
+fn wavenumber_progression_equals_separate_queries() {
+    let hf = Isotropic {
+        rms_height: 0.25,
+        correlation: 5.0,
+    }
+    .generate(64, 48, 1.0, 7)
+    .unwrap();
+    let (k_lo, k_hi) = (1.0 / 0.83, 1.0 / 0.36);
+    let ascending: Vec<f64> = (0..8)
+        .map(|j| 1.0 / (k_lo + (k_hi - k_lo) * (j as f64 + 0.5) / 8.0))
+        .rev()
+        .collect();
+    let mut shuffled = ascending.clone();
+    shuffled.swap(0, 5);
+    shuffled.swap(2, 7);
+    let two = vec![0.5, 1.0 / (2.0 + 0.3)];
+    let mut compared = 0;
+    for (model, n) in [
+        (Model::Rohs, 1),
+        (Model::Ohs, 1),
+        (Model::Ghs, 1),
+        (Model::Kirchhoff, 1),
+        (Model::Rohs, 2),
+    ] {
+        let settings = WaveSettings {
+            model,
+            coherence: 8.0,
+        };
+        let brdf = WaveBrdf::subdivided(&hf, settings, n).unwrap();
+        for center in [[32.0, 24.0], [1.0, 47.0]] {
+            for (wi, wo) in [
+                ([0.2, 0.1], [-0.22, -0.05]),
+                ([0.2, 0.1], [0.1, -0.4]),
+                ([-0.5, 0.3], [0.9, -0.2]),
+            ] {
+                let (wi, wo) = (dir(wi[0], wi[1]), dir(wo[0], wo[1]));
+                for wl in [&ascending, &shuffled, &two] {
+                    let spectral = brdf
+                        .eval_spectral(Optics::Wave, center, wi, wo, wl)
+                        .unwrap();
+                    let brute = brdf
+                        .eval_spectral(Optics::Brute, center, wi, wo, wl)
+                        .unwrap();
+                    for (k, &lambda) in wl.iter().enumerate() {
+                        let q = Query {
+                            center,
+                            incident: wi,
+                            outgoing: wo,
+                            wavelength: lambda,
+                        };
+                        let single = brdf.eval(Optics::Wave, &q).unwrap();
+                        let p = peak(&brdf, center, [wi.x, wi.y], lambda);
+                        let a = spectral[k];
+                        assert!(
+                            fields_agree(a, single, p),
+                            "{model} n {n} x_c {center:?} λ {lambda}: progression {a:.7e}, single {single:.7e}"
+                        );
+                        // Pruning drops the terms past the cut, so against the
+                        // brute force the recurrences may err only as much as
+                        // the per-wavelength path does.
+                        let err = |f: f64| (f.sqrt() - brute[k].sqrt()).abs();
+                        assert!(
+                            err(a) <= err(single) + 1e-5 * p.sqrt(),
+                            "{model} n {n} x_c {center:?} λ {lambda}: progression {a:.7e}, single {single:.7e}, brute {:.7e}",
+                            brute[k]
+                        );
+                        compared += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(compared, 5 * 2 * 3 * 18);
+}
+
 /// No tables past the memory budget or for invalid wavelengths only;
 /// `with_wavelengths` tables only as many wavelengths as pay.
 #[test]
@@ -254,9 +335,18 @@ fn probe_phase_table_timing() {
     }
     .generate(1024, 1024, 1.0, 1)
     .unwrap();
-    let spectral: Vec<f64> = (0..8)
-        .map(|k| 0.36 + 0.47 * (k as f64 + 0.5) / 8.0)
-        .collect();
+    // WAVEGLINT_PROBE_SPACING=wavenumber: equal wavenumber bins (recurrences).
+    let spectral: Vec<f64> =
+        if std::env::var("WAVEGLINT_PROBE_SPACING").as_deref() == Ok("wavenumber") {
+            let (k_lo, k_hi) = (1.0 / 0.83, 1.0 / 0.36);
+            (0..8)
+                .map(|j| 1.0 / (k_lo + (k_hi - k_lo) * (j as f64 + 0.5) / 8.0))
+                .collect()
+        } else {
+            (0..8)
+                .map(|k| 0.36 + 0.47 * (k as f64 + 0.5) / 8.0)
+                .collect()
+        };
     let plain = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
     let tabled1 = WaveBrdf::new(&hf, WaveSettings::default())
         .unwrap()

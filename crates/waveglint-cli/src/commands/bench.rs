@@ -10,7 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use waveglint::heightfield::Isotropic;
 use waveglint::lobe::{relative_l2, Lobe, LobeGrid};
-use waveglint::optics::{Direction, SpectralSampling};
+use waveglint::optics::{BinSpacing, Direction, SpectralSampling};
 use waveglint::wave::{Optics, Query, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
@@ -69,12 +69,15 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         brute / single
     );
 
-    let sampling = SpectralSampling::default();
+    // The CLI's default spectral sampling: 8 bins equal in wavenumber.
+    let sampling =
+        SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())?;
     let spectral = median(a.runs, || {
         Lobe::compute_spectral(&brdf, Optics::Wave, center, wi, &sampling, grid, &none).map(drop)
     })?;
     println!(
-        "128² lobe, 8 wavelengths   wave {spectral:8.4} s   spectral/single {:6.2}×",
+        "128² lobe, 8 λ ({} bins)   wave {spectral:8.4} s   spectral/single {:6.2}×",
+        sampling.spacing(),
         spectral / single
     );
 
@@ -113,18 +116,25 @@ fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         "Table 1, Patch (isotropic 1024² heightfield, R-OHS, σ_c = 10 µm, aluminium): {}×{}, 4 spp, direct light; scene load {load:.2} s; median of {} runs",
         scene.film.width, scene.film.height, a.runs
     );
+    // Spectral: the CLI's and the renderer's default, 8 bins equal in wavenumber.
+    let spectral =
+        SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())?;
     let modes = [
         (
-            "geometric",
+            "geometric".to_string(),
             Wavelengths::default(),
             SurfaceOptics::Geometric,
         ),
         (
-            "single (0.4 µm)",
+            "single (0.4 µm)".to_string(),
             Wavelengths::Single(0.4),
             SurfaceOptics::Wave,
         ),
-        ("spectral (8)", Wavelengths::default(), SurfaceOptics::Wave),
+        (
+            format!("spectral (8, {})", spectral.spacing()),
+            Wavelengths::Spectral(spectral),
+            SurfaceOptics::Wave,
+        ),
     ];
     let mut times = Vec::new();
     for (label, wavelengths, optics) in modes {
@@ -141,7 +151,7 @@ fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         }
         runs.sort_by(f64::total_cmp);
         let secs = runs[runs.len() / 2];
-        println!("  direct ({label:<16}) {secs:8.2} s");
+        println!("  direct ({label:<24}) {secs:8.2} s");
         times.push(secs);
     }
     println!(

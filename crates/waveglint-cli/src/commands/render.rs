@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use waveglint::optics::SpectralSampling;
+use waveglint::optics::{BinSpacing, SpectralSampling};
 use waveglint_render::{render, Crop, RenderSettings, Scene, SurfaceOptics, Wavelengths};
 
 use crate::args::{exr_path, png_path};
@@ -29,6 +29,9 @@ pub struct RenderArgs {
     /// Spectral samples over 0.36–0.83 µm (the default mode)
     #[arg(long, default_value_t = 8, value_parser = crate::args::samples)]
     pub samples: usize,
+    /// Spectral bins: wavenumber = equal in 1/λ, sampled at the 1/λ midpoints; wavelength = the paper's equal-λ bins, sampled at the λ midpoints
+    #[arg(long, value_name = "wavenumber|wavelength", default_value_t = BinSpacing::default(), value_parser = crate::args::spacing, conflicts_with = "wavelength")]
+    pub spacing: BinSpacing,
     /// How `wave` surfaces are evaluated: wave optics, or geometric optics on the same heightfield
     #[arg(long, default_value = "wave", value_parser = surface_optics)]
     pub optics: SurfaceOptics,
@@ -79,7 +82,9 @@ impl RenderArgs {
     pub fn settings(&self) -> waveglint_render::Result<RenderSettings> {
         let wavelengths = match self.wavelength {
             Some(l) => Wavelengths::Single(l),
-            None => Wavelengths::Spectral(SpectralSampling::new(self.samples)?),
+            None => {
+                Wavelengths::Spectral(SpectralSampling::with_spacing(self.samples, self.spacing)?)
+            }
         };
         Ok(RenderSettings {
             wavelengths,

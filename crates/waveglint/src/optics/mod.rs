@@ -12,4 +12,4 @@ pub use direction::Direction;
 pub use fresnel::conductor_reflectance;
 pub use metal::Metal;
 pub use model::Model;
-pub use spectrum::SpectralSampling;
+pub use spectrum::{BinSpacing, SpectralSampling};

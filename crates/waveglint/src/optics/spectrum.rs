@@ -1,9 +1,26 @@
 //! Spectral sampling and colour (PHYSICS.md, "Spectral rendering"; paper §5).
 //!
-//! The BRDF is evaluated at K wavelengths, the midpoints of K equal bins over
-//! [0.36, 0.83] µm, and treated as constant over each bin. The spectrum is
-//! turned into CIE 1931 XYZ with the colour-matching functions integrated over
-//! each bin, and XYZ into linear sRGB.
+//! The BRDF is evaluated at K wavelengths, one a bin of [0.36, 0.83] µm, and
+//! treated as constant over each bin. The spectrum is turned into CIE 1931 XYZ
+//! with the colour-matching functions integrated over each bin, and XYZ into
+//! linear sRGB.
+//!
+//! # Bin spacing
+//!
+//! Two ways to cut the range into K bins ([`BinSpacing`]):
+//! - [`BinSpacing::Wavelength`], the paper's (§5): K equal bins in λ, the BRDF
+//!   sampled at their midpoints in λ;
+//! - [`BinSpacing::Wavenumber`]: K equal bins in the wavenumber 1/λ over
+//!   [1/0.83, 1/0.36] µm⁻¹, sampled at their midpoints in 1/λ. The sample
+//!   wavenumbers then form an arithmetic progression, so per-wavelength
+//!   factors of the form e^{−i2π p/λ_j} (and Gaussians in 1/λ_j) follow exact
+//!   recurrences from one wavelength to the next. The bins are narrower in λ
+//!   at the blue end (27 nm at K = 8) than at the red (116 nm), and the
+//!   samples lie below the bins' λ midpoints.
+//!
+//! Either way the colour-matching functions are integrated over each bin's λ
+//! range, so the bins add up to the whole-range integral and the white
+//! balance below is the same.
 //!
 //! # Colour-matching functions
 //!
@@ -28,6 +45,8 @@
 //! sRGB matrix, `M⁻¹ (1, 1, 1)` = (0.9505, 1.0000, 1.0890). A constant
 //! spectrum of value v therefore gives R = G = B = v, up to rounding.
 
+use std::fmt;
+use std::str::FromStr;
 use std::sync::OnceLock;
 
 use crate::error::{Error, Result};
@@ -130,15 +149,64 @@ fn mat_inv(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| c(j, i) / det))
 }
 
-/// K equal wavelength bins over [0.36, 0.83] µm, the BRDF sampled at each
-/// bin's midpoint and taken as constant over the bin (paper §5), with the
-/// CIE 1931 colour-matching functions integrated over each bin for the
-/// conversion to XYZ and linear sRGB.
+/// How [`SpectralSampling`] cuts [0.36, 0.83] µm into bins.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BinSpacing {
+    /// The paper's (§5): K equal bins in λ, the samples at the bins' λ midpoints.
+    Wavelength,
+    /// K equal bins in the wavenumber 1/λ over [1/0.83, 1/0.36] µm⁻¹, the
+    /// samples at the bins' wavenumber midpoints, so that the sample
+    /// wavenumbers form an arithmetic progression.
+    #[default]
+    Wavenumber,
+}
+
+impl BinSpacing {
+    /// Every spacing.
+    pub const ALL: [BinSpacing; 2] = [BinSpacing::Wavelength, BinSpacing::Wavenumber];
+
+    /// The spacing's name: `wavelength` or `wavenumber`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            BinSpacing::Wavelength => "wavelength",
+            BinSpacing::Wavenumber => "wavenumber",
+        }
+    }
+}
+
+impl fmt::Display for BinSpacing {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for BinSpacing {
+    type Err = Error;
+    /// `wavelength` or `wavenumber`, in any case.
+    fn from_str(s: &str) -> Result<Self> {
+        BinSpacing::ALL
+            .into_iter()
+            .find(|b| b.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| {
+                Error::invalid(format!(
+                    "unknown bin spacing '{s}'; expected wavenumber or wavelength"
+                ))
+            })
+    }
+}
+
+/// K bins over [0.36, 0.83] µm, equal in λ (the paper's, §5) or in 1/λ
+/// ([`BinSpacing`]), the BRDF sampled at one wavelength a bin and taken as
+/// constant over the bin, with the CIE 1931 colour-matching functions
+/// integrated over each bin for the conversion to XYZ and linear sRGB.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpectralSampling {
-    /// K + 1 bin edges, µm.
+    /// How the bins were cut.
+    spacing: BinSpacing,
+    /// K + 1 bin edges, µm, ascending.
     edges: Vec<f64>,
-    /// K bin midpoints, µm.
+    /// K sample wavelengths, µm, ascending: the bins' midpoints in λ or in 1/λ.
     wavelengths: Vec<f64>,
     /// ∫ (x̄, ȳ, z̄) dλ over each bin, nm.
     cmf: Vec<[f64; 3]>,
@@ -158,31 +226,68 @@ impl SpectralSampling {
     /// The most bins allowed.
     pub const MAX_BINS: usize = 64;
 
-    /// `bins` equal bins over [0.36, 0.83] µm; `bins` must be in 1..=64.
+    /// `bins` equal bins in λ over [0.36, 0.83] µm, the paper's spacing
+    /// ([`BinSpacing::Wavelength`]); `bins` must be in 1..=64.
     pub fn new(bins: usize) -> Result<Self> {
+        Self::with_spacing(bins, BinSpacing::Wavelength)
+    }
+
+    /// `bins` bins over [0.36, 0.83] µm, equal in λ or in 1/λ as `spacing`
+    /// says; `bins` must be in 1..=64.
+    pub fn with_spacing(bins: usize, spacing: BinSpacing) -> Result<Self> {
         if !(1..=Self::MAX_BINS).contains(&bins) {
             return Err(Error::invalid(format!(
                 "number of wavelength bins must be in 1..={}, got {bins}",
                 Self::MAX_BINS
             )));
         }
-        let span_nm = (CIE_LAST_NM - CIE_FIRST_NM) as f64;
-        let edge_nm = |k: usize| CIE_FIRST_NM as f64 + span_nm * k as f64 / bins as f64;
-        let edges = (0..=bins)
-            .map(|k| {
-                Self::LAMBDA_MIN + (Self::LAMBDA_MAX - Self::LAMBDA_MIN) * k as f64 / bins as f64
-            })
-            .collect();
-        let wavelengths = (0..bins)
-            .map(|k| {
-                Self::LAMBDA_MIN
-                    + (Self::LAMBDA_MAX - Self::LAMBDA_MIN) * (k as f64 + 0.5) / bins as f64
-            })
-            .collect();
+        let k_count = bins as f64;
+        // Bin edges in nm (the CIE table's unit) and µm, and the samples in µm.
+        let (edges_nm, edges, wavelengths): (Vec<f64>, Vec<f64>, Vec<f64>) = match spacing {
+            BinSpacing::Wavelength => {
+                let span_nm = (CIE_LAST_NM - CIE_FIRST_NM) as f64;
+                let span = Self::LAMBDA_MAX - Self::LAMBDA_MIN;
+                (
+                    (0..=bins)
+                        .map(|k| CIE_FIRST_NM as f64 + span_nm * k as f64 / k_count)
+                        .collect(),
+                    (0..=bins)
+                        .map(|k| Self::LAMBDA_MIN + span * k as f64 / k_count)
+                        .collect(),
+                    (0..bins)
+                        .map(|k| Self::LAMBDA_MIN + span * (k as f64 + 0.5) / k_count)
+                        .collect(),
+                )
+            }
+            BinSpacing::Wavenumber => {
+                // Wavenumbers in µm⁻¹, descending from 1/0.36 so that λ ascends.
+                let (k_max, k_min) = (1.0 / Self::LAMBDA_MIN, 1.0 / Self::LAMBDA_MAX);
+                let dk = (k_max - k_min) / k_count;
+                let edges: Vec<f64> = (0..=bins)
+                    .map(|j| match j {
+                        0 => Self::LAMBDA_MIN,
+                        j if j == bins => Self::LAMBDA_MAX,
+                        j => 1.0 / (k_max - j as f64 * dk),
+                    })
+                    .collect();
+                let edges_nm = (0..=bins)
+                    .map(|j| match j {
+                        0 => CIE_FIRST_NM as f64,
+                        j if j == bins => CIE_LAST_NM as f64,
+                        j => 1e3 * edges[j],
+                    })
+                    .collect();
+                let wavelengths = (0..bins)
+                    .map(|j| 1.0 / (k_max - (j as f64 + 0.5) * dk))
+                    .collect();
+                (edges_nm, edges, wavelengths)
+            }
+        };
         let t = cie1931();
-        let cmf: Vec<[f64; 3]> = (0..bins)
-            .map(|k| {
-                let (a, b) = (edge_nm(k), edge_nm(k + 1));
+        let cmf: Vec<[f64; 3]> = edges_nm
+            .windows(2)
+            .map(|e| {
+                let (a, b) = (e[0], e[1]);
                 [
                     integrate_nm(&t.x, a, b),
                     integrate_nm(&t.y, a, b),
@@ -209,6 +314,7 @@ impl SpectralSampling {
             .collect();
 
         Ok(SpectralSampling {
+            spacing,
             edges,
             wavelengths,
             cmf,
@@ -223,7 +329,16 @@ impl SpectralSampling {
         self.wavelengths.len()
     }
 
-    /// The K bin midpoints, µm: the wavelengths at which to evaluate the BRDF.
+    /// How the bins were cut.
+    #[must_use]
+    pub fn spacing(&self) -> BinSpacing {
+        self.spacing
+    }
+
+    /// The K sample wavelengths, µm, ascending: the wavelengths at which to
+    /// evaluate the BRDF, each bin's midpoint in λ ([`BinSpacing::Wavelength`])
+    /// or in 1/λ ([`BinSpacing::Wavenumber`], where the 1/λ of the samples are
+    /// in arithmetic progression).
     #[must_use]
     pub fn wavelengths(&self) -> &[f64] {
         &self.wavelengths
@@ -241,10 +356,11 @@ impl SpectralSampling {
         self.edges.windows(2).map(|e| [e[0], e[1]]).collect()
     }
 
-    /// The width of every bin, µm.
+    /// The width in λ of each bin, µm: all equal for [`BinSpacing::Wavelength`],
+    /// growing with λ for [`BinSpacing::Wavenumber`]; they sum to 0.47 µm.
     #[must_use]
-    pub fn bin_width(&self) -> f64 {
-        (Self::LAMBDA_MAX - Self::LAMBDA_MIN) / self.bin_count() as f64
+    pub fn bin_widths(&self) -> Vec<f64> {
+        self.edges.windows(2).map(|e| e[1] - e[0]).collect()
     }
 
     /// For each bin, ∫ x̄ dλ, ∫ ȳ dλ, ∫ z̄ dλ over the bin (λ in nm), by the
@@ -313,7 +429,7 @@ impl SpectralSampling {
 }
 
 impl Default for SpectralSampling {
-    /// The paper's 8 bins.
+    /// The paper's 8 bins, equal in λ ([`BinSpacing::Wavelength`]).
     fn default() -> Self {
         Self::new(Self::DEFAULT_BINS).expect("8 bins are valid")
     }
@@ -373,6 +489,94 @@ mod tests {
         }
     }
 
+    /// ∫ from 360 nm to `x` nm of the linear interpolant of `f`, in closed
+    /// form: the whole-row trapezoids, then the partial row's linear piece.
+    fn antiderivative(f: &[f64; CIE_ROWS], x: f64) -> f64 {
+        let u = x - CIE_FIRST_NM as f64;
+        let i = (u.floor() as usize).min(CIE_ROWS - 2);
+        let rows: f64 = (0..i).map(|r| 0.5 * (f[r] + f[r + 1])).sum();
+        let d = u - i as f64;
+        rows + d * f[i] + 0.5 * d * d * (f[i + 1] - f[i])
+    }
+
+    /// Non-integer limits (the wavenumber bins' edges) integrate the linear
+    /// interpolant exactly: against its antiderivative, within one row, across
+    /// rows, from and to the table's ends, and additively.
+    #[test]
+    fn integral_with_fractional_limits_is_exact() {
+        let t = cie1931();
+        for f in [&t.x, &t.y, &t.z] {
+            for (a, b) in [
+                (555.2, 555.7),
+                (400.25, 401.0),
+                (360.0, 447.131_5),
+                (447.131_5, 512.999_9),
+                (601.5, 829.75),
+                (700.3, 830.0),
+                (433.0, 433.0),
+            ] {
+                let got = integrate_nm(f, a, b);
+                let (fa, fb) = (antiderivative(f, a), antiderivative(f, b));
+                let want = fb - fa;
+                // The difference of two sums of up to 470 rows: their rounding.
+                assert!(
+                    (got - want).abs() <= 1e-13 * (fa.abs() + fb.abs()) + 1e-15,
+                    "[{a}, {b}]: {got} vs {want}"
+                );
+            }
+            let (a, m, b) = (391.37, 523.618, 777.01);
+            let whole = integrate_nm(f, a, b);
+            let parts = integrate_nm(f, a, m) + integrate_nm(f, m, b);
+            assert!((whole - parts).abs() <= 1e-12 * whole, "{whole} vs {parts}");
+        }
+        // Within one row of ȳ between 555 and 556 nm: the interpolant's mean
+        // over [555.2, 555.7] is its value at 555.45.
+        let y = &t.y;
+        let at = 0.55 * y[195] + 0.45 * y[196];
+        assert!((integrate_nm(y, 555.2, 555.7) - 0.5 * at).abs() < 1e-15);
+    }
+
+    #[test]
+    fn wavenumber_bins_partition_the_cmf_integral() {
+        let t = cie1931();
+        let whole = [trapezoid(&t.x), trapezoid(&t.y), trapezoid(&t.z)];
+        for k in [1, 3, 8, 47, 64] {
+            let s = SpectralSampling::with_spacing(k, BinSpacing::Wavenumber).unwrap();
+            assert_eq!(s.spacing(), BinSpacing::Wavenumber);
+            assert_eq!(s.cmf_integrals().len(), k);
+            for i in 0..3 {
+                let sum: f64 = s.cmf_integrals().iter().map(|c| c[i]).sum();
+                assert!(
+                    (sum - whole[i]).abs() < 1e-12 * whole[i],
+                    "K = {k}, component {i}: {sum} vs {}",
+                    whole[i]
+                );
+                assert!(s.cmf_integrals().iter().all(|c| c[i] >= 0.0));
+            }
+            // Each bin's integral is over its own λ range.
+            for (c, b) in s.cmf_integrals().iter().zip(s.bins()) {
+                let want = antiderivative(&t.y, 1e3 * b[1]) - antiderivative(&t.y, 1e3 * b[0]);
+                assert!((c[1] - want).abs() < 1e-9, "K = {k}: {} vs {want}", c[1]);
+            }
+            let widths: f64 = s.bin_widths().iter().sum();
+            assert!((widths - 0.47).abs() < 1e-14, "K = {k}: {widths}");
+        }
+    }
+
+    #[test]
+    fn spacing_names_parse() {
+        for b in BinSpacing::ALL {
+            assert_eq!(b.name().parse::<BinSpacing>().unwrap(), b);
+            assert_eq!(
+                b.to_string().to_uppercase().parse::<BinSpacing>().unwrap(),
+                b
+            );
+        }
+        assert_eq!(BinSpacing::default(), BinSpacing::Wavenumber);
+        let e = "lambda".parse::<BinSpacing>().unwrap_err().to_string();
+        assert!(e.contains("wavenumber or wavelength"), "{e}");
+    }
+
     #[test]
     fn wavelengths_are_bin_midpoints() {
         let s = SpectralSampling::default();
@@ -387,10 +591,14 @@ mod tests {
         assert!((s.edges()[0] - 0.36).abs() < 1e-15 && (s.edges()[8] - 0.83).abs() < 1e-15);
         for (b, w) in s.bins().iter().zip(s.wavelengths()) {
             assert!((0.5 * (b[0] + b[1]) - w).abs() < 1e-15);
-            assert!((b[1] - b[0] - s.bin_width()).abs() < 1e-15);
+            assert!((b[1] - b[0] - 0.47 / 8.0).abs() < 1e-15);
         }
         let one = SpectralSampling::new(1).unwrap();
         assert!((one.wavelengths()[0] - 0.595).abs() < 1e-15);
+        assert_eq!(s.spacing(), BinSpacing::Wavelength);
+        for w in s.bin_widths() {
+            assert!((w - 0.47 / 8.0).abs() < 1e-15, "{w}");
+        }
     }
 
     #[test]
@@ -405,12 +613,15 @@ mod tests {
 
     #[test]
     fn constant_spectrum_is_grey() {
-        for k in [1, 2, 3, 8, 16, 47, 64] {
-            let s = SpectralSampling::new(k).unwrap();
+        for (k, spacing) in [1, 2, 3, 8, 16, 47, 64]
+            .into_iter()
+            .flat_map(|k| BinSpacing::ALL.map(|b| (k, b)))
+        {
+            let s = SpectralSampling::with_spacing(k, spacing).unwrap();
             for v in [1.0, 0.25, 3.7, 0.0] {
                 let rgb = s.to_rgb(&vec![v; k]);
                 for c in rgb {
-                    assert!((c - v).abs() < 1e-12, "K = {k}, v = {v}: {rgb:?}");
+                    assert!((c - v).abs() < 1e-12, "K = {k} {spacing}, v = {v}: {rgb:?}");
                 }
                 // XYZ: illuminant E with Y = v (chromaticity ≈ 1/3, 1/3).
                 let xyz = s.to_xyz(&vec![v; k]);

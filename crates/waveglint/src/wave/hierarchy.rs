@@ -45,10 +45,10 @@ impl Hierarchy {
         self.tree.node_box(n)
     }
 
-    /// The children of a node above level 0 (up to four).
+    /// The box of leaf block (`col`, `row`).
     #[inline]
-    pub(crate) fn children(&self, n: Node) -> impl Iterator<Item = Node> + '_ {
-        self.tree.children(n)
+    pub(crate) fn leaf_box(&self, col: usize, row: usize) -> SlopeBox {
+        self.tree.node_box(Node { level: 0, col, row })
     }
 
     /// Bytes used by the slope boxes.

@@ -40,10 +40,41 @@ pub fn exp(x: f32) -> f32 {
             1.0 / 720.0,
         ],
     );
-    // 2^n without a float-to-int conversion (Rust's `as` saturates, which
-    // costs a compare and blend per lane): n + 127 sits in the low mantissa
-    // bits of n + 127 + 2²³, and shifting by 23 leaves exactly the exponent.
-    p * f32::from_bits((n + 8_388_735.0).to_bits() << 23)
+    p * pow2(n)
+}
+
+/// 2^x for x ≤ 0 (inputs below −126 give ~0): [`exp`] without its change of
+/// base, for callers that fold log₂ e into their own constants. The
+/// polynomial is the same Taylor series in f ln 2, its coefficients scaled.
+#[inline(always)]
+#[must_use]
+pub fn exp2(x: f32) -> f32 {
+    const L: f32 = std::f32::consts::LN_2;
+    let x = x.max(-126.0);
+    let n = round(x);
+    let f = x - n;
+    let p = horner(
+        f,
+        [
+            1.0,
+            L,
+            L * L / 2.0,
+            L * L * L / 6.0,
+            L * L * L * L / 24.0,
+            L * L * L * L * L / 120.0,
+            L * L * L * L * L * L / 720.0,
+        ],
+    );
+    p * pow2(n)
+}
+
+/// 2^n for an integer-valued n in −126..=127, without a float-to-int
+/// conversion (Rust's `as` saturates, which costs a compare and blend per
+/// lane): n + 127 sits in the low mantissa bits of n + 127 + 2²³, and
+/// shifting by 23 leaves exactly the exponent.
+#[inline(always)]
+fn pow2(n: f32) -> f32 {
+    f32::from_bits((n + 8_388_735.0).to_bits() << 23)
 }
 
 /// (sin 2πt, cos 2πt) for any t with |t| < 2²²: t is reduced to
@@ -118,6 +149,18 @@ mod tests {
             "worst relative error per unit of |x| {worst:e}"
         );
         assert!(exp(-1e4) < 1e-37);
+    }
+
+    #[test]
+    fn exp2_matches_std() {
+        let mut worst = 0.0f64;
+        for k in 0..200_000 {
+            let x = -126.0 * k as f32 / 200_000.0;
+            let exact = (x as f64).exp2();
+            worst = worst.max((exp2(x) as f64 - exact).abs() / exact);
+        }
+        assert!(worst < 3e-7, "worst relative error {worst:e}");
+        assert!(exp2(-1e4) < 1e-37);
     }
 
     #[test]

@@ -8,8 +8,10 @@ use super::lanes;
 use super::query::{TermConstants, CUT_SIGMAS};
 use rayon::prelude::*;
 
+use std::cell::RefCell;
+
 use crate::heightfield::Heightfield;
-use crate::quadtree::{periodic_copies, range_meets_disc, Quadtree};
+use crate::quadtree::{periodic_copies, Quadtree};
 
 /// `f_r ≈ ξ1 |Σ_k T_k|²` for each wavelength of `t` (one [`TermConstants`]
 /// per wavelength, same directions and model), over the kernels that
@@ -34,20 +36,23 @@ pub(crate) fn eval(
     out: &mut [f64],
     tables: Option<&PhaseTables>,
 ) -> u64 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            // SAFETY: the features the function is compiled for were just detected.
-            return unsafe { eval_avx2(hf, tree, center, t, out, tables) };
+    SCRATCH.with_borrow_mut(|s| {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the features the function is compiled for were just detected.
+                return unsafe { eval_avx2(s, hf, tree, center, t, out, tables) };
+            }
         }
-    }
-    eval_impl(hf, tree, center, t, out, tables)
+        eval_impl(s, hf, tree, center, t, out, tables)
+    })
 }
 
 /// [`eval`] compiled with AVX2 and FMA, so that the lane loops use 8-wide vectors.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn eval_avx2(
+    s: &mut Scratch,
     hf: &Heightfield,
     tree: &Hierarchy,
     center: [f64; 2],
@@ -55,11 +60,31 @@ unsafe fn eval_avx2(
     out: &mut [f64],
     tables: Option<&PhaseTables>,
 ) -> u64 {
-    eval_impl(hf, tree, center, t, out, tables)
+    eval_impl(s, hf, tree, center, t, out, tables)
+}
+
+/// Per-thread buffers of [`eval`], kept between queries: a renderer makes
+/// millions, and their allocations showed in the profile.
+#[derive(Default)]
+struct Scratch {
+    axes: Axes,
+    consts: LeafConstants,
+    table_index: Vec<usize>,
+    grows: Vec<f64>,
+    acc: Vec<[f64; 2]>,
+    acc8: Vec<[[f64; BLOCK]; 2]>,
+    lanes: Vec<[[f32; BLOCK]; 2]>,
+    active: Vec<usize>,
+    leaves: Vec<([usize; 4], [f32; 4])>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
 }
 
 #[inline(always)]
 fn eval_impl(
+    s: &mut Scratch,
     hf: &Heightfield,
     tree: &Hierarchy,
     center: [f64; 2],
@@ -68,64 +93,71 @@ fn eval_impl(
     tables: Option<&PhaseTables>,
 ) -> u64 {
     debug_assert_eq!(t.len(), out.len());
+    let Scratch {
+        axes,
+        consts,
+        table_index,
+        grows,
+        acc,
+        acc8,
+        lanes,
+        active,
+        leaves,
+    } = s;
     // The tabled leaf loop serves a query only when every wavelength has its table.
-    let tabled = tables.and_then(|tb| tb.lookup(t).map(|idx| (tb, idx)));
-    let mut axes = Axes::default();
+    let tabled = tables.filter(|tb| tb.lookup(t, table_index));
     let sigma_k = 0.5 * hf.texel();
     let t0 = &t[0];
     let r = t0.radius;
-    let grows: Vec<f64> = t
-        .iter()
-        .map(|tj| CUT_SIGMAS / (2.0 * PI * sigma_k * tj.inv_lambda))
-        .collect();
+    grows.clear();
+    grows.extend(
+        t.iter()
+            .map(|tj| CUT_SIGMAS / (2.0 * PI * sigma_k * tj.inv_lambda)),
+    );
     let grow_max = grows.iter().cloned().fold(0.0, f64::max);
-    let consts = LeafConstants::new(t);
-    let mut acc = vec![[0f64; 2]; t.len()];
-    let mut acc8 = vec![[[0f64; BLOCK]; 2]; t.len()];
-    let mut lanes = vec![[[0f32; BLOCK]; 2]; t.len()];
-    let mut active = Vec::with_capacity(t.len());
+    consts.set(t);
+    acc.clear();
+    acc.resize(t.len(), [0.0; 2]);
+    acc8.clear();
+    acc8.resize(t.len(), [[0.0; BLOCK]; 2]);
+    lanes.resize(t.len(), [[0.0; BLOCK]; 2]);
     let mut count = 0;
-    let mut stack = Vec::with_capacity(64);
-    let mut leaves = Vec::with_capacity(128);
     for (_, local) in periodic_copies(hf.extent(), center, r) {
         if tabled.is_some() {
             axes.build(hf, local, r, t);
         }
         // The leaves that survive, first: the tabled loop then fetches each
         // leaf's data while it evaluates the one before.
-        leaves.clear();
-        stack.push(tree.root());
-        while let Some(n) = stack.pop() {
-            let range = Quadtree::texel_range(hf, n);
-            if !range_meets_disc(hf.texel(), range, local, r) {
-                continue;
-            }
-            let b = tree.slope_box(n);
-            if !direction_meets_box(t0, b, grow_max) {
-                continue;
-            }
-            if n.level > 0 {
-                stack.extend(tree.children(n));
-            } else {
-                leaves.push((range, b));
-            }
-        }
+        leaves_meeting(hf, tree, local, r, t0, grow_max, leaves);
         for (k, &(range, b)) in leaves.iter().enumerate() {
             active.clear();
-            active.extend((0..t.len()).filter(|&j| direction_meets_box(&t[j], b, grows[j])));
-            for &j in &active {
+            for (j, (tj, &grow)) in t.iter().zip(grows.iter()).enumerate() {
+                if direction_meets_box(tj, b, grow) {
+                    active.push(j);
+                }
+            }
+            for &j in active.iter() {
                 lanes[j] = [[0.0; BLOCK]; 2];
             }
-            if let Some((tb, idx)) = &tabled {
+            if let Some(tb) = tabled {
                 if let Some(&([c0, _, r0, _], _)) = leaves.get(k + 1) {
-                    tb.prefetch(c0, r0, idx);
+                    tb.prefetch(c0, r0, table_index);
                 }
                 count += leaf_tabled(
-                    tb, idx, hf, range, local, r, &consts, &active, &mut lanes, &axes,
+                    tb,
+                    table_index,
+                    hf,
+                    range,
+                    local,
+                    r,
+                    consts,
+                    active,
+                    lanes,
+                    axes,
                 );
-                // Σ_lanes (column phasor) × (lane sum over the rows), lane by
+                // Σ_lanes (column factor) × (lane sum over the rows), lane by
                 // lane into f64 accumulators.
-                for &j in &active {
+                for &j in active.iter() {
                     let (cr, ci) = axes.cols(j, range[0]);
                     let [re, im] = &lanes[j];
                     let (mut pr, mut pi) = ([0f32; BLOCK], [0f32; BLOCK]);
@@ -140,22 +172,77 @@ fn eval_impl(
                     }
                 }
             } else {
-                count += leaf(hf, range, local, r, &consts, &active, &mut lanes);
-                for &j in &active {
+                let active_steps = consts.progression.as_ref().map_or(0, |p| {
+                    p.order
+                        .iter()
+                        .enumerate()
+                        .filter(|&(_, o)| active.contains(o))
+                        .fold(0u64, |bits, (step, _)| bits | 1 << step)
+                });
+                count += leaf(hf, range, local, r, consts, (active, active_steps), lanes);
+                for &j in active.iter() {
                     acc[j][0] += lanes[j][0].iter().sum::<f32>() as f64;
                     acc[j][1] += lanes[j][1].iter().sum::<f32>() as f64;
                 }
             }
         }
     }
-    for (a, a8) in acc.iter_mut().zip(&acc8) {
+    for (a, a8) in acc.iter_mut().zip(acc8.iter()) {
         a[0] += a8[0].iter().sum::<f64>();
         a[1] += a8[1].iter().sum::<f64>();
     }
-    for ((o, a), tj) in out.iter_mut().zip(&acc).zip(t) {
+    for ((o, a), tj) in out.iter_mut().zip(acc.iter()).zip(t) {
         *o = tj.xi1 * tj.norm2 * (a[0] * a[0] + a[1] * a[1]);
     }
     count
+}
+
+/// The leaf blocks with a texel centre within `r` of `p` (in the base tile)
+/// whose slope box passes [`direction_meets_box`], with their texel ranges,
+/// into `leaves`. The disc spans a few dozen leaves, so they are enumerated
+/// row of blocks by row of blocks from the disc's chords rather than found by
+/// descending the tree; the root's box is tested first, so that queries far
+/// from every slope still end at once. A parent's box holds its children's,
+/// so this is the set the descent would find. The chords are widened by a
+/// hair: a block with no texel in the disc costs time, not accuracy.
+fn leaves_meeting(
+    hf: &Heightfield,
+    tree: &Hierarchy,
+    p: [f64; 2],
+    r: f64,
+    t: &TermConstants,
+    grow: f64,
+    leaves: &mut Vec<([usize; 4], [f32; 4])>,
+) {
+    leaves.clear();
+    if !direction_meets_box(t, tree.slope_box(tree.root()), grow) {
+        return;
+    }
+    let (l, w, h) = (hf.texel(), hf.width(), hf.height());
+    let r = r * (1.0 + 1e-9) + 1e-9 * l;
+    // Texel indices whose centres (i + ½) l lie in [a, b], clipped to 0..n.
+    let span = |a: f64, b: f64, n: usize| -> Option<(usize, usize)> {
+        let lo = (a / l - 0.5).ceil().max(0.0);
+        let hi = (b / l - 0.5).floor().min(n as f64 - 1.0);
+        (lo <= hi).then_some((lo as usize, hi as usize))
+    };
+    let Some((row_lo, row_hi)) = span(p[1] - r, p[1] + r, h) else {
+        return;
+    };
+    for br in row_lo / BLOCK..=row_hi / BLOCK {
+        let (r0, r1) = (br * BLOCK, ((br + 1) * BLOCK).min(h));
+        let dy = p[1].clamp((r0 as f64 + 0.5) * l, (r1 as f64 - 0.5) * l) - p[1];
+        let half = (r * r - dy * dy).max(0.0).sqrt();
+        let Some((col_lo, col_hi)) = span(p[0] - half, p[0] + half, w) else {
+            continue;
+        };
+        for bc in col_lo / BLOCK..=col_hi / BLOCK {
+            let b = tree.leaf_box(bc, br);
+            if direction_meets_box(t, b, grow) {
+                leaves.push(([bc * BLOCK, ((bc + 1) * BLOCK).min(w), r0, r1], b));
+            }
+        }
+    }
 }
 
 /// Whether ψ̄ lies within `grow` of `−ξ3·b` (per axis: a conservative box test).
@@ -169,6 +256,7 @@ fn direction_meets_box(t: &TermConstants, b: [f32; 4], grow: f64) -> bool {
 }
 
 /// The per-query constants of the leaf loops in f32.
+#[derive(Default)]
 struct LeafConstants {
     psi: [f32; 3],
     xi3: f32,
@@ -177,23 +265,81 @@ struct LeafConstants {
     k_pos: f32,
     inv_lambda: Vec<f32>,
     dir_factor: Vec<f32>,
+    /// Set when the wavenumbers form an arithmetic progression.
+    progression: Option<Progression>,
+}
+
+/// Wavenumbers `1/λ_j = k_0 + jΔ` (in the order `order`, ascending), as
+/// equal wavenumber bins give them. The terms of consecutive wavelengths
+/// then follow exact recurrences: the phasor `e^{−i2πp k_j}` gains
+/// `S = e^{−i2πpΔ}` a step, and the amplitude `exp(e_pos − c k_j² e)`, with
+/// `c = 2π²σ_k²` and `e = |ψ̄ + ξ3H'|²`, gains `ρ_j = exp(−c(k_j² − k_{j−1}²) e)`,
+/// where `ρ_{j+1} = ρ_j q`, `q = exp(−2cΔ² e)`. A texel then costs three
+/// exponentials, two sine/cosine pairs and a few multiplies a step instead
+/// of an exponential and a sine/cosine pair per wavelength.
+struct Progression {
+    /// Term index of step j.
+    order: Vec<usize>,
+    /// Δ, 1/µm.
+    step: f32,
+    /// `c(k_1² − k_0²) = cΔ(2k_0 + Δ)`: the exponent factor of ρ_1.
+    first_ratio: f32,
+    /// `2cΔ²`: the exponent factor of q.
+    ratio_step: f32,
 }
 
 impl LeafConstants {
-    fn new(t: &[TermConstants]) -> Self {
+    /// The constants of the query `t`, in place.
+    fn set(&mut self, t: &[TermConstants]) {
         let t0 = &t[0];
-        let psi = t0.psi.map(|v| v as f32);
+        self.psi = t0.psi.map(|v| v as f32);
+        self.xi3 = t0.xi3 as f32;
+        self.xi2 = if t0.model.xi2_varies() {
+            [self.psi[2], self.psi[0], self.psi[1]]
+        } else {
+            [1.0, 0.0, 0.0]
+        };
+        self.k_pos = t0.inv_two_sigma_c2 as f32;
+        self.inv_lambda.clear();
+        self.inv_lambda
+            .extend(t.iter().map(|tj| tj.inv_lambda as f32));
+        self.dir_factor.clear();
+        self.dir_factor
+            .extend(t.iter().map(|tj| tj.dir_factor as f32));
+        let mut order = self.progression.take().map(|p| p.order).unwrap_or_default();
+        self.progression = Progression::detect(t, &mut order).then(|| Progression::new(t, order));
+    }
+}
+
+impl Progression {
+    /// Whether `t`'s wavenumbers are at least two and equally spaced to 10⁻⁹
+    /// relative; `order` becomes the term indices by ascending wavenumber.
+    fn detect(t: &[TermConstants], order: &mut Vec<usize>) -> bool {
+        if t.len() < 2 || t.len() > 64 {
+            return false;
+        }
+        order.clear();
+        order.extend(0..t.len());
+        order.sort_by(|&a, &b| t[a].inv_lambda.total_cmp(&t[b].inv_lambda));
+        let k0 = t[order[0]].inv_lambda;
+        let step = (t[order[t.len() - 1]].inv_lambda - k0) / (t.len() - 1) as f64;
+        step > 0.0
+            && order
+                .iter()
+                .enumerate()
+                .all(|(j, &o)| (t[o].inv_lambda - (k0 + j as f64 * step)).abs() <= 1e-9 * k0)
+    }
+
+    /// The recurrences' constants for the progression `order` of `t`.
+    fn new(t: &[TermConstants], order: Vec<usize>) -> Self {
+        let k0 = t[order[0]].inv_lambda;
+        let step = (t[order[t.len() - 1]].inv_lambda - k0) / (t.len() - 1) as f64;
+        let c = t[order[0]].dir_factor / (k0 * k0);
         Self {
-            psi,
-            xi3: t0.xi3 as f32,
-            xi2: if t0.model.xi2_varies() {
-                [psi[2], psi[0], psi[1]]
-            } else {
-                [1.0, 0.0, 0.0]
-            },
-            k_pos: t0.inv_two_sigma_c2 as f32,
-            inv_lambda: t.iter().map(|tj| tj.inv_lambda as f32).collect(),
-            dir_factor: t.iter().map(|tj| tj.dir_factor as f32).collect(),
+            order,
+            step: step as f32,
+            first_ratio: (c * step * (2.0 * k0 + step)) as f32,
+            ratio_step: (2.0 * c * step * step) as f32,
         }
     }
 }
@@ -202,7 +348,8 @@ impl LeafConstants {
 /// lane accumulators of each wavelength in `active`; returns how many texels
 /// it evaluated. Rows go eight texels at a time: the wavelength-independent
 /// parts (position weight, slope offset, path length, ξ2) once, then the
-/// exponential and the phasor per wavelength, all in fixed-width arrays that
+/// exponential and the phasor per wavelength (or, for wavenumbers in
+/// progression, by [`steps`]' recurrences), all in fixed-width arrays that
 /// the compiler vectorises. Rows whose texels all miss the disc are skipped.
 #[inline(always)]
 fn leaf(
@@ -211,7 +358,7 @@ fn leaf(
     center: [f64; 2],
     r: f64,
     c: &LeafConstants,
-    active: &[usize],
+    (active, active_steps): (&[usize], u64),
     lanes: &mut [[[f32; BLOCK]; 2]],
 ) -> u64 {
     let (w, hh) = (hf.width(), hf.height());
@@ -277,6 +424,10 @@ fn leaf(
             path[i] = -(c.xi3 * h[i] + px * dx + py * dy);
             weight[i] = inside * (c.xi2[0] - c.xi2[1] * sx[i] - c.xi2[2] * sy[i]);
         }
+        if let Some(p) = &c.progression {
+            steps(p, c, active_steps, &e_pos, &e_dir, &path, &weight, lanes);
+            continue;
+        }
         for &j in active {
             let (inv_lambda, dir_factor) = (c.inv_lambda[j], c.dir_factor[j]);
             let [re, im] = &mut lanes[j];
@@ -289,6 +440,61 @@ fn leaf(
         }
     }
     count as u64
+}
+
+/// One row's terms for the wavelengths of a [`Progression`] by its
+/// recurrences, added to the lanes of the steps set in `active_steps`
+/// (bit j: step j); steps past the last active one are not computed.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn steps(
+    p: &Progression,
+    c: &LeafConstants,
+    active_steps: u64,
+    e_pos: &[f32; BLOCK],
+    e_dir: &[f32; BLOCK],
+    path: &[f32; BLOCK],
+    weight: &[f32; BLOCK],
+    lanes: &mut [[[f32; BLOCK]; 2]],
+) {
+    if active_steps == 0 {
+        return;
+    }
+    let o0 = p.order[0];
+    let (k0, df0) = (c.inv_lambda[o0], c.dir_factor[o0]);
+    let (mut zr, mut zi) = ([0f32; BLOCK], [0f32; BLOCK]);
+    let (mut sr, mut si) = ([0f32; BLOCK], [0f32; BLOCK]);
+    let (mut rho, mut q) = ([0f32; BLOCK], [0f32; BLOCK]);
+    for i in 0..BLOCK {
+        let amp = weight[i] * lanes::exp(df0.mul_add(e_dir[i], e_pos[i]));
+        let (s, co) = lanes::sin_cos_turns(path[i] * k0);
+        zr[i] = amp * co;
+        zi[i] = amp * s;
+        let (s, co) = lanes::sin_cos_turns(path[i] * p.step);
+        sr[i] = co;
+        si[i] = s;
+        rho[i] = lanes::exp(p.first_ratio * e_dir[i]);
+        q[i] = lanes::exp(p.ratio_step * e_dir[i]);
+    }
+    let last = 63 - active_steps.leading_zeros() as usize;
+    for (step, &o) in p.order[..=last].iter().enumerate() {
+        if step > 0 {
+            for i in 0..BLOCK {
+                let (wr, wi) = (rho[i] * sr[i], rho[i] * si[i]);
+                let r = zr[i].mul_add(wr, -zi[i] * wi);
+                zi[i] = zr[i].mul_add(wi, zi[i] * wr);
+                zr[i] = r;
+                rho[i] *= q[i];
+            }
+        }
+        if active_steps >> step & 1 == 1 {
+            let [re, im] = &mut lanes[o];
+            for i in 0..BLOCK {
+                re[i] += zr[i];
+                im[i] += zi[i];
+            }
+        }
+    }
 }
 
 /// Per-texel tables for queries at wavelengths known beforehand, for models
@@ -421,25 +627,27 @@ impl PhaseTables {
         &self.wavelengths
     }
 
-    /// For each term, the index of its wavelength's table; `None` unless
-    /// every wavelength is tabled and the query's ξ3 is the tables'.
-    fn lookup(&self, t: &[TermConstants]) -> Option<Vec<usize>> {
-        t.iter()
-            .map(|tj| {
-                if tj.xi3 != self.xi3 {
-                    return None;
-                }
-                self.wavelengths.iter().position(|&l| l == tj.wavelength)
-            })
-            .collect()
+    /// Whether every term's wavelength is tabled and the query's ξ3 is the
+    /// tables'; if so `idx` holds, for each term, its wavelength's table.
+    fn lookup(&self, t: &[TermConstants], idx: &mut Vec<usize>) -> bool {
+        idx.clear();
+        for tj in t {
+            match self.wavelengths.iter().position(|&l| l == tj.wavelength) {
+                Some(k) if tj.xi3 == self.xi3 => idx.push(k),
+                _ => return false,
+            }
+        }
+        true
     }
 }
 
-/// The row and column phasors of one periodic copy of the disc, per
-/// wavelength: `e^{−i2πψ̄x dx/λ}` for the columns and `e^{−i2πψ̄y dy/λ}` for
-/// the rows that the leaves meeting the disc cover (whole leaves, one leaf of
-/// margin each side, clipped to the tile), in f64 by recurrence
-/// (one complex multiply per entry; the error grows by a few ulp a step).
+/// The row and column factors of one periodic copy of the disc, per
+/// wavelength: `e^{−d²/2σ_c²} e^{−i2πψ̄·d/λ}` with `d = dx` for the columns
+/// and `d = dy` for the rows that the leaves meeting the disc cover (whole
+/// leaves, one leaf of margin each side, clipped to the tile). Their product
+/// is a term's position weight times its phase apart from `ξ3 H_k`. Phasors
+/// in f64 by recurrence (one complex multiply per entry; the error grows by
+/// a few ulp a step), Gaussians by the f32 lane exponential.
 #[derive(Default)]
 struct Axes {
     c_base: usize,
@@ -452,9 +660,12 @@ struct Axes {
     col_im: Vec<f32>,
     /// `r_len` entries per wavelength, in f32 for the leaf loop.
     row: Vec<[f32; 2]>,
+    /// The Gaussians of one axis, before they are multiplied in.
+    gauss: Vec<f32>,
 }
 
 impl Axes {
+    #[inline(always)]
     fn build(&mut self, hf: &Heightfield, local: [f64; 2], r: f64, t: &[TermConstants]) {
         let l = hf.texel();
         let span = |x: f64, n: usize| -> (usize, usize) {
@@ -470,24 +681,40 @@ impl Axes {
         self.c_len = c_end - c_base;
         self.r_base = r_base;
         self.r_len = r_end - r_base;
-        fn fill<T>(
-            out: &mut Vec<T>,
+        let k_pos = t[0].inv_two_sigma_c2;
+        // The Gaussians of entries `base..base + len` along an axis, in `gauss`.
+        #[inline(always)]
+        fn gaussians(gauss: &mut Vec<f32>, (base, len, l): (usize, usize, f64), x: f64, k: f64) {
+            gauss.clear();
+            gauss.resize(len.next_multiple_of(BLOCK), 0.0);
+            for (m, g) in gauss.chunks_exact_mut(BLOCK).enumerate() {
+                for (i, g) in g.iter_mut().enumerate() {
+                    let d = ((base + m * BLOCK + i) as f64 + 0.5) * l - x;
+                    *g = (-(d * d * k)) as f32;
+                }
+                for g in g.iter_mut() {
+                    *g = lanes::exp(*g);
+                }
+            }
+        }
+        // Per wavelength, `gauss` times e^{−i2π ψ̄ (m − x)/λ} at
+        // m = (base + ½) l + (BLOCK a + b) l, the phasor as a product of a
+        // block phasor (a recurrence over ≤ 12 blocks) and one of BLOCK fine
+        // phasors: short dependency chains, few sin/cos calls, a few ulp of
+        // f64 error.
+        #[inline(always)]
+        fn fill(
             t: &[TermConstants],
             (base, len, l): (usize, usize, f64),
             x: f64,
             axis: usize,
-            conv: impl Fn([f64; 2]) -> T,
+            gauss: &[f32],
+            mut push: impl FnMut([f64; 2]),
         ) {
-            out.clear();
+            let mul =
+                |a: [f64; 2], b: [f64; 2]| [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]];
             for tj in t {
-                // e^{−i2π ψ̄ (m − x)/λ} at m = (base + ½) l + (BLOCK a + b) l, as
-                // a product of a block phasor (a recurrence over ≤ 12 blocks)
-                // and one of BLOCK fine phasors: short dependency chains, few
-                // sin/cos calls, a few ulp of f64 error.
                 let k = -TAU * tj.psi[axis] * tj.inv_lambda;
-                let mul = |a: [f64; 2], b: [f64; 2]| {
-                    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
-                };
                 let (ss, cs) = (k * l).sin_cos();
                 let mut fine = [[1.0, 0.0]; BLOCK];
                 for b in 1..BLOCK {
@@ -497,37 +724,28 @@ impl Axes {
                 let (s, c) = (k * ((base as f64 + 0.5) * l - x)).sin_cos();
                 let mut coarse = [c, s];
                 for a in 0..len.div_ceil(BLOCK) {
-                    for &f in &fine[..(len - a * BLOCK).min(BLOCK)] {
-                        out.push(conv(mul(coarse, f)));
+                    for (b, &f) in fine[..(len - a * BLOCK).min(BLOCK)].iter().enumerate() {
+                        let g = gauss[a * BLOCK + b] as f64;
+                        push(mul(coarse, f).map(|v| v * g));
                     }
                     coarse = mul(coarse, step);
                 }
             }
         }
-        fill(
-            &mut self.col_re,
-            t,
-            (c_base, self.c_len, l),
-            local[0],
-            0,
-            |q| q[0] as f32,
-        );
-        fill(
-            &mut self.col_im,
-            t,
-            (c_base, self.c_len, l),
-            local[0],
-            0,
-            |q| q[1] as f32,
-        );
-        fill(
-            &mut self.row,
-            t,
-            (r_base, self.r_len, l),
-            local[1],
-            1,
-            |q| q.map(|v| v as f32),
-        );
+        let cols = (c_base, self.c_len, l);
+        gaussians(&mut self.gauss, cols, local[0], k_pos);
+        self.col_re.clear();
+        self.col_im.clear();
+        fill(t, cols, local[0], 0, &self.gauss, |q| {
+            self.col_re.push(q[0] as f32);
+            self.col_im.push(q[1] as f32);
+        });
+        let rows = (r_base, self.r_len, l);
+        gaussians(&mut self.gauss, rows, local[1], k_pos);
+        self.row.clear();
+        fill(t, rows, local[1], 1, &self.gauss, |q| {
+            self.row.push(q.map(|v| v as f32));
+        });
     }
 
     /// The column phasors of wavelength `j` for columns `c0..c0 + BLOCK`.
@@ -549,10 +767,10 @@ impl Axes {
 
 /// [`leaf`] with the phase from [`PhaseTables`] (OHS, R-OHS; ξ2 = 1): adds
 /// to each active wavelength's lanes `Σ_rows q_row · amp_k · P_k`, with
-/// `amp_k` the exponential of the fallback path, `P_k = e^{−i2πξ3H_k/λ}` from
-/// the table and `q_row = e^{−i2πψ̄y dy/λ}`; lane i holds column c0 + i, whose
-/// phasor the caller multiplies in once per leaf. Same texels, same disc test
-/// and same exponent as [`leaf`], so the same sum to float rounding.
+/// `amp_k = exp(−2π²σ_k²|ψ̄ + ξ3H'_k|²/λ²)`, `P_k = e^{−i2πξ3H_k/λ}` from the
+/// table and `q_row` the row's factor of [`Axes`]; lane i holds column
+/// c0 + i, whose factor the caller multiplies in once per leaf. Same texels
+/// and same disc test as [`leaf`], so the same sum to float rounding.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn leaf_tabled(
@@ -573,42 +791,75 @@ fn leaf_tabled(
     let n = c1 - c0;
     let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
     let [px, py, _] = c.psi;
-    let mut valid = [0f32; BLOCK];
-    valid[..n].fill(1.0);
+    // Squared column offsets; columns past the heightfield's edge never pass
+    // the disc test.
+    let mut dx2 = [f32::INFINITY; BLOCK];
+    for (i, d) in dx2[..n].iter_mut().enumerate() {
+        let dx = dx0 + i as f32 * lf;
+        *d = dx * dx;
+    }
     let block = tb.block(c0, r0);
     let row8 = |part: usize, k: usize| -> &[f32; BLOCK] {
         block[part * BLOCK2 + k * BLOCK..][..BLOCK]
             .try_into()
             .expect("BLOCK wide")
     };
-    // First the wavelength-independent part of every kept row, then each
-    // wavelength over the kept rows with its accumulators in registers.
-    let mut kept = [0usize; BLOCK];
-    let mut n_kept = 0;
-    let (mut e_pos, mut e_dir, mut inside) = (
-        [[0f32; BLOCK]; BLOCK],
-        [[0f32; BLOCK]; BLOCK],
-        [[0f32; BLOCK]; BLOCK],
-    );
+    let nearest = dx0.max(0.0).min(dx0 + (n - 1) as f32 * lf);
     // Per lane, so that the count is no serial chain through the rows.
     let mut count = [0f32; BLOCK];
+    if let &[j] = active {
+        // One wavelength: one pass, the exponent's factors folded into the
+        // slopes' (2^{−|a(ψ̄ + ξ3H')|²} with a² = 2π²σ_k² log₂e/λ²).
+        let a = (c.dir_factor[j] * std::f32::consts::LOG2_E).sqrt();
+        let (ax, bx, ay, by) = (a * c.xi3, a * px, a * c.xi3, a * py);
+        let rows = axes.rows(j, r0);
+        let (part_re, part_im) = (2 + 2 * idx[j], 3 + 2 * idx[j]);
+        let (mut re, mut im) = ([0f32; BLOCK], [0f32; BLOCK]);
+        for row in r0..r1 {
+            let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
+            let dy2 = dy * dy;
+            if nearest * nearest + dy2 > r2 {
+                continue;
+            }
+            let k = row - r0;
+            let [qr, qi] = rows[k];
+            let (sx, sy) = (row8(0, k), row8(1, k));
+            let (pr, pi) = (row8(part_re, k), row8(part_im, k));
+            for i in 0..BLOCK {
+                let ex = ax.mul_add(sx[i], bx);
+                let ey = ay.mul_add(sy[i], by);
+                let inside = if dx2[i] + dy2 <= r2 { 1.0 } else { 0.0 };
+                count[i] += inside;
+                let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
+                let (tr, ti) = (amp * pr[i], amp * pi[i]);
+                re[i] = qr.mul_add(tr, re[i]);
+                re[i] = (-qi).mul_add(ti, re[i]);
+                im[i] = qr.mul_add(ti, im[i]);
+                im[i] = qi.mul_add(tr, im[i]);
+            }
+        }
+        lanes[j] = [re, im];
+        return count.iter().sum::<f32>() as u64;
+    }
+    // Several: first the wavelength-independent part of every kept row, then
+    // each wavelength over the kept rows with its accumulators in registers.
+    let mut kept = [0usize; BLOCK];
+    let mut n_kept = 0;
+    let (mut e_dir, mut inside) = ([[0f32; BLOCK]; BLOCK], [[0f32; BLOCK]; BLOCK]);
     for row in r0..r1 {
         let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
-        let nearest = dx0.max(0.0).min(dx0 + (n - 1) as f32 * lf);
-        if nearest * nearest + dy * dy > r2 {
+        let dy2 = dy * dy;
+        if nearest * nearest + dy2 > r2 {
             continue;
         }
         let k = row - r0;
         let (sx, sy) = (row8(0, k), row8(1, k));
-        let (e_pos, e_dir, inside) = (&mut e_pos[n_kept], &mut e_dir[n_kept], &mut inside[n_kept]);
+        let (e_dir, inside) = (&mut e_dir[n_kept], &mut inside[n_kept]);
         for i in 0..BLOCK {
-            let dx = dx0 + i as f32 * lf;
-            let d2 = dx * dx + dy * dy;
-            inside[i] = if d2 <= r2 { valid[i] } else { 0.0 };
+            inside[i] = if dx2[i] + dy2 <= r2 { 1.0 } else { 0.0 };
             count[i] += inside[i];
             let ex = px + c.xi3 * sx[i];
             let ey = py + c.xi3 * sy[i];
-            e_pos[i] = -d2 * c.k_pos;
             e_dir[i] = -(ex * ex + ey * ey);
         }
         kept[n_kept] = k;
@@ -623,9 +874,9 @@ fn leaf_tabled(
             let k = kept[m];
             let [qr, qi] = rows[k];
             let (pr, pi) = (row8(part_re, k), row8(part_im, k));
-            let (e_pos, e_dir, inside) = (&e_pos[m], &e_dir[m], &inside[m]);
+            let (e_dir, inside) = (&e_dir[m], &inside[m]);
             for i in 0..BLOCK {
-                let amp = inside[i] * lanes::exp(dir_factor.mul_add(e_dir[i], e_pos[i]));
+                let amp = inside[i] * lanes::exp(dir_factor * e_dir[i]);
                 let (tr, ti) = (amp * pr[i], amp * pi[i]);
                 re[i] = qr.mul_add(tr, re[i]);
                 re[i] = (-qi).mul_add(ti, re[i]);
