@@ -172,13 +172,10 @@ fn eval_impl(
                     }
                 }
             } else {
-                let active_steps = consts.progression.as_ref().map_or(0, |p| {
-                    p.order
-                        .iter()
-                        .enumerate()
-                        .filter(|&(_, o)| active.contains(o))
-                        .fold(0u64, |bits, (step, _)| bits | 1 << step)
-                });
+                let active_steps = consts
+                    .progression
+                    .as_ref()
+                    .map_or(0, |p| p.active_steps(active));
                 count += leaf(hf, range, local, r, consts, (active, active_steps), lanes);
                 for &j in active.iter() {
                     acc[j][0] += lanes[j][0].iter().sum::<f32>() as f64;
@@ -330,6 +327,15 @@ impl Progression {
                 .all(|(j, &o)| (t[o].inv_lambda - (k0 + j as f64 * step)).abs() <= 1e-9 * k0)
     }
 
+    /// The steps whose terms are in `active`, as bits.
+    fn active_steps(&self, active: &[usize]) -> u64 {
+        self.order
+            .iter()
+            .enumerate()
+            .filter(|&(_, o)| active.contains(o))
+            .fold(0, |bits, (step, _)| bits | 1 << step)
+    }
+
     /// The recurrences' constants for the progression `order` of `t`.
     fn new(t: &[TermConstants], order: Vec<usize>) -> Self {
         let k0 = t[order[0]].inv_lambda;
@@ -372,6 +378,7 @@ fn leaf(
     // A full-width block away from the left and right edges needs no wrap-around.
     let interior = c1 - c0 == BLOCK && c0 > 0 && c1 < w;
     let mut count = 0f32;
+    let mut pairs = RowPairs::default();
     for row in r0..r1 {
         let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
         // Skip rows whose nearest texel centre misses the disc.
@@ -425,7 +432,8 @@ fn leaf(
             weight[i] = inside * (c.xi2[0] - c.xi2[1] * sx[i] - c.xi2[2] * sy[i]);
         }
         if let Some(p) = &c.progression {
-            steps(p, c, active_steps, &e_pos, &e_dir, &path, &weight, lanes);
+            let st = StepStart::from_paths(p, c, &e_pos, &e_dir, &path, &weight);
+            pairs.push(p, active_steps, st, lanes);
             continue;
         }
         for &j in active {
@@ -439,60 +447,134 @@ fn leaf(
             }
         }
     }
+    if let Some(p) = &c.progression {
+        pairs.finish(p, active_steps, lanes);
+    }
     count as u64
 }
 
-/// One row's terms for the wavelengths of a [`Progression`] by its
-/// recurrences, added to the lanes of the steps set in `active_steps`
-/// (bit j: step j); steps past the last active one are not computed.
-#[allow(clippy::too_many_arguments)]
+/// The state of a row's [`Progression`] at its first step, per lane: the
+/// term `z = amp_0 e^{−i2πp k_0}`, the step phasor `s = e^{−i2πpΔ}` and the
+/// amplitude ratios `rho = ρ_1` and `q`.
+struct StepStart {
+    z: [[f32; BLOCK]; 2],
+    s: [[f32; BLOCK]; 2],
+    rho: [f32; BLOCK],
+    q: [f32; BLOCK],
+}
+
+impl StepStart {
+    /// The start from a row's path lengths `p` (in µm, the phase is
+    /// `−2πp/λ`), amplitude exponents and weights, by sine/cosine pairs.
+    #[inline(always)]
+    fn from_paths(
+        pr: &Progression,
+        c: &LeafConstants,
+        e_pos: &[f32; BLOCK],
+        e_dir: &[f32; BLOCK],
+        path: &[f32; BLOCK],
+        weight: &[f32; BLOCK],
+    ) -> Self {
+        let o0 = pr.order[0];
+        let (k0, df0) = (c.inv_lambda[o0], c.dir_factor[o0]);
+        let mut st = Self::zero();
+        for i in 0..BLOCK {
+            let amp = weight[i] * lanes::exp(df0.mul_add(e_dir[i], e_pos[i]));
+            let (s, co) = lanes::sin_cos_turns(path[i] * k0);
+            st.z[0][i] = amp * co;
+            st.z[1][i] = amp * s;
+            let (s, co) = lanes::sin_cos_turns(path[i] * pr.step);
+            st.s[0][i] = co;
+            st.s[1][i] = s;
+            st.rho[i] = lanes::exp(pr.first_ratio * e_dir[i]);
+            st.q[i] = lanes::exp(pr.ratio_step * e_dir[i]);
+        }
+        st
+    }
+
+    fn zero() -> Self {
+        Self {
+            z: [[0.0; BLOCK]; 2],
+            s: [[0.0; BLOCK]; 2],
+            rho: [0.0; BLOCK],
+            q: [0.0; BLOCK],
+        }
+    }
+}
+
+/// The terms of `N` rows for the wavelengths of a [`Progression`] by its
+/// recurrences from `st`, summed into the lanes of the steps set in
+/// `active_steps` (bit j: step j); steps past the last active one are not
+/// computed. Each row's recurrence is a serial chain of complex multiplies,
+/// so rows go two at a time: independent chains in flight.
 #[inline(always)]
-fn steps(
+fn steps<const N: usize>(
     p: &Progression,
-    c: &LeafConstants,
     active_steps: u64,
-    e_pos: &[f32; BLOCK],
-    e_dir: &[f32; BLOCK],
-    path: &[f32; BLOCK],
-    weight: &[f32; BLOCK],
+    mut st: [StepStart; N],
     lanes: &mut [[[f32; BLOCK]; 2]],
 ) {
     if active_steps == 0 {
         return;
     }
-    let o0 = p.order[0];
-    let (k0, df0) = (c.inv_lambda[o0], c.dir_factor[o0]);
-    let (mut zr, mut zi) = ([0f32; BLOCK], [0f32; BLOCK]);
-    let (mut sr, mut si) = ([0f32; BLOCK], [0f32; BLOCK]);
-    let (mut rho, mut q) = ([0f32; BLOCK], [0f32; BLOCK]);
-    for i in 0..BLOCK {
-        let amp = weight[i] * lanes::exp(df0.mul_add(e_dir[i], e_pos[i]));
-        let (s, co) = lanes::sin_cos_turns(path[i] * k0);
-        zr[i] = amp * co;
-        zi[i] = amp * s;
-        let (s, co) = lanes::sin_cos_turns(path[i] * p.step);
-        sr[i] = co;
-        si[i] = s;
-        rho[i] = lanes::exp(p.first_ratio * e_dir[i]);
-        q[i] = lanes::exp(p.ratio_step * e_dir[i]);
-    }
     let last = 63 - active_steps.leading_zeros() as usize;
     for (step, &o) in p.order[..=last].iter().enumerate() {
         if step > 0 {
-            for i in 0..BLOCK {
-                let (wr, wi) = (rho[i] * sr[i], rho[i] * si[i]);
-                let r = zr[i].mul_add(wr, -zi[i] * wi);
-                zi[i] = zr[i].mul_add(wi, zi[i] * wr);
-                zr[i] = r;
-                rho[i] *= q[i];
+            for row in st.iter_mut() {
+                let StepStart {
+                    z: [zr, zi],
+                    s: [sr, si],
+                    rho,
+                    q,
+                } = row;
+                for i in 0..BLOCK {
+                    let (wr, wi) = (rho[i] * sr[i], rho[i] * si[i]);
+                    let r = zr[i].mul_add(wr, -zi[i] * wi);
+                    zi[i] = zr[i].mul_add(wi, zi[i] * wr);
+                    zr[i] = r;
+                    rho[i] *= q[i];
+                }
             }
         }
         if active_steps >> step & 1 == 1 {
             let [re, im] = &mut lanes[o];
-            for i in 0..BLOCK {
-                re[i] += zr[i];
-                im[i] += zi[i];
+            for row in &st {
+                for i in 0..BLOCK {
+                    re[i] += row.z[0][i];
+                    im[i] += row.z[1][i];
+                }
             }
+        }
+    }
+}
+
+/// Rows of a leaf for [`steps`], paired.
+#[derive(Default)]
+struct RowPairs {
+    pending: Option<StepStart>,
+}
+
+impl RowPairs {
+    /// Queues a row's start; runs [`steps`] on every second.
+    #[inline(always)]
+    fn push(
+        &mut self,
+        p: &Progression,
+        active_steps: u64,
+        st: StepStart,
+        lanes: &mut [[[f32; BLOCK]; 2]],
+    ) {
+        match self.pending.take() {
+            Some(first) => steps(p, active_steps, [first, st], lanes),
+            None => self.pending = Some(st),
+        }
+    }
+
+    /// Runs [`steps`] on a row left over.
+    #[inline(always)]
+    fn finish(self, p: &Progression, active_steps: u64, lanes: &mut [[[f32; BLOCK]; 2]]) {
+        if let Some(st) = self.pending {
+            steps(p, active_steps, [st], lanes);
         }
     }
 }
@@ -704,10 +786,9 @@ impl Axes {
         // f64 error.
         #[inline(always)]
         fn fill(
-            t: &[TermConstants],
+            (t, axis): (&[TermConstants], usize),
             (base, len, l): (usize, usize, f64),
             x: f64,
-            axis: usize,
             gauss: &[f32],
             mut push: impl FnMut([f64; 2]),
         ) {
@@ -736,14 +817,14 @@ impl Axes {
         gaussians(&mut self.gauss, cols, local[0], k_pos);
         self.col_re.clear();
         self.col_im.clear();
-        fill(t, cols, local[0], 0, &self.gauss, |q| {
+        fill((t, 0), cols, local[0], &self.gauss, |q| {
             self.col_re.push(q[0] as f32);
             self.col_im.push(q[1] as f32);
         });
         let rows = (r_base, self.r_len, l);
         gaussians(&mut self.gauss, rows, local[1], k_pos);
         self.row.clear();
-        fill(t, rows, local[1], 1, &self.gauss, |q| {
+        fill((t, 1), rows, local[1], &self.gauss, |q| {
             self.row.push(q.map(|v| v as f32));
         });
     }
