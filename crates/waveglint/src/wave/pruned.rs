@@ -912,11 +912,7 @@ fn leaf_tabled(
                 let inside = if dx2[i] + dy2 <= r2 { 1.0 } else { 0.0 };
                 count[i] += inside;
                 let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
-                let (tr, ti) = (amp * pr[i], amp * pi[i]);
-                re[i] = qr.mul_add(tr, re[i]);
-                re[i] = (-qi).mul_add(ti, re[i]);
-                im[i] = qr.mul_add(ti, im[i]);
-                im[i] = qi.mul_add(tr, im[i]);
+                add_rotated(&mut re[i], &mut im[i], [qr, qi], amp, [pr[i], pi[i]]);
             }
         }
         lanes[j] = [re, im];
@@ -958,14 +954,21 @@ fn leaf_tabled(
             let (e_dir, inside) = (&e_dir[m], &inside[m]);
             for i in 0..BLOCK {
                 let amp = inside[i] * lanes::exp(dir_factor * e_dir[i]);
-                let (tr, ti) = (amp * pr[i], amp * pi[i]);
-                re[i] = qr.mul_add(tr, re[i]);
-                re[i] = (-qi).mul_add(ti, re[i]);
-                im[i] = qr.mul_add(ti, im[i]);
-                im[i] = qi.mul_add(tr, im[i]);
+                add_rotated(&mut re[i], &mut im[i], [qr, qi], amp, [pr[i], pi[i]]);
             }
         }
         lanes[j] = [re, im];
     }
     count.iter().sum::<f32>() as u64
+}
+
+/// `(re, im) += q · amp · p` for complex `q` and `p` and real `amp`: a
+/// term's table phasor times its amplitude, turned by its row's factor.
+#[inline(always)]
+fn add_rotated(re: &mut f32, im: &mut f32, [qr, qi]: [f32; 2], amp: f32, [pr, pi]: [f32; 2]) {
+    let (tr, ti) = (amp * pr, amp * pi);
+    *re = qr.mul_add(tr, *re);
+    *re = (-qi).mul_add(ti, *re);
+    *im = qr.mul_add(ti, *im);
+    *im = qi.mul_add(tr, *im);
 }
