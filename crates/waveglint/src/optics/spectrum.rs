@@ -461,14 +461,18 @@ mod tests {
     fn bins_partition_the_cmf_integral() {
         let t = cie1931();
         let whole = [trapezoid(&t.x), trapezoid(&t.y), trapezoid(&t.z)];
-        for k in [1, 3, 8, 47, 64] {
-            let s = SpectralSampling::new(k).unwrap();
+        for (k, spacing) in [1, 3, 8, 47, 64]
+            .into_iter()
+            .flat_map(|k| BinSpacing::ALL.map(|b| (k, b)))
+        {
+            let s = SpectralSampling::with_spacing(k, spacing).unwrap();
+            assert_eq!(s.spacing(), spacing);
             assert_eq!(s.cmf_integrals().len(), k);
             for i in 0..3 {
                 let sum: f64 = s.cmf_integrals().iter().map(|c| c[i]).sum();
                 assert!(
                     (sum - whole[i]).abs() < 1e-12 * whole[i],
-                    "K = {k}, component {i}: {sum} vs {}",
+                    "K = {k} {spacing}, component {i}: {sum} vs {}",
                     whole[i]
                 );
                 assert!(s.cmf_integrals().iter().all(|c| c[i] >= 0.0));

@@ -886,6 +886,15 @@ fn leaf_tabled(
             .expect("BLOCK wide")
     };
     let nearest = dx0.max(0.0).min(dx0 + (n - 1) as f32 * lf);
+    // The block's rows (index in the block, dy²) whose nearest texel centre
+    // lies in the disc.
+    let rows_in_disc = || {
+        (0..r1 - r0).filter_map(move |k| {
+            let dy = (((r0 + k) as f64 + 0.5) * l - center[1]) as f32;
+            let dy2 = dy * dy;
+            (nearest * nearest + dy2 <= r2).then_some((k, dy2))
+        })
+    };
     // Per lane, so that the count is no serial chain through the rows.
     let mut count = [0f32; BLOCK];
     if let &[j] = active {
@@ -896,13 +905,7 @@ fn leaf_tabled(
         let rows = axes.rows(j, r0);
         let (part_re, part_im) = (2 + 2 * idx[j], 3 + 2 * idx[j]);
         let (mut re, mut im) = ([0f32; BLOCK], [0f32; BLOCK]);
-        for row in r0..r1 {
-            let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
-            let dy2 = dy * dy;
-            if nearest * nearest + dy2 > r2 {
-                continue;
-            }
-            let k = row - r0;
+        for (k, dy2) in rows_in_disc() {
             let [qr, qi] = rows[k];
             let (sx, sy) = (row8(0, k), row8(1, k));
             let (pr, pi) = (row8(part_re, k), row8(part_im, k));
@@ -923,13 +926,7 @@ fn leaf_tabled(
     let mut kept = [0usize; BLOCK];
     let mut n_kept = 0;
     let (mut e_dir, mut inside) = ([[0f32; BLOCK]; BLOCK], [[0f32; BLOCK]; BLOCK]);
-    for row in r0..r1 {
-        let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
-        let dy2 = dy * dy;
-        if nearest * nearest + dy2 > r2 {
-            continue;
-        }
-        let k = row - r0;
+    for (k, dy2) in rows_in_disc() {
         let (sx, sy) = (row8(0, k), row8(1, k));
         let (e_dir, inside) = (&mut e_dir[n_kept], &mut inside[n_kept]);
         for i in 0..BLOCK {
