@@ -81,11 +81,16 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         spectral / single
     );
 
-    let (qps, qps_brute) = point_queries(&brdf, a.queries)?;
-    println!(
-        "point queries, λ = 0.5 µm  wave {qps:10.0}/s   brute {qps_brute:10.0}/s   wave/brute {:6.1}×",
-        qps / qps_brute
-    );
+    // Without tables (as `eval` and `lobe`), then with the phase tables a
+    // renderer builds for a fixed wavelength.
+    let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
+    for (label, brdf) in [("", &brdf), (", phase tables", &tabled)] {
+        let (qps, qps_brute) = point_queries(brdf, a.queries)?;
+        println!(
+            "point queries, λ = 0.5 µm{label:<14}  wave {qps:10.0}/s   brute {qps_brute:10.0}/s   wave/brute {:6.1}×",
+            qps / qps_brute
+        );
+    }
 
     subdivision()?;
     if a.big > 0 {

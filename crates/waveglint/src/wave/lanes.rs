@@ -6,6 +6,79 @@
 //! Polynomials use `mul_add`, one fused instruction where the caller is
 //! compiled with FMA (the AVX2 path); elsewhere it stays exact but slower.
 
+use std::sync::OnceLock;
+
+/// The vector instruction sets the leaf loops are compiled for, one of
+/// which is picked at run time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Simd {
+    /// AVX-512 (F, VL) with FMA: 16 f32 lanes, two rows of a leaf block.
+    Avx512,
+    /// AVX2 with FMA: 8 f32 lanes, one row of a leaf block.
+    Avx2,
+    /// The compiler's default vectors for the target.
+    Baseline,
+}
+
+impl Simd {
+    /// The widest level this CPU runs, or the one the environment variable
+    /// `WAVEGLINT_SIMD` (`avx512`, `avx2`, `baseline`) caps it at, so that a
+    /// benchmark can compare levels on one machine. Detected once.
+    pub fn detect() -> Simd {
+        static LEVEL: OnceLock<Simd> = OnceLock::new();
+        *LEVEL.get_or_init(|| {
+            let cap = match std::env::var("WAVEGLINT_SIMD").as_deref() {
+                Ok("avx2") => Simd::Avx2,
+                Ok("baseline") => Simd::Baseline,
+                _ => Simd::Avx512,
+            };
+            Self::supported()
+                .into_iter()
+                .find(|&l| l.rank() <= cap.rank())
+                .unwrap_or(Simd::Baseline)
+        })
+    }
+
+    /// The levels this CPU runs, widest first.
+    fn supported() -> Vec<Simd> {
+        let mut levels = Vec::new();
+        #[cfg(target_arch = "x86_64")]
+        {
+            let avx2 =
+                std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+            if avx2
+                && std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512vl")
+            {
+                levels.push(Simd::Avx512);
+            }
+            if avx2 {
+                levels.push(Simd::Avx2);
+            }
+        }
+        levels.push(Simd::Baseline);
+        levels
+    }
+
+    fn rank(self) -> u8 {
+        match self {
+            Simd::Avx512 => 2,
+            Simd::Avx2 => 1,
+            Simd::Baseline => 0,
+        }
+    }
+
+    /// A line for reports: the instruction set and lanes.
+    #[must_use]
+    pub fn describe(self) -> &'static str {
+        match self {
+            Simd::Avx512 => "AVX-512+FMA (16 f32 lanes)",
+            Simd::Avx2 => "AVX2+FMA (8 f32 lanes)",
+            Simd::Baseline => "baseline (compiler's default vectors)",
+        }
+    }
+}
+
 /// `c[0] + x (c[1] + x (c[2] + …))` by Horner's rule with fused multiply-adds.
 #[inline(always)]
 fn horner<const N: usize>(x: f32, c: [f32; N]) -> f32 {

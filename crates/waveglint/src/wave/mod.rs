@@ -32,13 +32,7 @@ use query::TermConstants;
 /// The vector instructions the Gabor leaf loops run with on this CPU.
 #[must_use]
 pub fn simd_level() -> &'static str {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            return "AVX2+FMA (8 f32 lanes)";
-        }
-    }
-    "baseline (compiler's default vectors)"
+    lanes::Simd::detect().describe()
 }
 
 /// Which wave-optics evaluator answers a query.

@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 
 use super::hierarchy::{Hierarchy, BLOCK};
-use super::lanes;
+use super::lanes::{self, Simd};
 use super::query::{TermConstants, CUT_SIGMAS};
 use rayon::prelude::*;
 
@@ -36,19 +36,37 @@ pub(crate) fn eval(
     out: &mut [f64],
     tables: Option<&PhaseTables>,
 ) -> u64 {
-    SCRATCH.with_borrow_mut(|s| {
+    let simd = match Simd::detect() {
+        // One wavelength without tables measured faster with the AVX2 code.
+        Simd::Avx512 if tables.is_none() && t.len() == 1 => Simd::Avx2,
+        simd => simd,
+    };
+    SCRATCH.with_borrow_mut(|s| match simd {
+        // SAFETY: `Simd::detect` reports only what the CPU runs.
         #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-                // SAFETY: the features the function is compiled for were just detected.
-                return unsafe { eval_avx2(s, hf, tree, center, t, out, tables) };
-            }
-        }
-        eval_impl(s, hf, tree, center, t, out, tables)
+        Simd::Avx512 => unsafe { eval_avx512(s, hf, tree, center, t, out, tables) },
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx2 => unsafe { eval_avx2(s, hf, tree, center, t, out, tables) },
+        _ => eval_impl::<BLOCK>(s, hf, tree, center, t, out, tables),
     })
 }
 
-/// [`eval`] compiled with AVX2 and FMA, so that the lane loops use 8-wide vectors.
+/// [`eval`] compiled with AVX-512: leaf rows go two at a time, in 16 lanes.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+unsafe fn eval_avx512(
+    s: &mut Scratch,
+    hf: &Heightfield,
+    tree: &Hierarchy,
+    center: [f64; 2],
+    t: &[TermConstants],
+    out: &mut [f64],
+    tables: Option<&PhaseTables>,
+) -> u64 {
+    eval_impl::<MAX_LANES>(s, hf, tree, center, t, out, tables)
+}
+
+/// [`eval`] compiled with AVX2 and FMA: one leaf row in 8 lanes.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn eval_avx2(
@@ -60,8 +78,16 @@ unsafe fn eval_avx2(
     out: &mut [f64],
     tables: Option<&PhaseTables>,
 ) -> u64 {
-    eval_impl(s, hf, tree, center, t, out, tables)
+    eval_impl::<BLOCK>(s, hf, tree, center, t, out, tables)
 }
+
+/// The most lanes a leaf loop uses: two rows of a leaf block, one AVX-512
+/// register of f32.
+const MAX_LANES: usize = 2 * BLOCK;
+
+/// One wavelength's lane accumulators, real and imaginary parts; lane i
+/// holds column `i % BLOCK` of the leaf (a loop of W lanes uses the first W).
+type Lanes = [[f32; MAX_LANES]; 2];
 
 /// Per-thread buffers of [`eval`], kept between queries: a renderer makes
 /// millions, and their allocations showed in the profile.
@@ -73,7 +99,7 @@ struct Scratch {
     grows: Vec<f64>,
     acc: Vec<[f64; 2]>,
     acc8: Vec<[[f64; BLOCK]; 2]>,
-    lanes: Vec<[[f32; BLOCK]; 2]>,
+    lanes: Vec<Lanes>,
     active: Vec<usize>,
     leaves: Vec<([usize; 4], [f32; 4])>,
 }
@@ -82,8 +108,10 @@ thread_local! {
     static SCRATCH: RefCell<Scratch> = RefCell::default();
 }
 
+/// [`eval`] with leaf loops `W` lanes wide (`BLOCK` or `2·BLOCK`: one or
+/// two rows of a leaf block a vector).
 #[inline(always)]
-fn eval_impl(
+fn eval_impl<const W: usize>(
     s: &mut Scratch,
     hf: &Heightfield,
     tree: &Hierarchy,
@@ -120,7 +148,7 @@ fn eval_impl(
     acc.resize(t.len(), [0.0; 2]);
     acc8.clear();
     acc8.resize(t.len(), [[0.0; BLOCK]; 2]);
-    lanes.resize(t.len(), [[0.0; BLOCK]; 2]);
+    lanes.resize(t.len(), [[0.0; MAX_LANES]; 2]);
     let mut count = 0;
     for (_, local) in periodic_copies(hf.extent(), center, r) {
         if tabled.is_some() {
@@ -137,13 +165,13 @@ fn eval_impl(
                 }
             }
             for &j in active.iter() {
-                lanes[j] = [[0.0; BLOCK]; 2];
+                lanes[j] = [[0.0; MAX_LANES]; 2];
             }
             if let Some(tb) = tabled {
                 if let Some(&([c0, _, r0, _], _)) = leaves.get(k + 1) {
                     tb.prefetch(c0, r0, table_index);
                 }
-                count += leaf_tabled(
+                count += leaf_tabled::<W>(
                     tb,
                     table_index,
                     hf,
@@ -155,15 +183,16 @@ fn eval_impl(
                     lanes,
                     axes,
                 );
-                // Σ_lanes (column factor) × (lane sum over the rows), lane by
-                // lane into f64 accumulators.
+                // Σ_columns (column factor) × (sum over the rows), column by
+                // column into f64 accumulators.
                 for &j in active.iter() {
                     let (cr, ci) = axes.cols(j, range[0]);
-                    let [re, im] = &lanes[j];
+                    let [lr, li] = &lanes[j];
                     let (mut pr, mut pi) = ([0f32; BLOCK], [0f32; BLOCK]);
                     for i in 0..BLOCK {
-                        pr[i] = cr[i].mul_add(re[i], -ci[i] * im[i]);
-                        pi[i] = cr[i].mul_add(im[i], ci[i] * re[i]);
+                        let (re, im) = (lr[i] + lr[BLOCK + i], li[i] + li[BLOCK + i]);
+                        pr[i] = cr[i].mul_add(re, -ci[i] * im);
+                        pi[i] = cr[i].mul_add(im, ci[i] * re);
                     }
                     let [ar, ai] = &mut acc8[j];
                     for i in 0..BLOCK {
@@ -172,14 +201,22 @@ fn eval_impl(
                     }
                 }
             } else {
+                if let Some(&(next, _)) = leaves.get(k + 1) {
+                    prefetch_rows(hf, next);
+                }
                 let active_steps = consts
                     .progression
                     .as_ref()
                     .map_or(0, |p| p.active_steps(active));
-                count += leaf(hf, range, local, r, consts, (active, active_steps), lanes);
+                count += match &consts.progression {
+                    Some(p) if W == MAX_LANES => {
+                        leaf_pairs(hf, range, local, r, (consts, p), active_steps, lanes)
+                    }
+                    _ => leaf(hf, range, local, r, consts, (active, active_steps), lanes),
+                };
                 for &j in active.iter() {
-                    acc[j][0] += lanes[j][0].iter().sum::<f32>() as f64;
-                    acc[j][1] += lanes[j][1].iter().sum::<f32>() as f64;
+                    acc[j][0] += lane_sum(&lanes[j][0]) as f64;
+                    acc[j][1] += lane_sum(&lanes[j][1]) as f64;
                 }
             }
         }
@@ -240,6 +277,50 @@ fn leaves_meeting(
             }
         }
     }
+}
+
+/// The sum of `v`'s lanes by halving, which vectorises (an ordered sum is
+/// a serial chain of adds).
+#[inline(always)]
+fn lane_sum<const N: usize>(v: &[f32; N]) -> f32 {
+    let mut v = *v;
+    let mut n = N;
+    while n > 1 {
+        n /= 2;
+        for i in 0..n {
+            v[i] += v[i + n];
+        }
+    }
+    v[0]
+}
+
+/// Asks the cache for the heightfield rows a leaf block's texels and their
+/// central differences read, ahead of [`leaf`]: a query's rows are a
+/// heightfield row apart each, so they miss the cache wherever x_c falls.
+#[inline(always)]
+fn prefetch_rows(hf: &Heightfield, [c0, c1, r0, r1]: [usize; 4]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let (w, h) = (hf.width(), hf.height());
+        let base = hf.data().as_ptr();
+        let (first, last) = (c0.saturating_sub(1), (c1 + 1).min(w) - 1);
+        let (above, below) = (if r0 == 0 { h - 1 } else { r0 - 1 }, r1 % h);
+        for k in 0..r1 - r0 + 2 {
+            let row = match k {
+                0 => above,
+                k if k == r1 - r0 + 1 => below,
+                k => r0 + k - 1,
+            };
+            for col in [first, last] {
+                // SAFETY: SSE is part of every x86_64 target; the address
+                // lies in the heightfield, and a prefetch never faults.
+                unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(row * w + col).cast()) };
+            }
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (hf, c0, c1, r0, r1);
 }
 
 /// Whether ψ̄ lies within `grow` of `−ξ3·b` (per axis: a conservative box test).
@@ -350,6 +431,114 @@ impl Progression {
     }
 }
 
+/// One row of a leaf block as the leaf loops read it: heights, central
+/// difference slopes and a validity mask (zero past the heightfield's
+/// edge), `BLOCK` lanes.
+struct RowInputs {
+    h: [f32; BLOCK],
+    sx: [f32; BLOCK],
+    sy: [f32; BLOCK],
+    valid: [f32; BLOCK],
+}
+
+impl RowInputs {
+    /// No texels: every lane invalid.
+    const ZERO: Self = Self {
+        h: [0.0; BLOCK],
+        sx: [0.0; BLOCK],
+        sy: [0.0; BLOCK],
+        valid: [0.0; BLOCK],
+    };
+
+    /// Row `row`, columns `c0..c1`, with periodic neighbours.
+    #[inline(always)]
+    fn read(hf: &Heightfield, row: usize, [c0, c1]: [usize; 2]) -> Self {
+        let (w, hh) = (hf.width(), hf.height());
+        let data = hf.data();
+        let inv_2l = (0.5 / hf.texel()) as f32;
+        let up = if row + 1 == hh { 0 } else { row + 1 };
+        let down = if row == 0 { hh - 1 } else { row - 1 };
+        let (cur, up, down) = (
+            &data[row * w..][..w],
+            &data[up * w..][..w],
+            &data[down * w..][..w],
+        );
+        let mut x = Self::ZERO;
+        // A full-width block away from the left and right edges needs no wrap-around.
+        if c1 - c0 == BLOCK && c0 > 0 && c1 < w {
+            #[inline(always)]
+            fn row8(v: &[f32], start: usize) -> [f32; BLOCK] {
+                v[start..start + BLOCK].try_into().expect("BLOCK wide")
+            }
+            let (left, right) = (row8(cur, c0 - 1), row8(cur, c0 + 1));
+            let (u, d) = (row8(up, c0), row8(down, c0));
+            x.h = row8(cur, c0);
+            for i in 0..BLOCK {
+                x.sx[i] = (right[i] - left[i]) * inv_2l;
+                x.sy[i] = (u[i] - d[i]) * inv_2l;
+            }
+            x.valid = [1.0; BLOCK];
+        } else {
+            for (i, col) in (c0..c1).enumerate() {
+                let right = if col + 1 == w { 0 } else { col + 1 };
+                let left = if col == 0 { w - 1 } else { col - 1 };
+                x.h[i] = cur[col];
+                x.sx[i] = (cur[right] - cur[left]) * inv_2l;
+                x.sy[i] = (up[col] - down[col]) * inv_2l;
+                x.valid[i] = 1.0;
+            }
+        }
+        x
+    }
+}
+
+/// The wavelength-independent parts of a row's (or rows') terms, per lane:
+/// the exponents of the position weight and of the directional Gaussian
+/// (before its per-wavelength factor), the path length and the weight
+/// (ξ2 inside the disc, else 0).
+struct TermInputs<const W: usize> {
+    e_pos: [f32; W],
+    e_dir: [f32; W],
+    path: [f32; W],
+    weight: [f32; W],
+}
+
+impl<const W: usize> TermInputs<W> {
+    /// The parts of the texels with heights `h`, slopes `sx`, `sy`, mask
+    /// `valid` and offsets from x_c `(dx0 + (i % BLOCK) l, dy_i)`; counts
+    /// the texels inside the disc into `count`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn new(
+        c: &LeafConstants,
+        [h, sx, sy, valid, dy]: [&[f32; W]; 5],
+        (dx0, lf): (f32, f32),
+        r2: f32,
+        count: &mut [f32; W],
+    ) -> Self {
+        let [px, py, _] = c.psi;
+        let mut t = Self {
+            e_pos: [0.0; W],
+            e_dir: [0.0; W],
+            path: [0.0; W],
+            weight: [0.0; W],
+        };
+        for i in 0..W {
+            let dx = dx0 + (i % BLOCK) as f32 * lf;
+            let d2 = dx * dx + dy[i] * dy[i];
+            let inside = if d2 <= r2 { valid[i] } else { 0.0 };
+            count[i] += inside;
+            let ex = px + c.xi3 * sx[i];
+            let ey = py + c.xi3 * sy[i];
+            t.e_pos[i] = -d2 * c.k_pos;
+            t.e_dir[i] = -(ex * ex + ey * ey);
+            t.path[i] = -(c.xi3 * h[i] + px * dx + py * dy[i]);
+            t.weight[i] = inside * (c.xi2[0] - c.xi2[1] * sx[i] - c.xi2[2] * sy[i]);
+        }
+        t
+    }
+}
+
 /// Adds the terms of one leaf block's texels within `r` of `center` to the
 /// lane accumulators of each wavelength in `active`; returns how many texels
 /// it evaluated. Rows go eight texels at a time: the wavelength-independent
@@ -365,74 +554,27 @@ fn leaf(
     r: f64,
     c: &LeafConstants,
     (active, active_steps): (&[usize], u64),
-    lanes: &mut [[[f32; BLOCK]; 2]],
+    lanes: &mut [Lanes],
 ) -> u64 {
-    let (w, hh) = (hf.width(), hf.height());
-    let data = hf.data();
     let l = hf.texel();
     let lf = l as f32;
-    let inv_2l = (0.5 / l) as f32;
     let r2 = (r * r) as f32;
     let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
-    let [px, py, _] = c.psi;
-    // A full-width block away from the left and right edges needs no wrap-around.
-    let interior = c1 - c0 == BLOCK && c0 > 0 && c1 < w;
-    let mut count = 0f32;
-    let mut pairs = RowPairs::default();
+    let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
+    let mut count = [0f32; BLOCK];
+    let mut pairs = RowPairs::<BLOCK>::default();
     for row in r0..r1 {
         let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
         // Skip rows whose nearest texel centre misses the disc.
-        let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
         if nearest * nearest + dy * dy > r2 {
             continue;
         }
-        let up = if row + 1 == hh { 0 } else { row + 1 };
-        let down = if row == 0 { hh - 1 } else { row - 1 };
-        let (cur, up, down) = (
-            &data[row * w..][..w],
-            &data[up * w..][..w],
-            &data[down * w..][..w],
-        );
-        let (mut h, mut sx, mut sy, mut valid) =
-            ([0f32; BLOCK], [0f32; BLOCK], [0f32; BLOCK], [0f32; BLOCK]);
-        if interior {
-            let row8 = |v: &[f32], start: usize| -> [f32; BLOCK] {
-                v[start..start + BLOCK].try_into().expect("BLOCK wide")
-            };
-            let (left, right) = (row8(cur, c0 - 1), row8(cur, c0 + 1));
-            let (u, d) = (row8(up, c0), row8(down, c0));
-            h = row8(cur, c0);
-            for i in 0..BLOCK {
-                sx[i] = (right[i] - left[i]) * inv_2l;
-                sy[i] = (u[i] - d[i]) * inv_2l;
-            }
-            valid = [1.0; BLOCK];
-        } else {
-            for (i, col) in (c0..c1).enumerate() {
-                let right = if col + 1 == w { 0 } else { col + 1 };
-                let left = if col == 0 { w - 1 } else { col - 1 };
-                h[i] = cur[col];
-                sx[i] = (cur[right] - cur[left]) * inv_2l;
-                sy[i] = (up[col] - down[col]) * inv_2l;
-                valid[i] = 1.0;
-            }
-        }
-        let (mut e_pos, mut e_dir, mut path, mut weight) =
-            ([0f32; BLOCK], [0f32; BLOCK], [0f32; BLOCK], [0f32; BLOCK]);
-        for i in 0..BLOCK {
-            let dx = dx0 + i as f32 * lf;
-            let d2 = dx * dx + dy * dy;
-            let inside = if d2 <= r2 { valid[i] } else { 0.0 };
-            count += inside;
-            let ex = px + c.xi3 * sx[i];
-            let ey = py + c.xi3 * sy[i];
-            e_pos[i] = -d2 * c.k_pos;
-            e_dir[i] = -(ex * ex + ey * ey);
-            path[i] = -(c.xi3 * h[i] + px * dx + py * dy);
-            weight[i] = inside * (c.xi2[0] - c.xi2[1] * sx[i] - c.xi2[2] * sy[i]);
-        }
+        let x = RowInputs::read(hf, row, [c0, c1]);
+        let dy = [dy; BLOCK];
+        let inputs = [&x.h, &x.sx, &x.sy, &x.valid, &dy];
+        let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
         if let Some(p) = &c.progression {
-            let st = StepStart::from_paths(p, c, &e_pos, &e_dir, &path, &weight);
+            let st = StepStart::from_paths(p, c, &t);
             pairs.push(p, active_steps, st, lanes);
             continue;
         }
@@ -440,8 +582,8 @@ fn leaf(
             let (inv_lambda, dir_factor) = (c.inv_lambda[j], c.dir_factor[j]);
             let [re, im] = &mut lanes[j];
             for i in 0..BLOCK {
-                let amp = weight[i] * lanes::exp(dir_factor.mul_add(e_dir[i], e_pos[i]));
-                let (s, co) = lanes::sin_cos_turns(path[i] * inv_lambda);
+                let amp = t.weight[i] * lanes::exp(dir_factor.mul_add(t.e_dir[i], t.e_pos[i]));
+                let (s, co) = lanes::sin_cos_turns(t.path[i] * inv_lambda);
                 re[i] = amp.mul_add(co, re[i]);
                 im[i] = amp.mul_add(s, im[i]);
             }
@@ -450,35 +592,99 @@ fn leaf(
     if let Some(p) = &c.progression {
         pairs.finish(p, active_steps, lanes);
     }
-    count as u64
+    lane_sum(&count) as u64
 }
 
-/// The state of a row's [`Progression`] at its first step, per lane: the
-/// term `z = amp_0 e^{−i2πp k_0}`, the step phasor `s = e^{−i2πpΔ}` and the
-/// amplitude ratios `rho = ρ_1` and `q`.
-struct StepStart {
-    z: [[f32; BLOCK]; 2],
-    s: [[f32; BLOCK]; 2],
-    rho: [f32; BLOCK],
-    q: [f32; BLOCK],
+/// The lanes of `x` then those of `y`, joined in registers: halves stored
+/// apart and loaded whole would stall the store forwarding.
+#[inline(always)]
+fn join(x: &[f32; BLOCK], y: &[f32; BLOCK]) -> [f32; MAX_LANES] {
+    std::array::from_fn(|i| if i < BLOCK { x[i] } else { y[i - BLOCK] })
 }
 
-impl StepStart {
-    /// The start from a row's path lengths `p` (in µm, the phase is
-    /// `−2πp/λ`), amplitude exponents and weights, by sine/cosine pairs.
+/// [`leaf`] for wavenumbers in progression with rows two at a time, in
+/// `2·BLOCK` lanes (AVX-512): the recurrences' chains then fill a register
+/// each. Pairs whose rows both miss the disc are skipped.
+#[inline(always)]
+fn leaf_pairs(
+    hf: &Heightfield,
+    [c0, c1, r0, r1]: [usize; 4],
+    center: [f64; 2],
+    r: f64,
+    (c, p): (&LeafConstants, &Progression),
+    active_steps: u64,
+    lanes: &mut [Lanes],
+) -> u64 {
+    let l = hf.texel();
+    let lf = l as f32;
+    let r2 = (r * r) as f32;
+    let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
+    let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
+    let mut count = [0f32; MAX_LANES];
+    let mut pairs = RowPairs::<MAX_LANES>::default();
+    for first in (r0..r1).step_by(2) {
+        // A row past the block or missing the disc gives invalid lanes.
+        let inside = |row: usize, dy: f32| row < r1 && nearest * nearest + dy * dy <= r2;
+        let dys = [first, first + 1].map(|row| ((row as f64 + 0.5) * l - center[1]) as f32);
+        let (in_a, in_b) = (inside(first, dys[0]), inside(first + 1, dys[1]));
+        if !(in_a || in_b) {
+            continue;
+        }
+        let a = (in_a, dys[0]);
+        let b = (in_b, dys[1]);
+        let read = |(inside, dy): (bool, f32), row: usize| {
+            if inside {
+                (RowInputs::read(hf, row, [c0, c1]), dy)
+            } else {
+                (RowInputs::ZERO, 0.0)
+            }
+        };
+        let (a, b) = (read(a, first), read(b, first + 1));
+        let (h, sx, sy, valid) = (
+            join(&a.0.h, &b.0.h),
+            join(&a.0.sx, &b.0.sx),
+            join(&a.0.sy, &b.0.sy),
+            join(&a.0.valid, &b.0.valid),
+        );
+        let dy = join(&[a.1; BLOCK], &[b.1; BLOCK]);
+        let inputs = [&h, &sx, &sy, &valid, &dy];
+        let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
+        pairs.push(p, active_steps, StepStart::from_paths(p, c, &t), lanes);
+    }
+    pairs.finish(p, active_steps, lanes);
+    lane_sum(&count) as u64
+}
+
+/// The state of a group of rows' [`Progression`] at its first step, per
+/// lane: the term `z = amp_0 e^{−i2πp k_0}`, the step phasor
+/// `s = e^{−i2πpΔ}` and the amplitude ratios `rho = ρ_1` and `q`.
+struct StepStart<const W: usize> {
+    z: [[f32; W]; 2],
+    s: [[f32; W]; 2],
+    rho: [f32; W],
+    q: [f32; W],
+}
+
+impl<const W: usize> StepStart<W> {
+    /// The start from the path lengths (in µm, the phase is `−2πp/λ`),
+    /// amplitude exponents and weights of a group of rows, by sine/cosine pairs.
     #[inline(always)]
-    fn from_paths(
-        pr: &Progression,
-        c: &LeafConstants,
-        e_pos: &[f32; BLOCK],
-        e_dir: &[f32; BLOCK],
-        path: &[f32; BLOCK],
-        weight: &[f32; BLOCK],
-    ) -> Self {
+    fn from_paths(pr: &Progression, c: &LeafConstants, t: &TermInputs<W>) -> Self {
+        let TermInputs {
+            e_pos,
+            e_dir,
+            path,
+            weight,
+        } = t;
         let o0 = pr.order[0];
         let (k0, df0) = (c.inv_lambda[o0], c.dir_factor[o0]);
-        let mut st = Self::zero();
-        for i in 0..BLOCK {
+        let mut st = Self {
+            z: [[0.0; W]; 2],
+            s: [[0.0; W]; 2],
+            rho: [0.0; W],
+            q: [0.0; W],
+        };
+        for i in 0..W {
             let amp = weight[i] * lanes::exp(df0.mul_add(e_dir[i], e_pos[i]));
             let (s, co) = lanes::sin_cos_turns(path[i] * k0);
             st.z[0][i] = amp * co;
@@ -491,28 +697,19 @@ impl StepStart {
         }
         st
     }
-
-    fn zero() -> Self {
-        Self {
-            z: [[0.0; BLOCK]; 2],
-            s: [[0.0; BLOCK]; 2],
-            rho: [0.0; BLOCK],
-            q: [0.0; BLOCK],
-        }
-    }
 }
 
-/// The terms of `N` rows for the wavelengths of a [`Progression`] by its
-/// recurrences from `st`, summed into the lanes of the steps set in
+/// The terms of `N` groups of rows for the wavelengths of a [`Progression`]
+/// by its recurrences from `st`, summed into the lanes of the steps set in
 /// `active_steps` (bit j: step j); steps past the last active one are not
-/// computed. Each row's recurrence is a serial chain of complex multiplies,
-/// so rows go two at a time: independent chains in flight.
+/// computed. Each group's recurrence is a serial chain of complex
+/// multiplies, so groups go two at a time: independent chains in flight.
 #[inline(always)]
-fn steps<const N: usize>(
+fn steps<const W: usize, const N: usize>(
     p: &Progression,
     active_steps: u64,
-    mut st: [StepStart; N],
-    lanes: &mut [[[f32; BLOCK]; 2]],
+    mut st: [StepStart<W>; N],
+    lanes: &mut [Lanes],
 ) {
     if active_steps == 0 {
         return;
@@ -520,14 +717,14 @@ fn steps<const N: usize>(
     let last = 63 - active_steps.leading_zeros() as usize;
     for (step, &o) in p.order[..=last].iter().enumerate() {
         if step > 0 {
-            for row in st.iter_mut() {
+            for group in st.iter_mut() {
                 let StepStart {
                     z: [zr, zi],
                     s: [sr, si],
                     rho,
                     q,
-                } = row;
-                for i in 0..BLOCK {
+                } = group;
+                for i in 0..W {
                     let (wr, wi) = (rho[i] * sr[i], rho[i] * si[i]);
                     let r = zr[i].mul_add(wr, -zi[i] * wi);
                     zi[i] = zr[i].mul_add(wi, zi[i] * wr);
@@ -538,41 +735,40 @@ fn steps<const N: usize>(
         }
         if active_steps >> step & 1 == 1 {
             let [re, im] = &mut lanes[o];
-            for row in &st {
-                for i in 0..BLOCK {
-                    re[i] += row.z[0][i];
-                    im[i] += row.z[1][i];
+            for group in &st {
+                for i in 0..W {
+                    re[i] += group.z[0][i];
+                    im[i] += group.z[1][i];
                 }
             }
         }
     }
 }
 
-/// Rows of a leaf for [`steps`], paired.
-#[derive(Default)]
-struct RowPairs {
-    pending: Option<StepStart>,
+/// Groups of rows of a leaf for [`steps`], paired.
+struct RowPairs<const W: usize> {
+    pending: Option<StepStart<W>>,
 }
 
-impl RowPairs {
-    /// Queues a row's start; runs [`steps`] on every second.
+impl<const W: usize> Default for RowPairs<W> {
+    fn default() -> Self {
+        Self { pending: None }
+    }
+}
+
+impl<const W: usize> RowPairs<W> {
+    /// Queues a group's start; runs [`steps`] on every second.
     #[inline(always)]
-    fn push(
-        &mut self,
-        p: &Progression,
-        active_steps: u64,
-        st: StepStart,
-        lanes: &mut [[[f32; BLOCK]; 2]],
-    ) {
+    fn push(&mut self, p: &Progression, active_steps: u64, st: StepStart<W>, lanes: &mut [Lanes]) {
         match self.pending.take() {
             Some(first) => steps(p, active_steps, [first, st], lanes),
             None => self.pending = Some(st),
         }
     }
 
-    /// Runs [`steps`] on a row left over.
+    /// Runs [`steps`] on a group left over.
     #[inline(always)]
-    fn finish(self, p: &Progression, active_steps: u64, lanes: &mut [[[f32; BLOCK]; 2]]) {
+    fn finish(self, p: &Progression, active_steps: u64, lanes: &mut [Lanes]) {
         if let Some(st) = self.pending {
             steps(p, active_steps, [st], lanes);
         }
@@ -636,7 +832,7 @@ impl PhaseTables {
         let (bw, bh) = Quadtree::leaf_grid(hf);
         let stride = BLOCK2 * (2 + 2 * wl.len());
         let ks: Vec<f64> = wl.iter().map(|&lambda| -TAU * xi3 / lambda).collect();
-        let mut table = vec![0f32; bw * bh * stride];
+        let mut table = crate::memory::zeroed_in_huge_pages(bw * bh * stride);
         table
             .par_chunks_mut(bw * stride)
             .enumerate()
@@ -850,11 +1046,12 @@ impl Axes {
 /// to each active wavelength's lanes `Σ_rows q_row · amp_k · P_k`, with
 /// `amp_k = exp(−2π²σ_k²|ψ̄ + ξ3H'_k|²/λ²)`, `P_k = e^{−i2πξ3H_k/λ}` from the
 /// table and `q_row` the row's factor of [`Axes`]; lane i holds column
-/// c0 + i, whose factor the caller multiplies in once per leaf. Same texels
-/// and same disc test as [`leaf`], so the same sum to float rounding.
+/// c0 + i % BLOCK, whose factor the caller multiplies in once per leaf. Same
+/// texels and same disc test as [`leaf`], so the same sum to float rounding.
+/// Rows go `W / BLOCK` at a time: a block's rows are contiguous in the table.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn leaf_tabled(
+fn leaf_tabled<const W: usize>(
     tb: &PhaseTables,
     idx: &[usize],
     hf: &Heightfield,
@@ -863,9 +1060,10 @@ fn leaf_tabled(
     r: f64,
     c: &LeafConstants,
     active: &[usize],
-    lanes: &mut [[[f32; BLOCK]; 2]],
+    lanes: &mut [Lanes],
     axes: &Axes,
 ) -> u64 {
+    let group = W / BLOCK;
     let l = hf.texel();
     let lf = l as f32;
     let r2 = (r * r) as f32;
@@ -874,63 +1072,97 @@ fn leaf_tabled(
     let [px, py, _] = c.psi;
     // Squared column offsets; columns past the heightfield's edge never pass
     // the disc test.
-    let mut dx2 = [f32::INFINITY; BLOCK];
-    for (i, d) in dx2[..n].iter_mut().enumerate() {
-        let dx = dx0 + i as f32 * lf;
-        *d = dx * dx;
+    let mut dx2 = [f32::INFINITY; W];
+    for (i, d) in dx2.iter_mut().enumerate() {
+        if i % BLOCK < n {
+            let dx = dx0 + (i % BLOCK) as f32 * lf;
+            *d = dx * dx;
+        }
     }
     let block = tb.block(c0, r0);
-    let row8 = |part: usize, k: usize| -> &[f32; BLOCK] {
-        block[part * BLOCK2 + k * BLOCK..][..BLOCK]
+    // The table's values for the group of rows from `k` on.
+    let rows_of = |part: usize, k: usize| -> &[f32; W] {
+        block[part * BLOCK2 + k * BLOCK..][..W]
             .try_into()
-            .expect("BLOCK wide")
+            .expect("W wide")
     };
     let nearest = dx0.max(0.0).min(dx0 + (n - 1) as f32 * lf);
-    // The block's rows (index in the block, dy²) whose nearest texel centre
-    // lies in the disc.
-    let rows_in_disc = || {
-        (0..r1 - r0).filter_map(move |k| {
-            let dy = (((r0 + k) as f64 + 0.5) * l - center[1]) as f32;
-            let dy2 = dy * dy;
-            (nearest * nearest + dy2 <= r2).then_some((k, dy2))
-        })
-    };
+    // dy² per lane of the group of rows from `k` on (∞ past the block's last
+    // row), if a row's nearest texel centre lies in the disc. Functions, not
+    // closures, so that they inherit the caller's target features.
+    #[inline(always)]
+    fn group_dy2<const W: usize>(
+        k: usize,
+        [r0, r1]: [usize; 2],
+        (l, y): (f64, f64),
+        nearest2: f32,
+        r2: f32,
+    ) -> Option<[f32; W]> {
+        let mut dy2 = [f32::INFINITY; W];
+        let mut any = false;
+        for sub in 0..W / BLOCK {
+            if k + sub < r1 - r0 {
+                let dy = (((r0 + k + sub) as f64 + 0.5) * l - y) as f32;
+                let d = dy * dy;
+                any |= nearest2 + d <= r2;
+                dy2[sub * BLOCK..][..BLOCK].fill(d);
+            }
+        }
+        any.then_some(dy2)
+    }
+    // The row factors of the group of rows from `k` on, per lane (zero past
+    // the block's last row, where no texel is inside).
+    #[inline(always)]
+    fn row_factors<const W: usize>(rows: &[[f32; 2]], k: usize) -> ([f32; W], [f32; W]) {
+        let (mut qr, mut qi) = ([0f32; W], [0f32; W]);
+        for sub in 0..W / BLOCK {
+            let [a, b] = rows.get(k + sub).copied().unwrap_or([0.0; 2]);
+            qr[sub * BLOCK..][..BLOCK].fill(a);
+            qi[sub * BLOCK..][..BLOCK].fill(b);
+        }
+        (qr, qi)
+    }
+    let dy2_of = |k: usize| group_dy2::<W>(k, [r0, r1], (l, center[1]), nearest * nearest, r2);
     // Per lane, so that the count is no serial chain through the rows.
-    let mut count = [0f32; BLOCK];
+    let mut count = [0f32; W];
     if let &[j] = active {
         // One wavelength: one pass, the exponent's factors folded into the
         // slopes' (2^{−|a(ψ̄ + ξ3H')|²} with a² = 2π²σ_k² log₂e/λ²).
         let a = (c.dir_factor[j] * std::f32::consts::LOG2_E).sqrt();
         let (ax, bx, ay, by) = (a * c.xi3, a * px, a * c.xi3, a * py);
-        let rows = axes.rows(j, r0);
         let (part_re, part_im) = (2 + 2 * idx[j], 3 + 2 * idx[j]);
-        let (mut re, mut im) = ([0f32; BLOCK], [0f32; BLOCK]);
-        for (k, dy2) in rows_in_disc() {
-            let [qr, qi] = rows[k];
-            let (sx, sy) = (row8(0, k), row8(1, k));
-            let (pr, pi) = (row8(part_re, k), row8(part_im, k));
-            for i in 0..BLOCK {
+        let rows = axes.rows(j, r0);
+        let (mut re, mut im) = ([0f32; W], [0f32; W]);
+        for k in (0..BLOCK / group).map(|g| g * group) {
+            let Some(dy2) = dy2_of(k) else { continue };
+            let (qr, qi) = row_factors::<W>(rows, k);
+            let (sx, sy) = (rows_of(0, k), rows_of(1, k));
+            let (pr, pi) = (rows_of(part_re, k), rows_of(part_im, k));
+            for i in 0..W {
                 let ex = ax.mul_add(sx[i], bx);
                 let ey = ay.mul_add(sy[i], by);
-                let inside = if dx2[i] + dy2 <= r2 { 1.0 } else { 0.0 };
+                let inside = if dx2[i] + dy2[i] <= r2 { 1.0 } else { 0.0 };
                 count[i] += inside;
                 let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
-                add_rotated(&mut re[i], &mut im[i], [qr, qi], amp, [pr[i], pi[i]]);
+                add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
             }
         }
-        lanes[j] = [re, im];
-        return count.iter().sum::<f32>() as u64;
+        lanes[j][0][..W].copy_from_slice(&re);
+        lanes[j][1][..W].copy_from_slice(&im);
+        return lane_sum(&count) as u64;
     }
-    // Several: first the wavelength-independent part of every kept row, then
-    // each wavelength over the kept rows with its accumulators in registers.
+    // Several: first the wavelength-independent part of every kept group,
+    // then each wavelength over the kept groups with its accumulators in
+    // registers.
     let mut kept = [0usize; BLOCK];
     let mut n_kept = 0;
-    let (mut e_dir, mut inside) = ([[0f32; BLOCK]; BLOCK], [[0f32; BLOCK]; BLOCK]);
-    for (k, dy2) in rows_in_disc() {
-        let (sx, sy) = (row8(0, k), row8(1, k));
+    let (mut e_dir, mut inside) = ([[0f32; W]; BLOCK], [[0f32; W]; BLOCK]);
+    for k in (0..BLOCK / group).map(|g| g * group) {
+        let Some(dy2) = dy2_of(k) else { continue };
+        let (sx, sy) = (rows_of(0, k), rows_of(1, k));
         let (e_dir, inside) = (&mut e_dir[n_kept], &mut inside[n_kept]);
-        for i in 0..BLOCK {
-            inside[i] = if dx2[i] + dy2 <= r2 { 1.0 } else { 0.0 };
+        for i in 0..W {
+            inside[i] = if dx2[i] + dy2[i] <= r2 { 1.0 } else { 0.0 };
             count[i] += inside[i];
             let ex = px + c.xi3 * sx[i];
             let ey = py + c.xi3 * sy[i];
@@ -941,22 +1173,23 @@ fn leaf_tabled(
     }
     for &j in active {
         let dir_factor = c.dir_factor[j];
-        let rows = axes.rows(j, r0);
         let (part_re, part_im) = (2 + 2 * idx[j], 3 + 2 * idx[j]);
-        let (mut re, mut im) = ([0f32; BLOCK], [0f32; BLOCK]);
+        let rows = axes.rows(j, r0);
+        let (mut re, mut im) = ([0f32; W], [0f32; W]);
         for m in 0..n_kept {
             let k = kept[m];
-            let [qr, qi] = rows[k];
-            let (pr, pi) = (row8(part_re, k), row8(part_im, k));
+            let (qr, qi) = row_factors::<W>(rows, k);
+            let (pr, pi) = (rows_of(part_re, k), rows_of(part_im, k));
             let (e_dir, inside) = (&e_dir[m], &inside[m]);
-            for i in 0..BLOCK {
+            for i in 0..W {
                 let amp = inside[i] * lanes::exp(dir_factor * e_dir[i]);
-                add_rotated(&mut re[i], &mut im[i], [qr, qi], amp, [pr[i], pi[i]]);
+                add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
             }
         }
-        lanes[j] = [re, im];
+        lanes[j][0][..W].copy_from_slice(&re);
+        lanes[j][1][..W].copy_from_slice(&im);
     }
-    count.iter().sum::<f32>() as u64
+    lane_sum(&count) as u64
 }
 
 /// `(re, im) += q · amp · p` for complex `q` and `p` and real `amp`: a
@@ -968,4 +1201,78 @@ fn add_rotated(re: &mut f32, im: &mut f32, [qr, qi]: [f32; 2], amp: f32, [pr, pi
     *re = (-qi).mul_add(ti, *re);
     *im = qr.mul_add(ti, *im);
     *im = qi.mul_add(tr, *im);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::heightfield::Isotropic;
+    use crate::optics::{Direction, Model};
+    use crate::wave::{Query, WaveSettings};
+
+    /// The one-row (AVX2) and two-row (AVX-512) leaf loops give the same
+    /// sums to float rounding, whatever this CPU dispatches to: one
+    /// wavelength with and without tables, several with tables, and
+    /// wavenumbers in progression (the recurrences), on a surface whose odd
+    /// size leaves partial blocks at the edges, with discs that wrap.
+    #[test]
+    fn lane_widths_agree() {
+        let hf = Isotropic {
+            rms_height: 0.3,
+            correlation: 6.0,
+        }
+        .generate(84, 76, 1.0, 3)
+        .unwrap();
+        let tree = Hierarchy::build(&hf);
+        let settings = WaveSettings {
+            model: Model::Rohs,
+            coherence: 6.0,
+        };
+        let (k_lo, k_hi) = (1.0 / 0.8, 1.0 / 0.4);
+        let progression: Vec<f64> = (0..8)
+            .map(|j| 1.0 / (k_lo + (k_hi - k_lo) * (j as f64 + 0.5) / 8.0))
+            .collect();
+        let single = [0.5];
+        let tabled = PhaseTables::build(&hf, 2.0, &[0.5, 0.6, 0.7]);
+        let cases: [(&[f64], Option<&PhaseTables>); 4] = [
+            (&single, None),
+            (&single, Some(&tabled)),
+            (&[0.5, 0.6, 0.7], Some(&tabled)),
+            (&progression, None),
+        ];
+        let mut compared = 0;
+        for (k, &(wavelengths, tables)) in cases.iter().enumerate() {
+            for (m, center) in [[3.0, 70.0], [40.2, 37.9], [83.0, 1.0]]
+                .into_iter()
+                .enumerate()
+            {
+                let (ix, iy) = (0.1 * m as f64 - 0.1, 0.2);
+                let q = |wavelength| Query {
+                    center,
+                    incident: Direction::from_xy(ix, iy).unwrap(),
+                    outgoing: Direction::from_xy(-ix + 0.05 * k as f64, -iy - 0.03).unwrap(),
+                    wavelength,
+                };
+                let t: Vec<TermConstants> = wavelengths
+                    .iter()
+                    .map(|&l| TermConstants::new(&q(l), &settings, hf.texel()))
+                    .collect();
+                let (mut narrow, mut wide) = (vec![0.0; t.len()], vec![0.0; t.len()]);
+                let mut s = Scratch::default();
+                let n8 = eval_impl::<BLOCK>(&mut s, &hf, &tree, center, &t, &mut narrow, tables);
+                let n16 = eval_impl::<MAX_LANES>(&mut s, &hf, &tree, center, &t, &mut wide, tables);
+                assert_eq!(n8, n16);
+                assert!(n8 > 100, "case {k}: {n8} kernels");
+                let scale = narrow.iter().cloned().fold(0.0, f64::max);
+                for (a, b) in narrow.iter().zip(&wide) {
+                    assert!(
+                        (a - b).abs() <= 1e-4 * scale,
+                        "case {k}, centre {center:?}: {a} vs {b}"
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert_eq!(compared, 3 * (1 + 1 + 3 + 8));
+    }
 }
