@@ -144,6 +144,7 @@ fn eval_impl<const W: usize>(
     );
     let grow_max = grows.iter().cloned().fold(0.0, f64::max);
     consts.set(t);
+    debug_assert!(t.iter().all(|tj| tj.psi == t0.psi && tj.xi3 == t0.xi3));
     acc.clear();
     acc.resize(t.len(), [0.0; 2]);
     acc8.clear();
@@ -158,12 +159,10 @@ fn eval_impl<const W: usize>(
         // leaf's data while it evaluates the one before.
         leaves_meeting(hf, tree, local, r, t0, grow_max, leaves);
         for (k, &(range, b)) in leaves.iter().enumerate() {
+            // The wavelengths share ψ̄ and ξ3, so one distance serves all.
+            let excess = box_excess(t0, b);
             active.clear();
-            for (j, (tj, &grow)) in t.iter().zip(grows.iter()).enumerate() {
-                if direction_meets_box(tj, b, grow) {
-                    active.push(j);
-                }
-            }
+            active.extend((0..t.len()).filter(|&j| excess <= grows[j]));
             for &j in active.iter() {
                 lanes[j] = [[0.0; MAX_LANES]; 2];
             }
@@ -207,7 +206,7 @@ fn eval_impl<const W: usize>(
                 let active_steps = consts
                     .progression
                     .as_ref()
-                    .map_or(0, |p| p.active_steps(active));
+                    .map_or(0, |p| p.active_steps(|j| excess <= grows[j]));
                 count += match &consts.progression {
                     Some(p) if W == MAX_LANES => {
                         leaf_pairs(hf, range, local, r, (consts, p), active_steps, lanes)
@@ -326,11 +325,19 @@ fn prefetch_rows(hf: &Heightfield, [c0, c1, r0, r1]: [usize; 4]) {
 /// Whether ψ̄ lies within `grow` of `−ξ3·b` (per axis: a conservative box test).
 #[inline]
 fn direction_meets_box(t: &TermConstants, b: [f32; 4], grow: f64) -> bool {
+    box_excess(t, b) <= grow
+}
+
+/// How far ψ̄ lies outside the box `−ξ3·b` along the farther axis (≤ 0
+/// inside), for ξ3 > 0: [`direction_meets_box`] with every `grow` at once.
+#[inline]
+fn box_excess(t: &TermConstants, b: [f32; 4]) -> f64 {
     let (x3, p) = (t.xi3, t.psi);
-    p[0] >= -x3 * b[1] as f64 - grow
-        && p[0] <= -x3 * b[0] as f64 + grow
-        && p[1] >= -x3 * b[3] as f64 - grow
-        && p[1] <= -x3 * b[2] as f64 + grow
+    let b = b.map(|v| x3 * v as f64);
+    (-b[1] - p[0])
+        .max(p[0] + b[0])
+        .max(-b[3] - p[1])
+        .max(p[1] + b[2])
 }
 
 /// The per-query constants of the leaf loops in f32.
@@ -408,13 +415,13 @@ impl Progression {
                 .all(|(j, &o)| (t[o].inv_lambda - (k0 + j as f64 * step)).abs() <= 1e-9 * k0)
     }
 
-    /// The steps whose terms are in `active`, as bits.
-    fn active_steps(&self, active: &[usize]) -> u64 {
+    /// The steps whose terms are active, as bits.
+    #[inline(always)]
+    fn active_steps(&self, active: impl Fn(usize) -> bool) -> u64 {
         self.order
             .iter()
             .enumerate()
-            .filter(|&(_, o)| active.contains(o))
-            .fold(0, |bits, (step, _)| bits | 1 << step)
+            .fold(0, |bits, (step, &o)| bits | (active(o) as u64) << step)
     }
 
     /// The recurrences' constants for the progression `order` of `t`.
@@ -599,7 +606,10 @@ fn leaf(
 /// apart and loaded whole would stall the store forwarding.
 #[inline(always)]
 fn join(x: &[f32; BLOCK], y: &[f32; BLOCK]) -> [f32; MAX_LANES] {
-    std::array::from_fn(|i| if i < BLOCK { x[i] } else { y[i - BLOCK] })
+    let mut out = [0f32; MAX_LANES];
+    out[..BLOCK].copy_from_slice(x);
+    out[BLOCK..].copy_from_slice(y);
+    out
 }
 
 /// [`leaf`] for wavenumbers in progression with rows two at a time, in
@@ -622,7 +632,8 @@ fn leaf_pairs(
     let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
     let mut count = [0f32; MAX_LANES];
     let mut pairs = RowPairs::<MAX_LANES>::default();
-    for first in (r0..r1).step_by(2) {
+    for pair in 0..(r1 - r0).div_ceil(2) {
+        let first = r0 + 2 * pair;
         // A row past the block or missing the disc gives invalid lanes.
         let inside = |row: usize, dy: f32| row < r1 && nearest * nearest + dy * dy <= r2;
         let dys = [first, first + 1].map(|row| ((row as f64 + 0.5) * l - center[1]) as f32);
@@ -630,16 +641,18 @@ fn leaf_pairs(
         if !(in_a || in_b) {
             continue;
         }
-        let a = (in_a, dys[0]);
-        let b = (in_b, dys[1]);
-        let read = |(inside, dy): (bool, f32), row: usize| {
-            if inside {
-                (RowInputs::read(hf, row, [c0, c1]), dy)
-            } else {
-                (RowInputs::ZERO, 0.0)
-            }
-        };
-        let (a, b) = (read(a, first), read(b, first + 1));
+        // Both rows read, branch-free (the second repeats the first past the
+        // block), so that the joins stay in registers; a row outside gets
+        // invalid lanes.
+        let second = if first + 1 < r1 { first + 1 } else { first };
+        let (mut a, mut b) = (
+            RowInputs::read(hf, first, [c0, c1]),
+            RowInputs::read(hf, second, [c0, c1]),
+        );
+        let keep = |inside: bool| if inside { 1.0 } else { 0.0 };
+        a.valid = a.valid.map(|v| v * keep(in_a));
+        b.valid = b.valid.map(|v| v * keep(in_b));
+        let (a, b) = ((a, dys[0]), (b, dys[1]));
         let (h, sx, sy, valid) = (
             join(&a.0.h, &b.0.h),
             join(&a.0.sx, &b.0.sx),
