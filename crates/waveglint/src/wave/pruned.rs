@@ -97,8 +97,8 @@ struct Scratch {
     consts: LeafConstants,
     table_index: Vec<usize>,
     grows: Vec<f64>,
-    acc: Vec<[f64; 2]>,
-    acc8: Vec<[[f64; BLOCK]; 2]>,
+    /// Per wavelength, f64 sums of the terms by leaf column (real, imaginary).
+    acc: Vec<[[f64; BLOCK]; 2]>,
     lanes: Vec<Lanes>,
     active: Vec<usize>,
     leaves: Vec<([usize; 4], [f32; 4])>,
@@ -127,7 +127,6 @@ fn eval_impl<const W: usize>(
         table_index,
         grows,
         acc,
-        acc8,
         lanes,
         active,
         leaves,
@@ -146,9 +145,7 @@ fn eval_impl<const W: usize>(
     consts.set(t);
     debug_assert!(t.iter().all(|tj| tj.psi == t0.psi && tj.xi3 == t0.xi3));
     acc.clear();
-    acc.resize(t.len(), [0.0; 2]);
-    acc8.clear();
-    acc8.resize(t.len(), [[0.0; BLOCK]; 2]);
+    acc.resize(t.len(), [[0.0; BLOCK]; 2]);
     lanes.resize(t.len(), [[0.0; MAX_LANES]; 2]);
     let mut count = 0;
     for (_, local) in periodic_copies(hf.extent(), center, r) {
@@ -193,7 +190,7 @@ fn eval_impl<const W: usize>(
                         pr[i] = cr[i].mul_add(re, -ci[i] * im);
                         pi[i] = cr[i].mul_add(im, ci[i] * re);
                     }
-                    let [ar, ai] = &mut acc8[j];
+                    let [ar, ai] = &mut acc[j];
                     for i in 0..BLOCK {
                         ar[i] += pr[i] as f64;
                         ai[i] += pi[i] as f64;
@@ -213,19 +210,22 @@ fn eval_impl<const W: usize>(
                     }
                     _ => leaf(hf, range, local, r, consts, (active, active_steps), lanes),
                 };
+                // Column by column into f64, as the tabled loop does: no
+                // horizontal sum per leaf.
                 for &j in active.iter() {
-                    acc[j][0] += lane_sum(&lanes[j][0]) as f64;
-                    acc[j][1] += lane_sum(&lanes[j][1]) as f64;
+                    for (a, l) in acc[j].iter_mut().zip(&lanes[j]) {
+                        let folded: [f32; BLOCK] = std::array::from_fn(|i| l[i] + l[BLOCK + i]);
+                        for i in 0..BLOCK {
+                            a[i] += folded[i] as f64;
+                        }
+                    }
                 }
             }
         }
     }
-    for (a, a8) in acc.iter_mut().zip(acc8.iter()) {
-        a[0] += a8[0].iter().sum::<f64>();
-        a[1] += a8[1].iter().sum::<f64>();
-    }
     for ((o, a), tj) in out.iter_mut().zip(acc.iter()).zip(t) {
-        *o = tj.xi1 * tj.norm2 * (a[0] * a[0] + a[1] * a[1]);
+        let [re, im] = a.map(|column| column.iter().sum::<f64>());
+        *o = tj.xi1 * tj.norm2 * (re * re + im * im);
     }
     count
 }
