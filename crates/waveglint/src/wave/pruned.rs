@@ -449,14 +449,6 @@ struct RowInputs {
 }
 
 impl RowInputs {
-    /// No texels: every lane invalid.
-    const ZERO: Self = Self {
-        h: [0.0; BLOCK],
-        sx: [0.0; BLOCK],
-        sy: [0.0; BLOCK],
-        valid: [0.0; BLOCK],
-    };
-
     /// Row `row`, columns `c0..c1`, with periodic neighbours.
     #[inline(always)]
     fn read(hf: &Heightfield, row: usize, [c0, c1]: [usize; 2]) -> Self {
@@ -470,7 +462,12 @@ impl RowInputs {
             &data[up * w..][..w],
             &data[down * w..][..w],
         );
-        let mut x = Self::ZERO;
+        let mut x = Self {
+            h: [0.0; BLOCK],
+            sx: [0.0; BLOCK],
+            sy: [0.0; BLOCK],
+            valid: [0.0; BLOCK],
+        };
         // A full-width block away from the left and right edges needs no wrap-around.
         if c1 - c0 == BLOCK && c0 > 0 && c1 < w {
             #[inline(always)]
@@ -634,7 +631,6 @@ fn leaf_pairs(
     let mut pairs = RowPairs::<MAX_LANES>::default();
     for pair in 0..(r1 - r0).div_ceil(2) {
         let first = r0 + 2 * pair;
-        // A row past the block or missing the disc gives invalid lanes.
         let inside = |row: usize, dy: f32| row < r1 && nearest * nearest + dy * dy <= r2;
         let dys = [first, first + 1].map(|row| ((row as f64 + 0.5) * l - center[1]) as f32);
         let (in_a, in_b) = (inside(first, dys[0]), inside(first + 1, dys[1]));
@@ -642,8 +638,8 @@ fn leaf_pairs(
             continue;
         }
         // Both rows read, branch-free (the second repeats the first past the
-        // block), so that the joins stay in registers; a row outside gets
-        // invalid lanes.
+        // block), so that the joins stay in registers; a row past the block
+        // or missing the disc gets invalid lanes.
         let second = if first + 1 < r1 { first + 1 } else { first };
         let (mut a, mut b) = (
             RowInputs::read(hf, first, [c0, c1]),
@@ -652,14 +648,13 @@ fn leaf_pairs(
         let keep = |inside: bool| if inside { 1.0 } else { 0.0 };
         a.valid = a.valid.map(|v| v * keep(in_a));
         b.valid = b.valid.map(|v| v * keep(in_b));
-        let (a, b) = ((a, dys[0]), (b, dys[1]));
         let (h, sx, sy, valid) = (
-            join(&a.0.h, &b.0.h),
-            join(&a.0.sx, &b.0.sx),
-            join(&a.0.sy, &b.0.sy),
-            join(&a.0.valid, &b.0.valid),
+            join(&a.h, &b.h),
+            join(&a.sx, &b.sx),
+            join(&a.sy, &b.sy),
+            join(&a.valid, &b.valid),
         );
-        let dy = join(&[a.1; BLOCK], &[b.1; BLOCK]);
+        let dy = join(&[dys[0]; BLOCK], &[dys[1]; BLOCK]);
         let inputs = [&h, &sx, &sy, &valid, &dy];
         let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
         pairs.push(p, active_steps, StepStart::from_paths(p, c, &t), lanes);
