@@ -12,6 +12,8 @@ use super::hierarchy::{NormalHierarchy, LEAF};
 use super::terms::{exp, Pending, TermConstants};
 use crate::heightfield::Heightfield;
 use crate::quadtree::{periodic_copies, range_meets_disc};
+#[cfg(target_arch = "x86_64")]
+use crate::wave::lanes::Simd;
 
 /// The unwrapped texel indices whose centres `(i + 0.5) l` may lie within `r` of `x`.
 fn index_range(x: f64, r: f64, l: f64) -> (i64, i64) {
@@ -99,7 +101,7 @@ pub(crate) fn brute(
 /// is skipped when it misses the disc or fails [`element_cut`].
 ///
 /// The traversal and the leaves are compiled twice, for AVX2 + FMA (detected
-/// at run time) and the baseline, so that the element test runs on 8-wide
+/// at run time by [`Simd::detect`], which `WAVEGLINT_SIMD` caps) and the baseline, so that the element test runs on 8-wide
 /// vectors where it can. Both give the same results: the test uses no fused
 /// operations, and the terms kept are evaluated in the same f64 code.
 #[must_use]
@@ -111,11 +113,9 @@ pub(crate) fn pruned(
     s: [f64; 2],
 ) -> (f64, u64) {
     #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            // SAFETY: the features the function is compiled for were just detected.
-            return unsafe { pruned_avx2(hf, tree, k, center, s) };
-        }
+    if Simd::detect() >= Simd::Avx2 {
+        // SAFETY: `Simd::detect` reports only what the CPU runs.
+        return unsafe { pruned_avx2(hf, tree, k, center, s) };
     }
     pruned_impl(hf, tree, k, center, s, ELEMENT_CUT_SIGMAS)
 }

@@ -9,15 +9,15 @@
 use std::sync::OnceLock;
 
 /// The vector instruction sets the leaf loops are compiled for, one of
-/// which is picked at run time.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// which is picked at run time; narrowest first, so that `min` caps a level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Simd {
-    /// AVX-512 (F, VL) with FMA: 16 f32 lanes, two rows of a leaf block.
-    Avx512,
-    /// AVX2 with FMA: 8 f32 lanes, one row of a leaf block.
-    Avx2,
     /// The compiler's default vectors for the target.
     Baseline,
+    /// AVX2 with FMA: 8 f32 lanes, one row of a leaf block.
+    Avx2,
+    /// AVX-512 (F, VL) with FMA: 16 f32 lanes, two rows of a leaf block.
+    Avx512,
 }
 
 impl Simd {
@@ -32,47 +32,31 @@ impl Simd {
                 Ok("baseline") => Simd::Baseline,
                 _ => Simd::Avx512,
             };
-            Self::supported()
-                .into_iter()
-                .find(|&l| l.rank() <= cap.rank())
-                .unwrap_or(Simd::Baseline)
+            Self::widest().min(cap)
         })
     }
 
-    /// The levels this CPU runs, widest first.
-    fn supported() -> Vec<Simd> {
-        let mut levels = Vec::new();
+    /// The widest level this CPU runs.
+    fn widest() -> Simd {
         #[cfg(target_arch = "x86_64")]
         {
-            let avx2 =
-                std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
-            if avx2
-                && std::is_x86_feature_detected!("avx512f")
-                && std::is_x86_feature_detected!("avx512vl")
-            {
-                levels.push(Simd::Avx512);
-            }
-            if avx2 {
-                levels.push(Simd::Avx2);
+            use std::is_x86_feature_detected as has;
+            if has!("avx2") && has!("fma") {
+                return if has!("avx512f") && has!("avx512vl") {
+                    Simd::Avx512
+                } else {
+                    Simd::Avx2
+                };
             }
         }
-        levels.push(Simd::Baseline);
-        levels
-    }
-
-    fn rank(self) -> u8 {
-        match self {
-            Simd::Avx512 => 2,
-            Simd::Avx2 => 1,
-            Simd::Baseline => 0,
-        }
+        Simd::Baseline
     }
 
     /// A line for reports: the instruction set and lanes.
     #[must_use]
     pub fn describe(self) -> &'static str {
         match self {
-            Simd::Avx512 => "AVX-512+FMA (16 f32 lanes)",
+            Simd::Avx512 => "AVX-512+FMA (16 f32 lanes; AVX2 for one untabled wavelength)",
             Simd::Avx2 => "AVX2+FMA (8 f32 lanes)",
             Simd::Baseline => "baseline (compiler's default vectors)",
         }

@@ -9,7 +9,7 @@ mod brute;
 mod fft;
 mod gabor;
 mod hierarchy;
-mod lanes;
+pub(crate) mod lanes;
 mod pruned;
 mod query;
 

@@ -305,18 +305,21 @@ fn prefetch_rows(hf: &Heightfield, [c0, c1, r0, r1]: [usize; 4]) {
         let base = hf.data().as_ptr();
         let (first, last) = (c0.saturating_sub(1), (c1 + 1).min(w) - 1);
         let (above, below) = (if r0 == 0 { h - 1 } else { r0 - 1 }, r1 % h);
-        for k in 0..r1 - r0 + 2 {
-            let row = match k {
-                0 => above,
-                k if k == r1 - r0 + 1 => below,
-                k => r0 + k - 1,
-            };
-            for col in [first, last] {
+        // A plain function: iterator chains here did not compile to a loop.
+        #[inline(always)]
+        fn fetch(base: *const f32, at: [usize; 2]) {
+            for i in at {
                 // SAFETY: SSE is part of every x86_64 target; the address
                 // lies in the heightfield, and a prefetch never faults.
-                unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(row * w + col).cast()) };
+                unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(i).cast()) };
             }
         }
+        let row = |row: usize| [row * w + first, row * w + last];
+        fetch(base, row(above));
+        for r in r0..r1 {
+            fetch(base, row(r));
+        }
+        fetch(base, row(below));
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = (hf, c0, c1, r0, r1);
