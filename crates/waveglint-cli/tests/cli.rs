@@ -321,7 +321,7 @@ fn bad_files_are_run_time_errors() {
     let nan = dir.path().join("nan.npy");
     let header = "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 4), }";
     let mut h = header.to_string();
-    while (10 + h.len() + 1) % 64 != 0 {
+    while !(10 + h.len() + 1).is_multiple_of(64) {
         h.push(' ');
     }
     h.push('\n');

@@ -66,6 +66,16 @@ impl LobeGrid {
         ]
     }
 
+    /// ω_o.x of each column and ω_o.y of each row.
+    #[must_use]
+    pub fn axes(&self) -> [Vec<f64>; 2] {
+        let n = self.resolution;
+        [
+            (0..n).map(|c| self.xy(0, c)[0]).collect(),
+            (0..n).map(|r| self.xy(r, 0)[1]).collect(),
+        ]
+    }
+
     /// The pixels (row·N + col) inside the unit disc, and their directions ω_o.
     #[must_use]
     pub fn disc_pixels(&self) -> (Vec<usize>, Vec<Direction>) {
@@ -73,7 +83,7 @@ impl LobeGrid {
         (0..n * n)
             .filter_map(|p| {
                 let [x, y] = self.xy(p / n, p % n);
-                Direction::from_xy(x, y).ok().map(|d| (p, d))
+                Direction::in_disc(x, y).map(|d| (p, d))
             })
             .unzip()
     }
@@ -125,6 +135,35 @@ impl Lobe {
         Ok(Self::scatter(grid, wavelengths, &pixels, |i, k| v[i][k]))
     }
 
+    /// f_r at each of `wavelengths` by [`WaveBrdf::eval_grid`], one grid each.
+    fn from_grids(
+        brdf: &WaveBrdf,
+        center: [f64; 2],
+        incident: Direction,
+        wavelengths: &[f64],
+        grid: LobeGrid,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Self> {
+        grid.validate()?;
+        let [xs, ys] = grid.axes();
+        let k = wavelengths.len();
+        let mut values = vec![0.0; xs.len() * ys.len() * k];
+        for (j, &l) in wavelengths.iter().enumerate() {
+            let v = brdf.eval_grid(center, incident, l, &xs, &ys)?;
+            for (p, f) in v.into_iter().enumerate() {
+                values[p * k + j] = f;
+            }
+            let pixels = xs.len() * ys.len();
+            progress((pixels * (j + 1) / k - pixels * j / k) as u64);
+        }
+        Ok(Self {
+            grid,
+            wavelengths: wavelengths.to_vec(),
+            values,
+            rgb: None,
+        })
+    }
+
     /// Places per-direction values at their pixels, zero outside the disc.
     fn scatter(
         grid: LobeGrid,
@@ -149,7 +188,9 @@ impl Lobe {
     }
 
     /// f_r of a wave-optics evaluator over `grid` at one wavelength, for fixed
-    /// x_c and ω_i. The FFT evaluator transforms the surface once for all pixels.
+    /// x_c and ω_i. The FFT evaluator transforms the surface once for all
+    /// pixels; the Gabor evaluator sums all pixels at once by
+    /// [`WaveBrdf::eval_grid`] where the model allows, unpruned.
     pub fn compute(
         brdf: &WaveBrdf,
         optics: Optics,
@@ -166,14 +207,19 @@ impl Lobe {
             progress((grid.resolution * grid.resolution) as u64);
             return Ok(Self::scatter(grid, vec![wavelength], &pixels, |i, _| v[i]));
         }
+        if optics == Optics::Wave && brdf.evaluates_grids() {
+            return Self::from_grids(brdf, center, incident, &[wavelength], grid, progress);
+        }
         Self::from_evaluator(grid, vec![wavelength], progress, |wo| {
             brdf.eval_many(optics, center, incident, wavelength, &[wo])
         })
     }
 
     /// A spectral lobe: f_r at each wavelength of `sampling` and the pixels'
-    /// linear sRGB (paper §5). The Gabor evaluator prunes once per pixel for
-    /// all wavelengths; the FFT evaluator transforms once per wavelength.
+    /// linear sRGB (paper §5). The Gabor evaluator sums one grid per
+    /// wavelength where the model allows ([`WaveBrdf::eval_grid`]), else
+    /// prunes once per pixel for all wavelengths; the FFT evaluator
+    /// transforms once per wavelength.
     pub fn compute_spectral(
         brdf: &WaveBrdf,
         optics: Optics,
@@ -193,6 +239,8 @@ impl Lobe {
                 .collect::<Result<_>>()?;
             progress((grid.resolution * grid.resolution) as u64);
             Self::scatter(grid, lambdas, &pixels, |i, k| per_lambda[k][i])
+        } else if optics == Optics::Wave && brdf.evaluates_grids() {
+            Self::from_grids(brdf, center, incident, &lambdas, grid, progress)?
         } else {
             Self::from_evaluator(grid, lambdas.clone(), progress, |wo| {
                 brdf.eval_spectral(optics, center, incident, wo, &lambdas)

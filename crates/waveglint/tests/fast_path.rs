@@ -6,7 +6,7 @@ mod common;
 
 use common::dir;
 use waveglint::heightfield::Isotropic;
-use waveglint::optics::Model;
+use waveglint::optics::{Direction, Model};
 use waveglint::wave::{Optics, Query, WaveBrdf, WaveSettings};
 
 #[test]
@@ -86,6 +86,100 @@ fn peak(brdf: &WaveBrdf, center: [f64; 2], wi: [f64; 2], wavelength: f64) -> f64
         wavelength,
     };
     brdf.eval(Optics::Wave, &q).unwrap()
+}
+
+/// Lobe grids summed as one matrix product (`WaveBrdf::eval_grid`) against
+/// the f64 brute force pixel by pixel: the same terms, every kernel of the
+/// disc, so they must agree to float rounding. Over the whole hemisphere and
+/// a narrow window, on a wrapped 100×76 surface (discs crossing the tile's
+/// corners) and a subdivided one, for both models that factor; the others
+/// are refused.
+#[test]
+fn grids_equal_the_brute_force_evaluator() {
+    let hf = Isotropic {
+        rms_height: 0.3,
+        correlation: 6.0,
+    }
+    .generate(100, 76, 1.0, 21)
+    .unwrap();
+    let mut compared = 0;
+    for (model, n) in [(Model::Rohs, 1), (Model::Ohs, 1), (Model::Rohs, 2)] {
+        let settings = WaveSettings {
+            model,
+            coherence: 6.0,
+        };
+        let brdf = WaveBrdf::subdivided(&hf, settings, n).unwrap();
+        assert!(brdf.evaluates_grids());
+        for (center, wi, wavelength) in [
+            ([50.0, 38.0], [0.2, 0.1], 0.5),
+            ([2.0, 75.5], [-0.5, 0.3], 0.42),
+            ([-30.0, 120.25], [0.0, 0.0], 0.7),
+        ] {
+            let incident = dir(wi[0], wi[1]);
+            let p = brdf
+                .eval(
+                    Optics::Brute,
+                    &Query {
+                        center,
+                        incident,
+                        outgoing: dir(-wi[0], -wi[1]),
+                        wavelength,
+                    },
+                )
+                .unwrap();
+            // 19 columns by 21 rows: neither a multiple of the tiles; 530
+            // columns: more than one chunk of columns.
+            let windows = [
+                ([0.0, 0.0], 1.0, 19, 21),
+                ([-wi[0] + 0.03, -wi[1]], 0.25, 19, 21),
+                ([-wi[0], -wi[1]], 0.3, 530, 2),
+            ];
+            for (c, h, nx, ny) in windows {
+                let axis = |c: f64, k: usize| -> Vec<f64> {
+                    (0..k)
+                        .map(|j| c + h * (2.0 * j as f64 / (k - 1) as f64 - 1.0))
+                        .collect()
+                };
+                let (xs, ys) = (axis(c[0], nx), axis(c[1], ny));
+                let grid = brdf
+                    .eval_grid(center, incident, wavelength, &xs, &ys)
+                    .unwrap();
+                for (i, &y) in ys.iter().enumerate() {
+                    for (j, &x) in xs.iter().enumerate() {
+                        let a = grid[i * xs.len() + j];
+                        let Ok(outgoing) = Direction::from_xy(x, y) else {
+                            assert_eq!(a, 0.0);
+                            continue;
+                        };
+                        let q = Query {
+                            center,
+                            incident,
+                            outgoing,
+                            wavelength,
+                        };
+                        let b = brdf.eval(Optics::Brute, &q).unwrap();
+                        compared += 1;
+                        assert!(
+                            fields_agree(a, b, p),
+                            "{model} n {n} x_c {center:?} ω_i {wi:?} ω_o ({x}, {y}) λ {wavelength}: grid {a:.7e}, brute {b:.7e}, peak {p:.3e}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared > 3 * 3 * 1500, "only {compared} pixels compared");
+    for model in [Model::Ghs, Model::Rghs, Model::Kirchhoff] {
+        let settings = WaveSettings {
+            model,
+            coherence: 6.0,
+        };
+        let brdf = WaveBrdf::new(&hf, settings).unwrap();
+        assert!(!brdf.evaluates_grids());
+        assert!(brdf
+            .eval_grid([0.0; 2], dir(0.0, 0.0), 0.5, &[0.0], &[0.0])
+            .is_err());
+    }
 }
 
 /// The phase tables of `WaveBrdf::with_wavelengths` (per-texel phasors,

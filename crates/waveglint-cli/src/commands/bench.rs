@@ -81,6 +81,8 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         spectral / single
     );
 
+    lobe_processes(&iso, a.runs)?;
+
     // Without tables (as `eval` and `lobe`), then with the phase tables a
     // renderer builds for a fixed wavelength.
     let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
@@ -175,8 +177,13 @@ fn median(runs: u32, mut f: impl FnMut() -> waveglint::Result<()>) -> waveglint:
         f()?;
         t.push(start.elapsed().as_secs_f64());
     }
+    Ok(median_of(t))
+}
+
+/// The median of some timings (the upper one of an even count).
+fn median_of(mut t: Vec<f64>) -> f64 {
     t.sort_by(f64::total_cmp);
-    Ok(t[t.len() / 2])
+    t[t.len() / 2]
 }
 
 /// Queries per second at random x_c over the surface, random ω_i with
@@ -262,45 +269,64 @@ fn subdivision() -> waveglint::Result<()> {
     Ok(())
 }
 
+/// Whole-process times of the CLI's `lobe` on `hf` (saved to a temporary
+/// file): one wavelength and `--spectral`, interleaved, medians of `runs`.
+fn lobe_processes(hf: &Heightfield, runs: u32) -> waveglint::Result<()> {
+    let dir = temp_dir()?;
+    let file = dir.join("surface.exr");
+    hf.save(&file)?;
+    let [ex, ey] = hf.extent();
+    let center = format!("{},{}", 0.5 * ex, 0.5 * ey);
+    let args = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["lobe", "--heightfield", &file.to_string_lossy()]
+            .into_iter()
+            .chain(["--center", &center, "--incident", "0.2,0.1", "--out"])
+            .map(String::from)
+            .collect();
+        v.push(dir.join("lobe.exr").to_string_lossy().into_owned());
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let (mut single, mut spectral) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        single.push(run_self(&args(&[]))?.0);
+        spectral.push(run_self(&args(&["--spectral"]))?.0);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let (single, spectral) = (median_of(single), median_of(spectral));
+    println!(
+        "128² lobes, whole process (`waveglint lobe`: load, hierarchy, lobe, write): single {single:.3} s, --spectral {spectral:.3} s ({:.2}×)",
+        spectral / single
+    );
+    Ok(())
+}
+
 /// Generates a big heightfield, saves it, and times a separate process that
 /// loads it, builds the hierarchy and computes a small lobe, with its peak
 /// resident memory.
 fn big(n: usize) -> waveglint::Result<()> {
-    let dir = std::env::temp_dir().join(format!("waveglint-bench-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| waveglint::Error::Io {
-        path: dir.clone(),
-        source: e,
-    })?;
+    let dir = temp_dir()?;
     let file: PathBuf = dir.join("big.exr");
     let hf: Heightfield = Isotropic::default().generate(n, n, 1.0, 3)?;
     hf.save(&file)?;
     drop(hf);
-    let exe = std::env::current_exe().map_err(|e| waveglint::Error::Io {
-        path: "waveglint".into(),
-        source: e,
-    })?;
+    let mut args: Vec<String> = ["lobe", "--heightfield"].map(String::from).to_vec();
+    args.push(file.to_string_lossy().into_owned());
+    args.extend(
+        [
+            "--incident",
+            "0.2,0.1",
+            "--resolution",
+            "16",
+            "--report-memory",
+            "--out",
+        ]
+        .map(String::from),
+    );
+    args.push(dir.join("lobe.exr").to_string_lossy().into_owned());
     let mut runs = Vec::new();
     for _ in 0..3 {
-        let start = Instant::now();
-        let out = Command::new(&exe)
-            .args(["lobe", "--heightfield"])
-            .arg(&file)
-            .args([
-                "--incident",
-                "0.2,0.1",
-                "--resolution",
-                "16",
-                "--report-memory",
-                "--out",
-            ])
-            .arg(dir.join("lobe.exr"))
-            .output()
-            .map_err(|e| waveglint::Error::Io {
-                path: exe.clone(),
-                source: e,
-            })?;
-        let t = start.elapsed().as_secs_f64();
-        let text = String::from_utf8_lossy(&out.stdout);
+        let (t, text) = run_self(&args)?;
         let peak = text
             .lines()
             .find_map(|l| l.strip_prefix("peak resident memory: "))
@@ -313,6 +339,41 @@ fn big(n: usize) -> waveglint::Result<()> {
     let (t, peak) = &runs[1];
     println!("{n}² heightfield: load + hierarchy + 16² lobe, whole process {t:.2} s, peak resident {peak} (median of 3)");
     Ok(())
+}
+
+/// A fresh temporary directory for this run's files.
+fn temp_dir() -> waveglint::Result<PathBuf> {
+    let dir = std::env::temp_dir().join(format!("waveglint-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| waveglint::Error::Io {
+        path: dir.clone(),
+        source: e,
+    })?;
+    Ok(dir)
+}
+
+/// Runs this executable with `args`: wall seconds and standard output.
+fn run_self(args: &[String]) -> waveglint::Result<(f64, String)> {
+    let exe = std::env::current_exe().map_err(|e| waveglint::Error::Io {
+        path: "waveglint".into(),
+        source: e,
+    })?;
+    let start = Instant::now();
+    let out = Command::new(&exe)
+        .args(args)
+        .output()
+        .map_err(|e| waveglint::Error::Io {
+            path: exe.clone(),
+            source: e,
+        })?;
+    let t = start.elapsed().as_secs_f64();
+    if !out.status.success() {
+        return Err(waveglint::Error::Invalid(format!(
+            "waveglint {} failed: {}",
+            args.join(" "),
+            String::from_utf8_lossy(&out.stderr)
+        )));
+    }
+    Ok((t, String::from_utf8_lossy(&out.stdout).into_owned()))
 }
 
 /// CPU model, cores and the SIMD level the leaf loops use.

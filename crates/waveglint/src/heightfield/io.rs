@@ -158,7 +158,9 @@ impl Heightfield {
         write_atomic(path, &bytes)
     }
 
-    /// The heightfield as an OpenEXR file in memory (ZIP-compressed f32).
+    /// The heightfield as an OpenEXR file in memory: f32, uncompressed,
+    /// since ZIP saved under 2% on rough heights and tripled the time to
+    /// read them (a 1024² surface: 7 ms against 20 ms).
     fn encode_exr(&self, path: &Path) -> Result<Vec<u8>> {
         use crate::error::Error; // not exr's, from the glob below
         use exr::prelude::*;
@@ -174,7 +176,7 @@ impl Heightfield {
         let layer = Layer::new(
             (self.width, self.height),
             attributes,
-            Encoding::SMALL_LOSSLESS,
+            Encoding::UNCOMPRESSED,
             pixels,
         );
         let mut out = Cursor::new(Vec::new());

@@ -15,13 +15,19 @@ impl Direction {
     /// The direction whose projection on the surface plane is (x, y);
     /// z = √(1 − x² − y²). Fails unless (x, y) lies strictly inside the unit disc.
     pub fn from_xy(x: f64, y: f64) -> Result<Self> {
-        let r2 = x * x + y * y;
-        if !(x.is_finite() && y.is_finite()) || r2 >= 1.0 {
-            return Err(Error::invalid(format!(
+        Self::in_disc(x, y).ok_or_else(|| {
+            Error::invalid(format!(
                 "direction ({x},{y}) lies outside the unit disc; expected x² + y² < 1"
-            )));
-        }
-        Ok(Self {
+            ))
+        })
+    }
+
+    /// As [`Direction::from_xy`], `None` outside the unit disc (no message
+    /// built: for loops over many directions).
+    #[must_use]
+    pub fn in_disc(x: f64, y: f64) -> Option<Self> {
+        let r2 = x * x + y * y;
+        (x.is_finite() && y.is_finite() && r2 < 1.0).then(|| Self {
             x,
             y,
             z: (1.0 - r2).sqrt(),

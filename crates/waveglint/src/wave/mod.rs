@@ -4,6 +4,9 @@
 //! - [`Optics::Brute`]: the same terms over the whole 3σ_c disc, no
 //!   directional pruning, in plain f64;
 //! - [`Optics::Fft`]: the ground truth by FFT of the finely sampled surface.
+//!
+//! Whole lobes of OHS and R-OHS also have [`WaveBrdf::eval_grid`], the
+//! brute-force terms summed for every pixel at once as a matrix product.
 
 mod brute;
 mod fft;
@@ -12,6 +15,7 @@ mod hierarchy;
 pub(crate) mod lanes;
 mod pruned;
 mod query;
+mod separable;
 
 pub use fft::FFT_SPACING;
 pub use hierarchy::{Hierarchy, BLOCK};
@@ -286,6 +290,54 @@ impl<'a> WaveBrdf<'a> {
                 })
                 .collect(),
         })
+    }
+
+    /// Whether [`WaveBrdf::eval_grid`] applies: the model's reflection
+    /// function R(s) is the same for every pair of directions (OHS, R-OHS).
+    #[must_use]
+    pub fn evaluates_grids(&self) -> bool {
+        !self.settings.model.depends_on_directions()
+    }
+
+    /// f_r in 1/sr at every ω_o = (`xs[col]`, `ys[row]`) for one x_c, ω_i
+    /// and λ, as `[row · xs.len() + col]`, 0 outside the unit disc. The
+    /// terms are the brute-force evaluator's (every kernel of the 3σ_c disc,
+    /// no pruning), and each factors into a part of the column and a part of
+    /// the row, so all pixels are summed at once as one complex matrix
+    /// product (`separable.rs`). An error for models where
+    /// [`WaveBrdf::evaluates_grids`] is false.
+    pub fn eval_grid(
+        &self,
+        center: [f64; 2],
+        incident: Direction,
+        wavelength: f64,
+        xs: &[f64],
+        ys: &[f64],
+    ) -> Result<Vec<f64>> {
+        Query {
+            center,
+            incident,
+            outgoing: incident,
+            wavelength,
+        }
+        .validate()?;
+        if !self.evaluates_grids() {
+            return Err(Error::invalid(format!(
+                "grid evaluation needs a model whose reflection function does not depend on the directions (ohs, rohs), not {}",
+                self.settings.model.name()
+            )));
+        }
+        if !xs.iter().chain(ys).all(|v| v.is_finite()) {
+            return Err(Error::invalid("grid directions must be finite"));
+        }
+        let q = separable::GridQuery {
+            center,
+            incident,
+            wavelength,
+            xs,
+            ys,
+        };
+        Ok(separable::eval(&self.hf, &self.settings, &q))
     }
 
     /// f_r(ω_i, ω_o) at each of `wavelengths` for one x_c and pair of
