@@ -152,6 +152,13 @@ fn eval_impl<const W: usize>(
         if tabled.is_some() {
             axes.build(hf, local, r, t);
         }
+        if let (Some(tb), [t0]) = (tabled, t) {
+            let (sum, n) = disc_tabled::<W>(tb, table_index[0], hf, tree, local, t0, consts, axes);
+            acc[0][0][0] += sum[0];
+            acc[0][1][0] += sum[1];
+            count += n;
+            continue;
+        }
         // The leaves that survive, first: the tabled loop then fetches each
         // leaf's data while it evaluates the one before.
         leaves_meeting(hf, tree, local, r, t0, grow_max, leaves);
@@ -230,6 +237,137 @@ fn eval_impl<const W: usize>(
     count
 }
 
+/// One tabled wavelength's `Σ_k T_k` over the disc around `p` (in the base
+/// tile) and the number of kernels: [`leaf_tabled`]'s terms, with the
+/// leaves taken block row by block row, so that what a block row's leaves
+/// share (the rows' factors and offsets, the chord) is set up once and a
+/// leaf costs its slope-box test, its lanes and one fold into the row's
+/// column sums (in f32, then f64 per block row). For the renderer's
+/// queries the per-leaf setup of the general loop cost as much as the
+/// terms themselves.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn disc_tabled<const W: usize>(
+    tb: &PhaseTables,
+    table: usize,
+    hf: &Heightfield,
+    tree: &Hierarchy,
+    p: [f64; 2],
+    t: &TermConstants,
+    c: &LeafConstants,
+    axes: &Axes,
+) -> ([f64; 2], u64) {
+    let grow = CUT_SIGMAS / (2.0 * PI * 0.5 * hf.texel() * t.inv_lambda);
+    let mut sum = [0.0f64; 2];
+    let mut count = [0f32; W];
+    if !direction_meets_box(t, tree.slope_box(tree.root()), grow) {
+        return (sum, 0);
+    }
+    let group = W / BLOCK;
+    let (l, w, h) = (hf.texel(), hf.width(), hf.height());
+    let lf = l as f32;
+    let r = t.radius;
+    let r2 = (r * r) as f32;
+    // The chords as in `leaves_meeting`, widened by a hair.
+    let rw = r * (1.0 + 1e-9) + 1e-9 * l;
+    let span = |a: f64, b: f64, n: usize| texel_span(a, b, n, l);
+    let Some((row_lo, row_hi)) = span(p[1] - rw, p[1] + rw, h) else {
+        return (sum, 0);
+    };
+    // 2^{−|a(ψ̄ + ξ3H')|²}, a² = 2π²σ_k² log₂e/λ², as in `leaf_tabled`.
+    let a = (c.dir_factor[0] * std::f32::consts::LOG2_E).sqrt();
+    let (ax, bx, by) = (a * c.xi3, a * c.psi[0], a * c.psi[1]);
+    let (part_re, part_im) = (2 + 2 * table, 3 + 2 * table);
+    let offset: [f32; W] = std::array::from_fn(|i| (i % BLOCK) as f32 * lf);
+    for br in row_lo / BLOCK..=row_hi / BLOCK {
+        let (r0, r1) = (br * BLOCK, ((br + 1) * BLOCK).min(h));
+        let dy = p[1].clamp((r0 as f64 + 0.5) * l, (r1 as f64 - 0.5) * l) - p[1];
+        let half = (rw * rw - dy * dy).max(0.0).sqrt();
+        let Some((col_lo, col_hi)) = span(p[0] - half, p[0] + half, w) else {
+            continue;
+        };
+        // Per group of rows: dy² per lane (∞ past the block), the rows'
+        // factors, and whether any of its rows meets the disc.
+        let rows = axes.rows(0, r0);
+        let mut dy2 = [[f32::INFINITY; W]; BLOCK];
+        let (mut qr, mut qi) = ([[0f32; W]; BLOCK], [[0f32; W]; BLOCK]);
+        let mut live = [false; BLOCK];
+        for g in 0..BLOCK / group {
+            for sub in 0..group {
+                let k = g * group + sub;
+                if r0 + k < r1 {
+                    let d = (((r0 + k) as f64 + 0.5) * l - p[1]) as f32;
+                    live[g] |= d * d <= r2;
+                    dy2[g][sub * BLOCK..][..BLOCK].fill(d * d);
+                    qr[g][sub * BLOCK..][..BLOCK].fill(rows[k][0]);
+                    qi[g][sub * BLOCK..][..BLOCK].fill(rows[k][1]);
+                }
+            }
+        }
+        let (mut acc_re, mut acc_im) = ([0f32; W], [0f32; W]);
+        for bc in col_lo / BLOCK..=col_hi / BLOCK {
+            if !direction_meets_box(t, tree.leaf_box(bc, br), grow) {
+                continue;
+            }
+            let c0 = bc * BLOCK;
+            let n = (w - c0).min(BLOCK);
+            let dx0 = ((c0 as f64 + 0.5) * l - p[0]) as f32;
+            let mut dx2 = [0f32; W];
+            for i in 0..W {
+                let dx = dx0 + offset[i];
+                dx2[i] = dx * dx;
+            }
+            if n < BLOCK {
+                // Columns past the heightfield's edge never pass the disc test.
+                for (i, d) in dx2.iter_mut().enumerate() {
+                    if i % BLOCK >= n {
+                        *d = f32::INFINITY;
+                    }
+                }
+            }
+            let block = tb.block(c0, r0);
+            let rows_of = |part: usize, g: usize| -> &[f32; W] {
+                block[part * BLOCK2 + g * W..][..W]
+                    .try_into()
+                    .expect("W wide")
+            };
+            let (mut re, mut im) = ([0f32; W], [0f32; W]);
+            for g in 0..BLOCK / group {
+                if !live[g] {
+                    continue;
+                }
+                let (sx, sy) = (rows_of(0, g), rows_of(1, g));
+                let (pr, pi) = (rows_of(part_re, g), rows_of(part_im, g));
+                let (dy2, qr, qi) = (&dy2[g], &qr[g], &qi[g]);
+                for i in 0..W {
+                    let ex = ax.mul_add(sx[i], bx);
+                    let ey = ax.mul_add(sy[i], by);
+                    let inside = if dx2[i] + dy2[i] <= r2 { 1.0 } else { 0.0 };
+                    count[i] += inside;
+                    let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
+                    add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
+                }
+            }
+            // The leaf's columns times their factors, into the row's sums
+            // (lane i holds column i % BLOCK).
+            let (cr, ci) = axes.cols(0, c0);
+            let cr: [f32; W] = std::array::from_fn(|i| cr[i % BLOCK]);
+            let ci: [f32; W] = std::array::from_fn(|i| ci[i % BLOCK]);
+            for i in 0..W {
+                acc_re[i] = cr[i].mul_add(re[i], acc_re[i]);
+                acc_re[i] = (-ci[i]).mul_add(im[i], acc_re[i]);
+                acc_im[i] = cr[i].mul_add(im[i], acc_im[i]);
+                acc_im[i] = ci[i].mul_add(re[i], acc_im[i]);
+            }
+        }
+        for i in 0..W {
+            sum[0] += acc_re[i] as f64;
+            sum[1] += acc_im[i] as f64;
+        }
+    }
+    (sum, lane_sum(&count) as u64)
+}
+
 /// The leaf blocks with a texel centre within `r` of `p` (in the base tile)
 /// whose slope box passes [`direction_meets_box`], with their texel ranges,
 /// into `leaves`. The disc spans a few dozen leaves, so they are enumerated
@@ -253,12 +391,7 @@ fn leaves_meeting(
     }
     let (l, w, h) = (hf.texel(), hf.width(), hf.height());
     let r = r * (1.0 + 1e-9) + 1e-9 * l;
-    // Texel indices whose centres (i + ½) l lie in [a, b], clipped to 0..n.
-    let span = |a: f64, b: f64, n: usize| -> Option<(usize, usize)> {
-        let lo = (a / l - 0.5).ceil().max(0.0);
-        let hi = (b / l - 0.5).floor().min(n as f64 - 1.0);
-        (lo <= hi).then_some((lo as usize, hi as usize))
-    };
+    let span = |a: f64, b: f64, n: usize| texel_span(a, b, n, l);
     let Some((row_lo, row_hi)) = span(p[1] - r, p[1] + r, h) else {
         return;
     };
@@ -276,6 +409,14 @@ fn leaves_meeting(
             }
         }
     }
+}
+
+/// The texel indices whose centres `(i + ½) l` lie in [a, b], clipped to 0..n.
+#[inline(always)]
+fn texel_span(a: f64, b: f64, n: usize, l: f64) -> Option<(usize, usize)> {
+    let lo = (a / l - 0.5).ceil().max(0.0);
+    let hi = (b / l - 0.5).floor().min(n as f64 - 1.0);
+    (lo <= hi).then_some((lo as usize, hi as usize))
 }
 
 /// The sum of `v`'s lanes by halving, which vectorises (an ordered sum is
