@@ -147,14 +147,22 @@ impl Lobe {
         grid.validate()?;
         let [xs, ys] = grid.axes();
         let k = wavelengths.len();
-        let mut values = vec![0.0; xs.len() * ys.len() * k];
-        for (j, &l) in wavelengths.iter().enumerate() {
-            let v = brdf.eval_grid(center, incident, l, &xs, &ys)?;
-            for (p, f) in v.into_iter().enumerate() {
+        let pixels = xs.len() * ys.len();
+        // Wavelengths side by side too: each grid alone leaves cores idle
+        // between its phases.
+        let per_lambda: Vec<Vec<f64>> = wavelengths
+            .par_iter()
+            .map(|&l| {
+                let v = brdf.eval_grid(center, incident, l, &xs, &ys);
+                progress((pixels / k.max(1)) as u64);
+                v
+            })
+            .collect::<Result<_>>()?;
+        let mut values = vec![0.0; pixels * k];
+        for (j, v) in per_lambda.iter().enumerate() {
+            for (p, &f) in v.iter().enumerate() {
                 values[p * k + j] = f;
             }
-            let pixels = xs.len() * ys.len();
-            progress((pixels * (j + 1) / k - pixels * j / k) as u64);
         }
         Ok(Self {
             grid,
