@@ -1,4 +1,5 @@
-//! `cargo bench`: the kernels of the hot path, one query at a time.
+//! `cargo bench`: the kernels of the hot path, one query at a time, and a
+//! whole lobe grid.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -43,7 +44,21 @@ fn queries(c: &mut Criterion) {
             .unwrap()
         })
     });
+    let tabled = WaveBrdf::new(&hf, WaveSettings::default())
+        .unwrap()
+        .with_wavelengths(&[0.5]);
+    g.bench_function("wave near the mirror, phase tables", |b| {
+        b.iter(|| tabled.eval(Optics::Wave, black_box(&near)).unwrap())
+    });
     g.finish();
+    // The whole hemisphere at 128² as one matrix product (parallel).
+    let axis: Vec<f64> = (0..128).map(|k| (k as f64 + 0.5) / 64.0 - 1.0).collect();
+    c.bench_function("wave grid 128² lobe", |b| {
+        b.iter(|| {
+            brdf.eval_grid(near.center, incident, 0.5, black_box(&axis), &axis)
+                .unwrap()
+        })
+    });
     c.bench_function("hierarchy 1024²", |b| {
         b.iter(|| Hierarchy::build(black_box(&hf)))
     });
