@@ -336,17 +336,16 @@ fn disc_tabled<const W: usize>(
                 if !live[g] {
                     continue;
                 }
-                let (sx, sy) = (rows_of(0, g), rows_of(1, g));
-                let (pr, pi) = (rows_of(part_re, g), rows_of(part_im, g));
-                let (dy2, qr, qi) = (&dy2[g], &qr[g], &qi[g]);
-                for i in 0..W {
-                    let ex = ax.mul_add(sx[i], bx);
-                    let ey = ax.mul_add(sy[i], by);
-                    let inside = if dx2[i] + dy2[i] <= r2 { 1.0 } else { 0.0 };
-                    count[i] += inside;
-                    let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
-                    add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
-                }
+                let table = [0, 1, part_re, part_im].map(|part| rows_of(part, g));
+                let disc = (&dx2, &dy2[g], r2);
+                tabled_terms(
+                    table,
+                    disc,
+                    [&qr[g], &qi[g]],
+                    [ax, bx, by],
+                    &mut count,
+                    [&mut re, &mut im],
+                );
             }
             // The leaf's columns times their factors, into the row's sums
             // (lane i holds column i % BLOCK).
@@ -408,6 +407,30 @@ fn leaves_meeting(
                 leaves.push(([bc * BLOCK, ((bc + 1) * BLOCK).min(w), r0, r1], b));
             }
         }
+    }
+}
+
+/// One group of rows' tabled terms (one wavelength) into the lanes `sum`:
+/// `amp = 2^{−(a ξ3 H'x + a ψ̄x)² − (a ξ3 H'y + a ψ̄y)²}` for the texels
+/// inside the disc (`dx² + dy² ≤ r²`), counted per lane, times the table's
+/// phasor and the rows' factor `q`. `table` holds H'x, H'y and the phasor's
+/// real and imaginary parts; `dir` is (a ξ3, a ψ̄x, a ψ̄y).
+#[inline(always)]
+fn tabled_terms<const W: usize>(
+    [sx, sy, pr, pi]: [&[f32; W]; 4],
+    (dx2, dy2, r2): (&[f32; W], &[f32; W], f32),
+    [qr, qi]: [&[f32; W]; 2],
+    [ax, bx, by]: [f32; 3],
+    count: &mut [f32; W],
+    [re, im]: [&mut [f32; W]; 2],
+) {
+    for i in 0..W {
+        let ex = ax.mul_add(sx[i], bx);
+        let ey = ax.mul_add(sy[i], by);
+        let inside = if dx2[i] + dy2[i] <= r2 { 1.0 } else { 0.0 };
+        count[i] += inside;
+        let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
+        add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
     }
 }
 
@@ -1281,23 +1304,23 @@ fn leaf_tabled<const W: usize>(
         // One wavelength: one pass, the exponent's factors folded into the
         // slopes' (2^{−|a(ψ̄ + ξ3H')|²} with a² = 2π²σ_k² log₂e/λ²).
         let a = (c.dir_factor[j] * std::f32::consts::LOG2_E).sqrt();
-        let (ax, bx, ay, by) = (a * c.xi3, a * px, a * c.xi3, a * py);
+        let (ax, bx, ay) = (a * c.xi3, a * px, a * py);
         let (part_re, part_im) = (2 + 2 * idx[j], 3 + 2 * idx[j]);
         let rows = axes.rows(j, r0);
         let (mut re, mut im) = ([0f32; W], [0f32; W]);
         for k in (0..BLOCK / group).map(|g| g * group) {
             let Some(dy2) = dy2_of(k) else { continue };
             let (qr, qi) = row_factors::<W>(rows, k);
-            let (sx, sy) = (rows_of(0, k), rows_of(1, k));
-            let (pr, pi) = (rows_of(part_re, k), rows_of(part_im, k));
-            for i in 0..W {
-                let ex = ax.mul_add(sx[i], bx);
-                let ey = ay.mul_add(sy[i], by);
-                let inside = if dx2[i] + dy2[i] <= r2 { 1.0 } else { 0.0 };
-                count[i] += inside;
-                let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
-                add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
-            }
+            let table = [0, 1, part_re, part_im].map(|part| rows_of(part, k));
+            let disc = (&dx2, &dy2, r2);
+            tabled_terms(
+                table,
+                disc,
+                [&qr, &qi],
+                [ax, bx, ay],
+                &mut count,
+                [&mut re, &mut im],
+            );
         }
         lanes[j][0][..W].copy_from_slice(&re);
         lanes[j][1][..W].copy_from_slice(&im);
