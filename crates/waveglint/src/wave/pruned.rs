@@ -280,10 +280,7 @@ fn disc_tabled<const W: usize>(
     let (part_re, part_im) = (2 + 2 * table, 3 + 2 * table);
     let offset: [f32; W] = std::array::from_fn(|i| (i % BLOCK) as f32 * lf);
     for br in row_lo / BLOCK..=row_hi / BLOCK {
-        let (r0, r1) = (br * BLOCK, ((br + 1) * BLOCK).min(h));
-        let dy = p[1].clamp((r0 as f64 + 0.5) * l, (r1 as f64 - 0.5) * l) - p[1];
-        let half = (rw * rw - dy * dy).max(0.0).sqrt();
-        let Some((col_lo, col_hi)) = span(p[0] - half, p[0] + half, w) else {
+        let Some(([r0, r1], (col_lo, col_hi))) = block_row_chord(p, rw, br, l, [w, h]) else {
             continue;
         };
         // Per group of rows: dy² per lane (∞ past the block), the rows'
@@ -395,10 +392,7 @@ fn leaves_meeting(
         return;
     };
     for br in row_lo / BLOCK..=row_hi / BLOCK {
-        let (r0, r1) = (br * BLOCK, ((br + 1) * BLOCK).min(h));
-        let dy = p[1].clamp((r0 as f64 + 0.5) * l, (r1 as f64 - 0.5) * l) - p[1];
-        let half = (r * r - dy * dy).max(0.0).sqrt();
-        let Some((col_lo, col_hi)) = span(p[0] - half, p[0] + half, w) else {
+        let Some(([r0, r1], (col_lo, col_hi))) = block_row_chord(p, r, br, l, [w, h]) else {
             continue;
         };
         for bc in col_lo / BLOCK..=col_hi / BLOCK {
@@ -432,6 +426,23 @@ fn tabled_terms<const W: usize>(
         let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
         add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
     }
+}
+
+/// Block row `br`'s texel rows `r0..r1`, and the texel columns whose centres
+/// lie on the chord of the disc (centre `p`, radius `r`) across them at its
+/// widest, clipped to the grid; `None` if no column does.
+#[inline(always)]
+fn block_row_chord(
+    p: [f64; 2],
+    r: f64,
+    br: usize,
+    l: f64,
+    [w, h]: [usize; 2],
+) -> Option<([usize; 2], (usize, usize))> {
+    let (r0, r1) = (br * BLOCK, ((br + 1) * BLOCK).min(h));
+    let dy = p[1].clamp((r0 as f64 + 0.5) * l, (r1 as f64 - 0.5) * l) - p[1];
+    let half = (r * r - dy * dy).max(0.0).sqrt();
+    texel_span(p[0] - half, p[0] + half, w, l).map(|cols| ([r0, r1], cols))
 }
 
 /// The texel indices whose centres `(i + ½) l` lie in [a, b], clipped to 0..n.
