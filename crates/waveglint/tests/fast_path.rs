@@ -169,6 +169,15 @@ fn grids_equal_the_brute_force_evaluator() {
         }
     }
     assert!(compared > 3 * 3 * 1500, "only {compared} pixels compared");
+    let brdf = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
+    let wi = dir(0.2, 0.1);
+    assert!(brdf
+        .eval_grid([0.0; 2], wi, 0.5, &[], &[0.0])
+        .unwrap()
+        .is_empty());
+    assert!(brdf
+        .eval_grid([0.0; 2], wi, 0.5, &[f64::NAN], &[0.0])
+        .is_err());
     for model in [Model::Ghs, Model::Rghs, Model::Kirchhoff] {
         let settings = WaveSettings {
             model,

@@ -330,6 +330,9 @@ impl<'a> WaveBrdf<'a> {
         if !xs.iter().chain(ys).all(|v| v.is_finite()) {
             return Err(Error::invalid("grid directions must be finite"));
         }
+        if xs.is_empty() || ys.is_empty() {
+            return Ok(Vec::new());
+        }
         let q = separable::GridQuery {
             center,
             incident,
