@@ -153,7 +153,16 @@ fn eval_impl<const W: usize>(
             axes.build(hf, local, r, t);
         }
         if let (Some(tb), [t0]) = (tabled, t) {
-            let (sum, n) = disc_tabled::<W>(tb, table_index[0], hf, tree, local, t0, consts, axes);
+            let (sum, n) = disc_tabled::<W>(
+                tb,
+                table_index[0],
+                hf,
+                tree,
+                local,
+                (t0, grows[0]),
+                consts,
+                axes,
+            );
             acc[0][0][0] += sum[0];
             acc[0][1][0] += sum[1];
             count += n;
@@ -241,8 +250,9 @@ fn eval_impl<const W: usize>(
 /// tile) and the number of kernels: [`leaf_tabled`]'s terms, with the
 /// leaves taken block row by block row, so that what a block row's leaves
 /// share (the rows' factors and offsets, the chord) is set up once and a
-/// leaf costs its slope-box test, its lanes and one fold into the row's
-/// column sums (in f32, then f64 per block row). For the renderer's
+/// leaf costs its slope-box test, its lanes and one multiply-add of its
+/// columns' factors into the row's sums (in f32, then f64 per block row);
+/// `grow` is the directional window's growth. For the renderer's
 /// queries the per-leaf setup of the general loop cost as much as the
 /// terms themselves.
 #[inline(always)]
@@ -253,11 +263,10 @@ fn disc_tabled<const W: usize>(
     hf: &Heightfield,
     tree: &Hierarchy,
     p: [f64; 2],
-    t: &TermConstants,
+    (t, grow): (&TermConstants, f64),
     c: &LeafConstants,
     axes: &Axes,
 ) -> ([f64; 2], u64) {
-    let grow = CUT_SIGMAS / (2.0 * PI * 0.5 * hf.texel() * t.inv_lambda);
     let mut sum = [0.0f64; 2];
     let mut count = [0f32; W];
     if !direction_meets_box(t, tree.slope_box(tree.root()), grow) {
@@ -268,8 +277,7 @@ fn disc_tabled<const W: usize>(
     let lf = l as f32;
     let r = t.radius;
     let r2 = (r * r) as f32;
-    // The chords as in `leaves_meeting`, widened by a hair.
-    let rw = r * (1.0 + 1e-9) + 1e-9 * l;
+    let rw = widened(r, l);
     let span = |a: f64, b: f64, n: usize| texel_span(a, b, n, l);
     let Some((row_lo, row_hi)) = span(p[1] - rw, p[1] + rw, h) else {
         return (sum, 0);
@@ -386,7 +394,7 @@ fn leaves_meeting(
         return;
     }
     let (l, w, h) = (hf.texel(), hf.width(), hf.height());
-    let r = r * (1.0 + 1e-9) + 1e-9 * l;
+    let r = widened(r, l);
     let span = |a: f64, b: f64, n: usize| texel_span(a, b, n, l);
     let Some((row_lo, row_hi)) = span(p[1] - r, p[1] + r, h) else {
         return;
@@ -426,6 +434,13 @@ fn tabled_terms<const W: usize>(
         let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
         add_rotated(&mut re[i], &mut im[i], [qr[i], qi[i]], amp, [pr[i], pi[i]]);
     }
+}
+
+/// The disc's radius `r` widened by a hair for finding leaves (see
+/// [`leaves_meeting`]).
+#[inline(always)]
+fn widened(r: f64, l: f64) -> f64 {
+    r * (1.0 + 1e-9) + 1e-9 * l
 }
 
 /// Block row `br`'s texel rows `r0..r1`, and the texel columns whose centres
@@ -1315,7 +1330,7 @@ fn leaf_tabled<const W: usize>(
         // One wavelength: one pass, the exponent's factors folded into the
         // slopes' (2^{−|a(ψ̄ + ξ3H')|²} with a² = 2π²σ_k² log₂e/λ²).
         let a = (c.dir_factor[j] * std::f32::consts::LOG2_E).sqrt();
-        let (ax, bx, ay) = (a * c.xi3, a * px, a * py);
+        let (ax, bx, by) = (a * c.xi3, a * px, a * py);
         let (part_re, part_im) = (2 + 2 * idx[j], 3 + 2 * idx[j]);
         let rows = axes.rows(j, r0);
         let (mut re, mut im) = ([0f32; W], [0f32; W]);
@@ -1328,7 +1343,7 @@ fn leaf_tabled<const W: usize>(
                 table,
                 disc,
                 [&qr, &qi],
-                [ax, bx, ay],
+                [ax, bx, by],
                 &mut count,
                 [&mut re, &mut im],
             );

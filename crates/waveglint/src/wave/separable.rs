@@ -18,12 +18,12 @@
 
 use num_complex::Complex64;
 use rayon::prelude::*;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 use std::ops::Range;
 
 use super::brute::for_each_in_disc;
 use super::lanes::{self, Simd};
-use super::query::{WaveSettings, CUT_SIGMAS};
+use super::query::{Query, TermConstants, WaveSettings};
 use crate::heightfield::Heightfield;
 use crate::optics::Direction;
 
@@ -49,7 +49,15 @@ pub(crate) struct GridQuery<'a> {
 /// disc. `settings.model` must not depend on the directions.
 pub(crate) fn eval(hf: &Heightfield, settings: &WaveSettings, q: &GridQuery) -> Vec<f64> {
     debug_assert!(!settings.model.depends_on_directions());
-    let disc = Disc::gather(hf, settings, q);
+    // The constants that do not depend on ω_o (ξ1 does, per pixel below).
+    let query = Query {
+        center: q.center,
+        incident: q.incident,
+        outgoing: q.incident,
+        wavelength: q.wavelength,
+    };
+    let t = TermConstants::new(&query, settings, hf.texel());
+    let disc = Disc::gather(hf, &t, q.center);
     let axis = |w: &[f64], i: f64| w.iter().map(|&o| (o + i) as f32).collect::<Vec<_>>();
     let psi_x = axis(q.xs, q.incident.x);
     let psi_y = axis(q.ys, q.incident.y);
@@ -68,15 +76,13 @@ pub(crate) fn eval(hf: &Heightfield, settings: &WaveSettings, q: &GridQuery) -> 
         Simd::Avx2 => fields(&disc, &psi_x, &psi_y, &AVX2, &wanted),
         _ => fields(&disc, &psi_x, &psi_y, &PORTABLE, &wanted),
     };
-    let lambda = q.wavelength;
-    let norm = hf.texel() * hf.texel() / (PI.sqrt() * settings.coherence);
     let n = q.xs.len();
     fields
         .iter()
         .enumerate()
         .map(
             |(p, &s2)| match Direction::in_disc(q.xs[p % n], q.ys[p / n]) {
-                Some(wo) => settings.model.xi1(q.incident.z, wo.z, lambda) * norm * norm * s2,
+                Some(wo) => settings.model.xi1(q.incident.z, wo.z, q.wavelength) * t.norm2 * s2,
                 None => 0.0,
             },
         )
@@ -99,13 +105,9 @@ struct Disc {
 }
 
 impl Disc {
-    fn gather(hf: &Heightfield, settings: &WaveSettings, q: &GridQuery) -> Self {
-        let xi3 = settings.model.xi3(1.0, 1.0);
-        let inv_lambda = 1.0 / q.wavelength;
-        let sc = settings.coherence;
-        let sigma_k = 0.5 * hf.texel();
+    fn gather(hf: &Heightfield, t: &TermConstants, center: [f64; 2]) -> Self {
         let mut d = Self {
-            dir_factor: (2.0 * PI * PI * sigma_k * sigma_k * inv_lambda * inv_lambda) as f32,
+            dir_factor: t.dir_factor as f32,
             dx: Vec::new(),
             dy: Vec::new(),
             sx: Vec::new(),
@@ -113,15 +115,16 @@ impl Disc {
             a_re: Vec::new(),
             a_im: Vec::new(),
         };
-        for_each_in_disc(hf, q.center, CUT_SIGMAS * sc, |m, row, col| {
+        for_each_in_disc(hf, center, t.radius, |m, row, col| {
             let slope = hf.slope(row, col);
-            let w = (-(m[0] * m[0] + m[1] * m[1]) * 0.5 / (sc * sc)).exp();
+            let w = (-(m[0] * m[0] + m[1] * m[1]) * t.inv_two_sigma_c2).exp();
             // The height's phase in f64: ξ3 H/λ can be many cycles.
-            let a = Complex64::from_polar(w, -TAU * xi3 * hf.at(row, col) as f64 * inv_lambda);
-            d.dx.push((m[0] * inv_lambda) as f32);
-            d.dy.push((m[1] * inv_lambda) as f32);
-            d.sx.push((xi3 * slope[0]) as f32);
-            d.sy.push((xi3 * slope[1]) as f32);
+            let h = hf.at(row, col) as f64;
+            let a = Complex64::from_polar(w, -TAU * t.xi3 * h * t.inv_lambda);
+            d.dx.push((m[0] * t.inv_lambda) as f32);
+            d.dy.push((m[1] * t.inv_lambda) as f32);
+            d.sx.push((t.xi3 * slope[0]) as f32);
+            d.sy.push((t.xi3 * slope[1]) as f32);
             d.a_re.push(a.re as f32);
             d.a_im.push(a.im as f32);
         });
