@@ -106,23 +106,31 @@ pub fn exp(x: f32) -> f32 {
 #[inline(always)]
 #[must_use]
 pub fn exp2(x: f32) -> f32 {
-    const L: f32 = std::f32::consts::LN_2;
     let x = x.max(-126.0);
     let n = round(x);
-    let f = x - n;
-    let p = horner(
-        f,
-        [
-            1.0,
-            L,
-            L * L / 2.0,
-            L * L * L / 6.0,
-            L * L * L * L / 24.0,
-            L * L * L * L * L / 120.0,
-            L * L * L * L * L * L / 720.0,
-        ],
-    );
-    p * pow2(n)
+    horner(x - n, EXP2_TAYLOR) * pow2(n)
+}
+
+/// The coefficients of [`exp2`]'s polynomial in the fraction, ascending.
+pub(crate) const EXP2_TAYLOR: [f32; 7] = {
+    const L: f32 = std::f32::consts::LN_2;
+    [
+        1.0,
+        L,
+        L * L / 2.0,
+        L * L * L / 6.0,
+        L * L * L * L / 24.0,
+        L * L * L * L * L / 120.0,
+        L * L * L * L * L * L / 720.0,
+    ]
+};
+
+/// [`round`] in f64, for |x| < 2⁵¹.
+#[inline(always)]
+#[must_use]
+pub fn round_f64(x: f64) -> f64 {
+    const MAGIC_F64: f64 = 6_755_399_441_055_744.0; // 1.5·2⁵²
+    (x + MAGIC_F64) - MAGIC_F64
 }
 
 /// 2^n for an integer-valued n in −126..=127, without a float-to-int

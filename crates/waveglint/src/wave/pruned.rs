@@ -268,15 +268,12 @@ fn disc_tabled<const W: usize>(
     axes: &Axes,
 ) -> ([f64; 2], u64) {
     let mut sum = [0.0f64; 2];
-    let mut count = [0f32; W];
+    let mut count = 0;
     if !direction_meets_box(t, tree.slope_box(tree.root()), grow) {
         return (sum, 0);
     }
-    let group = W / BLOCK;
     let (l, w, h) = (hf.texel(), hf.width(), hf.height());
-    let lf = l as f32;
     let r = t.radius;
-    let r2 = (r * r) as f32;
     let rw = widened(r, l);
     let span = |a: f64, b: f64, n: usize| texel_span(a, b, n, l);
     let Some((row_lo, row_hi)) = span(p[1] - rw, p[1] + rw, h) else {
@@ -284,39 +281,120 @@ fn disc_tabled<const W: usize>(
     };
     // 2^{−|a(ψ̄ + ξ3H')|²}, a² = 2π²σ_k² log₂e/λ², as in `leaf_tabled`.
     let a = (c.dir_factor[0] * std::f32::consts::LOG2_E).sqrt();
-    let (ax, bx, by) = (a * c.xi3, a * c.psi[0], a * c.psi[1]);
-    let (part_re, part_im) = (2 + 2 * table, 3 + 2 * table);
-    let offset: [f32; W] = std::array::from_fn(|i| (i % BLOCK) as f32 * lf);
+    let mut row = BlockRow::<W> {
+        tb,
+        parts: [2 + 2 * table, 3 + 2 * table],
+        tree,
+        t,
+        grow,
+        axes,
+        x: (p[0], l, w),
+        a: [a * c.xi3, a * c.psi[0], a * c.psi[1]],
+        r2: (r * r) as f32,
+        r0: 0,
+        cols: (0, 0),
+        dy2: [f32::INFINITY; BLOCK],
+        q: [[0.0; 2]; BLOCK],
+    };
     for br in row_lo / BLOCK..=row_hi / BLOCK {
         let Some(([r0, r1], (col_lo, col_hi))) = block_row_chord(p, rw, br, l, [w, h]) else {
             continue;
         };
-        // Per group of rows: dy² per lane (∞ past the block), the rows'
-        // factors, and whether any of its rows meets the disc.
+        // Per row: dy² and the row's factor (∞ and 0 past the heightfield).
         let rows = axes.rows(0, r0);
+        row.r0 = r0;
+        row.cols = (col_lo / BLOCK, col_hi / BLOCK);
+        for (k, (dy2, q)) in row.dy2.iter_mut().zip(&mut row.q).enumerate() {
+            (*dy2, *q) = if r0 + k < r1 {
+                let d = (((r0 + k) as f64 + 0.5) * l - p[1]) as f32;
+                (d * d, rows[k])
+            } else {
+                (f32::INFINITY, [0.0; 2])
+            };
+        }
+        let (s, n) = row.sum();
+        sum[0] += s[0];
+        sum[1] += s[1];
+        count += n;
+    }
+    (sum, count)
+}
+
+/// One block row of [`disc_tabled`]: what its leaves share, with lanes as
+/// the leaf loops hold them (lane i of group g: row `r0 + g·W/BLOCK +
+/// i / BLOCK`, column `i % BLOCK` of the leaf).
+struct BlockRow<'a, const W: usize> {
+    tb: &'a PhaseTables,
+    /// The table parts of the wavelength's phasor, real and imaginary.
+    parts: [usize; 2],
+    tree: &'a Hierarchy,
+    t: &'a TermConstants,
+    grow: f64,
+    axes: &'a Axes,
+    /// x_c's first coordinate, the texel size and the heightfield's width.
+    x: (f64, f64, usize),
+    /// `a·ξ3`, `a·ψ̄x`, `a·ψ̄y`: the directional exponent in base 2.
+    a: [f32; 3],
+    /// The squared radius of the position cut.
+    r2: f32,
+    r0: usize,
+    /// The leaf blocks of the chord, first and last.
+    cols: (usize, usize),
+    /// Per row of the block, dy² and the row's factor of [`Axes`].
+    dy2: [f32; BLOCK],
+    q: [[f32; 2]; BLOCK],
+}
+
+impl<const W: usize> BlockRow<'_, W> {
+    /// `Σ_k T_k` over the row's leaves that pass the slope-box test, and the
+    /// number of kernels, with AVX-512 intrinsics where the lanes fill one
+    /// register.
+    #[inline(always)]
+    fn sum(&self) -> ([f64; 2], u64) {
+        #[cfg(target_arch = "x86_64")]
+        if W == MAX_LANES {
+            // SAFETY: `eval` runs `W = MAX_LANES` only on a CPU with AVX-512.
+            return unsafe { self.sum_avx512() };
+        }
+        self.sum_lanes()
+    }
+
+    /// The leaf's column block `bc` passes the slope-box test.
+    #[inline(always)]
+    fn meets(&self, bc: usize) -> bool {
+        direction_meets_box(self.t, self.tree.leaf_box(bc, self.r0 / BLOCK), self.grow)
+    }
+
+    /// [`BlockRow::sum`] in plain lanes.
+    #[inline(always)]
+    fn sum_lanes(&self) -> ([f64; 2], u64) {
+        let group = W / BLOCK;
+        let (x, l, w) = self.x;
+        let lf = l as f32;
+        let offset: [f32; W] = std::array::from_fn(|i| (i % BLOCK) as f32 * lf);
+        // Per group of rows: dy² and the rows' factors by lane, and whether
+        // any of its rows meets the disc.
         let mut dy2 = [[f32::INFINITY; W]; BLOCK];
-        let (mut qr, mut qi) = ([[0f32; W]; BLOCK], [[0f32; W]; BLOCK]);
+        let mut q = [[[0f32; W]; BLOCK]; 2];
         let mut live = [false; BLOCK];
         for g in 0..BLOCK / group {
             for sub in 0..group {
                 let k = g * group + sub;
-                if r0 + k < r1 {
-                    let d = (((r0 + k) as f64 + 0.5) * l - p[1]) as f32;
-                    live[g] |= d * d <= r2;
-                    dy2[g][sub * BLOCK..][..BLOCK].fill(d * d);
-                    qr[g][sub * BLOCK..][..BLOCK].fill(rows[k][0]);
-                    qi[g][sub * BLOCK..][..BLOCK].fill(rows[k][1]);
-                }
+                live[g] |= self.dy2[k] <= self.r2;
+                dy2[g][sub * BLOCK..][..BLOCK].fill(self.dy2[k]);
+                q[0][g][sub * BLOCK..][..BLOCK].fill(self.q[k][0]);
+                q[1][g][sub * BLOCK..][..BLOCK].fill(self.q[k][1]);
             }
         }
+        let mut count = [0f32; W];
         let (mut acc_re, mut acc_im) = ([0f32; W], [0f32; W]);
-        for bc in col_lo / BLOCK..=col_hi / BLOCK {
-            if !direction_meets_box(t, tree.leaf_box(bc, br), grow) {
+        for bc in self.cols.0..=self.cols.1 {
+            if !self.meets(bc) {
                 continue;
             }
             let c0 = bc * BLOCK;
             let n = (w - c0).min(BLOCK);
-            let dx0 = ((c0 as f64 + 0.5) * l - p[0]) as f32;
+            let dx0 = ((c0 as f64 + 0.5) * l - x) as f32;
             let mut dx2 = [0f32; W];
             for i in 0..W {
                 let dx = dx0 + offset[i];
@@ -330,7 +408,7 @@ fn disc_tabled<const W: usize>(
                     }
                 }
             }
-            let block = tb.block(c0, r0);
+            let block = self.tb.block(c0, self.r0);
             let rows_of = |part: usize, g: usize| -> &[f32; W] {
                 block[part * BLOCK2 + g * W..][..W]
                     .try_into()
@@ -341,20 +419,21 @@ fn disc_tabled<const W: usize>(
                 if !live[g] {
                     continue;
                 }
-                let table = [0, 1, part_re, part_im].map(|part| rows_of(part, g));
-                let disc = (&dx2, &dy2[g], r2);
+                let [pr, pi] = self.parts;
+                let table = [0, 1, pr, pi].map(|part| rows_of(part, g));
+                let disc = (&dx2, &dy2[g], self.r2);
                 tabled_terms(
                     table,
                     disc,
-                    [&qr[g], &qi[g]],
-                    [ax, bx, by],
+                    [&q[0][g], &q[1][g]],
+                    self.a,
                     &mut count,
                     [&mut re, &mut im],
                 );
             }
             // The leaf's columns times their factors, into the row's sums
             // (lane i holds column i % BLOCK).
-            let (cr, ci) = axes.cols(0, c0);
+            let (cr, ci) = self.axes.cols(0, c0);
             let cr: [f32; W] = std::array::from_fn(|i| cr[i % BLOCK]);
             let ci: [f32; W] = std::array::from_fn(|i| ci[i % BLOCK]);
             for i in 0..W {
@@ -364,12 +443,106 @@ fn disc_tabled<const W: usize>(
                 acc_im[i] = ci[i].mul_add(re[i], acc_im[i]);
             }
         }
+        let mut sum = [0.0; 2];
         for i in 0..W {
             sum[0] += acc_re[i] as f64;
             sum[1] += acc_im[i] as f64;
         }
+        (sum, lane_sum(&count) as u64)
     }
-    (sum, lane_sum(&count) as u64)
+
+    /// [`BlockRow::sum_lanes`] for 16 lanes in AVX-512 intrinsics, the
+    /// same operations in the same order: the compiler kept the plain
+    /// version's accumulators and constants in memory. The disc test is a
+    /// mask, which zeroes the exponential's scaling (`vscalefps`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,popcnt")]
+    unsafe fn sum_avx512(&self) -> ([f64; 2], u64) {
+        use std::arch::x86_64::*;
+        const C: [f32; 7] = lanes::EXP2_TAYLOR;
+        let (x, l, w) = self.x;
+        let lf = l as f32;
+        let offset = _mm512_mul_ps(
+            _mm512_setr_ps(
+                0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0,
+            ),
+            _mm512_set1_ps(lf),
+        );
+        let groups = BLOCK / 2;
+        // Group g's lanes: row 2g in the low half, row 2g + 1 in the high.
+        let pair =
+            |v: [f32; 2]| _mm512_mask_mov_ps(_mm512_set1_ps(v[0]), 0xff00, _mm512_set1_ps(v[1]));
+        let dy2: [__m512; 4] =
+            std::array::from_fn(|g| pair([self.dy2[2 * g], self.dy2[2 * g + 1]]));
+        let qr: [__m512; 4] =
+            std::array::from_fn(|g| pair([self.q[2 * g][0], self.q[2 * g + 1][0]]));
+        let qi: [__m512; 4] =
+            std::array::from_fn(|g| pair([self.q[2 * g][1], self.q[2 * g + 1][1]]));
+        let [ax, bx, by] = self.a.map(|v| _mm512_set1_ps(v));
+        let r2 = _mm512_set1_ps(self.r2);
+        let floor = _mm512_set1_ps(-126.0);
+        let [pr_at, pi_at] = self.parts.map(|p| p * BLOCK2);
+        // What the unchecked loads below rely on.
+        assert!(W == MAX_LANES && pr_at.max(pi_at) + BLOCK2 <= self.tb.stride);
+        let mut count = 0u32;
+        let (mut acc_re, mut acc_im) = (_mm512_setzero_ps(), _mm512_setzero_ps());
+        for bc in self.cols.0..=self.cols.1 {
+            if !self.meets(bc) {
+                continue;
+            }
+            let c0 = bc * BLOCK;
+            let n = (w - c0).min(BLOCK);
+            // Columns past the heightfield's edge never pass the disc test.
+            let half = (1u16 << n) - 1;
+            let columns: __mmask16 = half | half << BLOCK;
+            let dx = _mm512_add_ps(_mm512_set1_ps(((c0 as f64 + 0.5) * l - x) as f32), offset);
+            let dx2 = _mm512_mul_ps(dx, dx);
+            let block = self.tb.block(c0, self.r0);
+            // SAFETY: `o` is below a part's offset plus 3·W, inside the block.
+            let at = |o: usize| unsafe { _mm512_loadu_ps(block.as_ptr().add(o)) };
+            let (mut re, mut im) = (_mm512_setzero_ps(), _mm512_setzero_ps());
+            for g in 0..groups {
+                let d2 = _mm512_add_ps(dx2, dy2[g]);
+                let inside = _mm512_mask_cmp_ps_mask::<_CMP_LE_OQ>(columns, d2, r2);
+                count += inside.count_ones();
+                let o = g * W;
+                let ex = _mm512_fmadd_ps(ax, at(o), bx);
+                let ey = _mm512_fmadd_ps(ax, at(BLOCK2 + o), by);
+                let e = _mm512_fnmsub_ps(ex, ex, _mm512_mul_ps(ey, ey));
+                let e = _mm512_max_ps(e, floor);
+                let k =
+                    _mm512_roundscale_ps::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(e);
+                let f = _mm512_sub_ps(e, k);
+                let mut poly = _mm512_set1_ps(C[6]);
+                for &ck in C[..6].iter().rev() {
+                    poly = _mm512_fmadd_ps(poly, f, _mm512_set1_ps(ck));
+                }
+                let amp = _mm512_maskz_scalef_ps(inside, poly, k);
+                let tr = _mm512_mul_ps(amp, at(pr_at + o));
+                let ti = _mm512_mul_ps(amp, at(pi_at + o));
+                re = _mm512_fmadd_ps(qr[g], tr, re);
+                re = _mm512_fnmadd_ps(qi[g], ti, re);
+                im = _mm512_fmadd_ps(qr[g], ti, im);
+                im = _mm512_fmadd_ps(qi[g], tr, im);
+            }
+            let (cr, ci) = self.axes.cols(0, c0);
+            let dup = |v: &[f32; BLOCK]| unsafe {
+                let v = _mm512_castps256_ps512(_mm256_loadu_ps(v.as_ptr()));
+                _mm512_shuffle_f32x4::<0x44>(v, v)
+            };
+            let (cr, ci) = (dup(cr), dup(ci));
+            acc_re = _mm512_fmadd_ps(cr, re, acc_re);
+            acc_re = _mm512_fnmadd_ps(ci, im, acc_re);
+            acc_im = _mm512_fmadd_ps(cr, im, acc_im);
+            acc_im = _mm512_fmadd_ps(ci, re, acc_im);
+        }
+        let sum = |v: __m512| {
+            let mut lanes = [0f32; 16];
+            unsafe { _mm512_storeu_ps(lanes.as_mut_ptr(), v) };
+            lanes.iter().map(|&v| v as f64).sum::<f64>()
+        };
+        ([sum(acc_re), sum(acc_im)], count as u64)
+    }
 }
 
 /// The leaf blocks with a texel centre within `r` of `p` (in the base tile)
@@ -1124,9 +1297,8 @@ impl PhaseTables {
 /// wavelength: `e^{−d²/2σ_c²} e^{−i2πψ̄·d/λ}` with `d = dx` for the columns
 /// and `d = dy` for the rows that the leaves meeting the disc cover (whole
 /// leaves, one leaf of margin each side, clipped to the tile). Their product
-/// is a term's position weight times its phase apart from `ξ3 H_k`. Phasors
-/// in f64 by recurrence (one complex multiply per entry; the error grows by
-/// a few ulp a step), Gaussians by the f32 lane exponential.
+/// is a term's position weight times its phase apart from `ξ3 H_k`. See
+/// [`axis_factors`] for how they are computed.
 #[derive(Default)]
 struct Axes {
     c_base: usize,
@@ -1139,8 +1311,9 @@ struct Axes {
     col_im: Vec<f32>,
     /// `r_len` entries per wavelength, in f32 for the leaf loop.
     row: Vec<[f32; 2]>,
-    /// The Gaussians of one axis, before they are multiplied in.
-    gauss: Vec<f32>,
+    /// One wavelength's rows, real parts then imaginary, before they are
+    /// interleaved into `row`.
+    row_parts: Vec<f32>,
 }
 
 impl Axes {
@@ -1161,69 +1334,30 @@ impl Axes {
         self.r_base = r_base;
         self.r_len = r_end - r_base;
         let k_pos = t[0].inv_two_sigma_c2;
-        // The Gaussians of entries `base..base + len` along an axis, in `gauss`.
-        #[inline(always)]
-        fn gaussians(gauss: &mut Vec<f32>, (base, len, l): (usize, usize, f64), x: f64, k: f64) {
-            gauss.clear();
-            gauss.resize(len.next_multiple_of(BLOCK), 0.0);
-            for (m, g) in gauss.chunks_exact_mut(BLOCK).enumerate() {
-                for (i, g) in g.iter_mut().enumerate() {
-                    let d = ((base + m * BLOCK + i) as f64 + 0.5) * l - x;
-                    *g = (-(d * d * k)) as f32;
-                }
-                for g in g.iter_mut() {
-                    *g = lanes::exp(*g);
-                }
+        let n_cols = t.len() * self.c_len;
+        self.col_re.resize(n_cols, 0.0);
+        self.col_im.resize(n_cols, 0.0);
+        let r_len = self.r_len;
+        self.row_parts.resize(2 * r_len, 0.0);
+        self.row.resize(t.len() * r_len, [0.0; 2]);
+        for (j, tj) in t.iter().enumerate() {
+            let k = |axis: usize| -tj.psi[axis] * tj.inv_lambda;
+            let cols = j * self.c_len..(j + 1) * self.c_len;
+            axis_factors(
+                [&mut self.col_re[cols.clone()], &mut self.col_im[cols]],
+                (c_base, l, local[0]),
+                k_pos,
+                k(0),
+            );
+            let (re, im) = self.row_parts.split_at_mut(r_len);
+            axis_factors([re, im], (r_base, l, local[1]), k_pos, k(1));
+            for (q, (&a, &b)) in self.row[j * r_len..]
+                .iter_mut()
+                .zip(re.iter().zip(im.iter()))
+            {
+                *q = [a, b];
             }
         }
-        // Per wavelength, `gauss` times e^{−i2π ψ̄ (m − x)/λ} at
-        // m = (base + ½) l + (BLOCK a + b) l, the phasor as a product of a
-        // block phasor (a recurrence over ≤ 12 blocks) and one of BLOCK fine
-        // phasors: short dependency chains, few sin/cos calls, a few ulp of
-        // f64 error.
-        #[inline(always)]
-        fn fill(
-            (t, axis): (&[TermConstants], usize),
-            (base, len, l): (usize, usize, f64),
-            x: f64,
-            gauss: &[f32],
-            mut push: impl FnMut([f64; 2]),
-        ) {
-            let mul =
-                |a: [f64; 2], b: [f64; 2]| [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]];
-            for tj in t {
-                let k = -TAU * tj.psi[axis] * tj.inv_lambda;
-                let (ss, cs) = (k * l).sin_cos();
-                let mut fine = [[1.0, 0.0]; BLOCK];
-                for b in 1..BLOCK {
-                    fine[b] = mul(fine[b - 1], [cs, ss]);
-                }
-                let step = mul(fine[BLOCK - 1], [cs, ss]);
-                let (s, c) = (k * ((base as f64 + 0.5) * l - x)).sin_cos();
-                let mut coarse = [c, s];
-                for a in 0..len.div_ceil(BLOCK) {
-                    for (b, &f) in fine[..(len - a * BLOCK).min(BLOCK)].iter().enumerate() {
-                        let g = gauss[a * BLOCK + b] as f64;
-                        push(mul(coarse, f).map(|v| v * g));
-                    }
-                    coarse = mul(coarse, step);
-                }
-            }
-        }
-        let cols = (c_base, self.c_len, l);
-        gaussians(&mut self.gauss, cols, local[0], k_pos);
-        self.col_re.clear();
-        self.col_im.clear();
-        fill((t, 0), cols, local[0], &self.gauss, |q| {
-            self.col_re.push(q[0] as f32);
-            self.col_im.push(q[1] as f32);
-        });
-        let rows = (r_base, self.r_len, l);
-        gaussians(&mut self.gauss, rows, local[1], k_pos);
-        self.row.clear();
-        fill((t, 1), rows, local[1], &self.gauss, |q| {
-            self.row.push(q.map(|v| v as f32));
-        });
     }
 
     /// The column phasors of wavelength `j` for columns `c0..c0 + BLOCK`.
@@ -1240,6 +1374,41 @@ impl Axes {
     #[inline(always)]
     fn rows(&self, j: usize, r0: usize) -> &[[f32; 2]] {
         &self.row[j * self.r_len + r0 - self.r_base..(j + 1) * self.r_len]
+    }
+}
+
+/// `e^{−k_pos d²} e^{i2π k_turns d}` at `d = (base + i + ½) l − x` for
+/// each entry i of `re` and `im`: one axis of [`Axes`] for one wavelength
+/// (`k_turns = −ψ/λ`, `k_pos = 1/2σ_c²`). The offset, the phase in turns
+/// reduced to [−½, ½] and the Gaussian's exponent are computed in f64, the
+/// lane sine, cosine and exponential in f32 (a few f32 ulp of error), 16
+/// entries at a time.
+#[inline(always)]
+fn axis_factors(
+    [re, im]: [&mut [f32]; 2],
+    (base, l, x): (usize, f64, f64),
+    k_pos: f64,
+    k_turns: f64,
+) {
+    const N: usize = 16;
+    let d0 = (base as f64 + 0.5) * l - x;
+    for (m, (re, im)) in re.chunks_mut(N).zip(im.chunks_mut(N)).enumerate() {
+        let (mut u, mut g) = ([0f32; N], [0f32; N]);
+        let first = d0 + (m * N) as f64 * l;
+        for i in 0..N {
+            let d = (i as f64).mul_add(l, first);
+            let t = k_turns * d;
+            u[i] = (t - lanes::round_f64(t)) as f32;
+            g[i] = (-(d * d * k_pos)) as f32;
+        }
+        for i in 0..N {
+            let (s, c) = lanes::sin_cos_turns(u[i]);
+            let e = lanes::exp(g[i]);
+            u[i] = e * c;
+            g[i] = e * s;
+        }
+        re.copy_from_slice(&u[..re.len()]);
+        im.copy_from_slice(&g[..im.len()]);
     }
 }
 
