@@ -87,7 +87,7 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     // renderer builds for a fixed wavelength.
     let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
     for (label, brdf) in [("", &brdf), (", phase tables", &tabled)] {
-        let (qps, qps_brute) = point_queries(brdf, a.queries)?;
+        let (qps, qps_brute) = point_queries(brdf, a.queries, a.runs)?;
         println!(
             "point queries, λ = 0.5 µm{label:<14}  wave {qps:10.0}/s   brute {qps_brute:10.0}/s   wave/brute {:6.1}×",
             qps / qps_brute
@@ -187,9 +187,10 @@ fn median_of(mut t: Vec<f64>) -> f64 {
 }
 
 /// Queries per second at random x_c over the surface, random ω_i with
-/// |ω_i.xy| < 0.7 and ω_o within 0.3 of the mirror direction, in parallel;
-/// and the same for brute force on a smaller batch.
-fn point_queries(brdf: &WaveBrdf, n: usize) -> waveglint::Result<(f64, f64)> {
+/// |ω_i.xy| < 0.7 and ω_o within 0.3 of the mirror direction, in parallel
+/// (the median of `runs` passes over the batch); and the same for brute
+/// force once, on a smaller batch.
+fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<(f64, f64)> {
     use rayon::prelude::*;
     let [ex, ey] = brdf.heightfield().extent();
     let mut rng = Pcg64::seed_from_u64(7);
@@ -225,7 +226,11 @@ fn point_queries(brdf: &WaveBrdf, n: usize) -> waveglint::Result<(f64, f64)> {
         std::hint::black_box(sum);
         Ok(qs.len() as f64 / start.elapsed().as_secs_f64())
     };
-    let wave = rate(Optics::Wave, &queries)?;
+    let wave = median_of(
+        (0..runs.max(1))
+            .map(|_| rate(Optics::Wave, &queries))
+            .collect::<waveglint::Result<_>>()?,
+    );
     let brute = rate(Optics::Brute, &queries[..(n / 50).max(1)])?;
     Ok((wave, brute))
 }

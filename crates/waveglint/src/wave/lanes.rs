@@ -16,7 +16,7 @@ pub enum Simd {
     Baseline,
     /// AVX2 with FMA: 8 f32 lanes, one row of a leaf block.
     Avx2,
-    /// AVX-512 (F, VL) with FMA: 16 f32 lanes, two rows of a leaf block.
+    /// AVX-512 (F, VL, DQ) with FMA: 16 f32 lanes, two rows of a leaf block.
     Avx512,
 }
 
@@ -42,7 +42,8 @@ impl Simd {
         {
             use std::is_x86_feature_detected as has;
             if has!("avx2") && has!("fma") {
-                return if has!("avx512f") && has!("avx512vl") {
+                let avx512 = has!("avx512f") && has!("avx512vl") && has!("avx512dq");
+                return if avx512 && has!("popcnt") {
                     Simd::Avx512
                 } else {
                     Simd::Avx2
@@ -100,30 +101,28 @@ pub fn exp(x: f32) -> f32 {
     p * pow2(n)
 }
 
-/// 2^x for x ≤ 0 (inputs below −126 give ~0): [`exp`] without its change of
-/// base, for callers that fold log₂ e into their own constants. The
-/// polynomial is the same Taylor series in f ln 2, its coefficients scaled.
+/// 2^x for x ≤ 0 (inputs below −126 give ~0), for callers that fold
+/// log₂ e into their own constants: an integer power, set in the exponent
+/// bits, times [`EXP2_FRACTION`] of the fraction in [−½, ½].
 #[inline(always)]
 #[must_use]
 pub fn exp2(x: f32) -> f32 {
     let x = x.max(-126.0);
     let n = round(x);
-    horner(x - n, EXP2_TAYLOR) * pow2(n)
+    horner(x - n, EXP2_FRACTION) * pow2(n)
 }
 
-/// The coefficients of [`exp2`]'s polynomial in the fraction, ascending.
-pub(crate) const EXP2_TAYLOR: [f32; 7] = {
-    const L: f32 = std::f32::consts::LN_2;
-    [
-        1.0,
-        L,
-        L * L / 2.0,
-        L * L * L / 6.0,
-        L * L * L * L / 24.0,
-        L * L * L * L * L / 120.0,
-        L * L * L * L * L * L / 720.0,
-    ]
-};
+/// 2^f on |f| ≤ ½, ascending coefficients: the degree-5 polynomial of least
+/// maximum relative error (Remez: 7.5e-8; 2.1e-7 once evaluated in f32, as
+/// for the degree-6 Taylor series, with one multiply-add less).
+pub(crate) const EXP2_FRACTION: [f32; 6] = [
+    1.000_000_1,
+    0.693_146_94,
+    0.240_221_2,
+    0.055_507_13,
+    0.009_675_541,
+    0.001_327_647_2,
+];
 
 /// [`round`] in f64, for |x| < 2⁵¹.
 #[inline(always)]

@@ -456,10 +456,10 @@ impl<const W: usize> BlockRow<'_, W> {
     /// version's accumulators and constants in memory. The disc test is a
     /// mask, which zeroes the exponential's scaling (`vscalefps`).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,popcnt")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,popcnt")]
     unsafe fn sum_avx512(&self) -> ([f64; 2], u64) {
         use std::arch::x86_64::*;
-        const C: [f32; 7] = lanes::EXP2_TAYLOR;
+        const C: [f32; 6] = lanes::EXP2_FRACTION;
         let (x, l, w) = self.x;
         let lf = l as f32;
         let offset = _mm512_mul_ps(
@@ -482,11 +482,18 @@ impl<const W: usize> BlockRow<'_, W> {
         let r2 = _mm512_set1_ps(self.r2);
         let floor = _mm512_set1_ps(-126.0);
         let [pr_at, pi_at] = self.parts.map(|p| p * BLOCK2);
-        // What the unchecked loads below rely on.
-        assert!(W == MAX_LANES && pr_at.max(pi_at) + BLOCK2 <= self.tb.stride);
-        let mut count = 0u32;
+        // The chord's leaves' data and column factors, whose bounds the
+        // unchecked loads below rely on.
+        let (first, last) = self.cols;
+        let stride = self.tb.stride;
+        assert!(W == MAX_LANES && pr_at.max(pi_at) + BLOCK2 <= stride);
+        let blocks = &self.tb.block_row(self.r0)[first * stride..(last + 1) * stride];
+        let (cols_re, cols_im) = self
+            .axes
+            .cols_from(0, first * BLOCK, (last + 1 - first) * BLOCK);
+        let mut count = 0;
         let (mut acc_re, mut acc_im) = (_mm512_setzero_ps(), _mm512_setzero_ps());
-        for bc in self.cols.0..=self.cols.1 {
+        for bc in first..=last {
             if !self.meets(bc) {
                 continue;
             }
@@ -497,9 +504,9 @@ impl<const W: usize> BlockRow<'_, W> {
             let columns: __mmask16 = half | half << BLOCK;
             let dx = _mm512_add_ps(_mm512_set1_ps(((c0 as f64 + 0.5) * l - x) as f32), offset);
             let dx2 = _mm512_mul_ps(dx, dx);
-            let block = self.tb.block(c0, self.r0);
+            let block = blocks[(bc - first) * stride..].as_ptr();
             // SAFETY: `o` is below a part's offset plus 3·W, inside the block.
-            let at = |o: usize| unsafe { _mm512_loadu_ps(block.as_ptr().add(o)) };
+            let at = |o: usize| unsafe { _mm512_loadu_ps(block.add(o)) };
             let (mut re, mut im) = (_mm512_setzero_ps(), _mm512_setzero_ps());
             for g in 0..groups {
                 let d2 = _mm512_add_ps(dx2, dy2[g]);
@@ -510,11 +517,11 @@ impl<const W: usize> BlockRow<'_, W> {
                 let ey = _mm512_fmadd_ps(ax, at(BLOCK2 + o), by);
                 let e = _mm512_fnmsub_ps(ex, ex, _mm512_mul_ps(ey, ey));
                 let e = _mm512_max_ps(e, floor);
-                let k =
-                    _mm512_roundscale_ps::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(e);
-                let f = _mm512_sub_ps(e, k);
-                let mut poly = _mm512_set1_ps(C[6]);
-                for &ck in C[..6].iter().rev() {
+                // f = e − round(e) in one instruction, then round(e) exactly.
+                let f = _mm512_reduce_ps::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(e);
+                let k = _mm512_sub_ps(e, f);
+                let mut poly = _mm512_set1_ps(C[5]);
+                for &ck in C[..5].iter().rev() {
                     poly = _mm512_fmadd_ps(poly, f, _mm512_set1_ps(ck));
                 }
                 let amp = _mm512_maskz_scalef_ps(inside, poly, k);
@@ -525,12 +532,13 @@ impl<const W: usize> BlockRow<'_, W> {
                 im = _mm512_fmadd_ps(qr[g], ti, im);
                 im = _mm512_fmadd_ps(qi[g], tr, im);
             }
-            let (cr, ci) = self.axes.cols(0, c0);
-            let dup = |v: &[f32; BLOCK]| unsafe {
-                let v = _mm512_castps256_ps512(_mm256_loadu_ps(v.as_ptr()));
+            let at_col = (bc - first) * BLOCK;
+            // SAFETY: the factors hold BLOCK columns per leaf of the chord.
+            let dup = |v: &[f32]| unsafe {
+                let v = _mm512_castps256_ps512(_mm256_loadu_ps(v.as_ptr().add(at_col)));
                 _mm512_shuffle_f32x4::<0x44>(v, v)
             };
-            let (cr, ci) = (dup(cr), dup(ci));
+            let (cr, ci) = (dup(cols_re), dup(cols_im));
             acc_re = _mm512_fmadd_ps(cr, re, acc_re);
             acc_re = _mm512_fnmadd_ps(ci, im, acc_re);
             acc_im = _mm512_fmadd_ps(cr, im, acc_im);
@@ -691,7 +699,11 @@ fn prefetch_rows(hf: &Heightfield, [c0, c1, r0, r1]: [usize; 4]) {
 /// Whether ψ̄ lies within `grow` of `−ξ3·b` (per axis: a conservative box test).
 #[inline]
 fn direction_meets_box(t: &TermConstants, b: [f32; 4], grow: f64) -> bool {
-    box_excess(t, b) <= grow
+    // `box_excess(t, b) <= grow`, term by term and without branches: the
+    // same arithmetic, a third of the instructions (no NaN-aware max).
+    let (x3, p) = (t.xi3, t.psi);
+    let b = b.map(|v| x3 * v as f64);
+    (-b[1] - p[0] <= grow) & (p[0] + b[0] <= grow) & (-b[3] - p[1] <= grow) & (p[1] + b[2] <= grow)
 }
 
 /// How far ψ̄ lies outside the box `−ξ3·b` along the farther axis (≤ 0
@@ -1239,6 +1251,13 @@ impl PhaseTables {
         }
     }
 
+    /// The data of the row of leaf blocks that holds texel row `r0`.
+    #[inline(always)]
+    fn block_row(&self, r0: usize) -> &[f32] {
+        let n = self.blocks_per_row * self.stride;
+        &self.data[(r0 / BLOCK) * n..][..n]
+    }
+
     /// The data of the leaf block whose first texel is (`r0`, `c0`).
     #[inline(always)]
     fn block(&self, c0: usize, r0: usize) -> &[f32] {
@@ -1368,6 +1387,13 @@ impl Axes {
             self.col_re[at..at + BLOCK].try_into().expect("BLOCK wide"),
             self.col_im[at..at + BLOCK].try_into().expect("BLOCK wide"),
         )
+    }
+
+    /// The column phasors of wavelength `j` for columns `c0..c0 + n`.
+    #[inline(always)]
+    fn cols_from(&self, j: usize, c0: usize, n: usize) -> (&[f32], &[f32]) {
+        let at = j * self.c_len + c0 - self.c_base;
+        (&self.col_re[at..at + n], &self.col_im[at..at + n])
     }
 
     /// The row phasors of wavelength `j` from `r0` on.
