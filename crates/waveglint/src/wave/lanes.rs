@@ -228,6 +228,16 @@ mod tests {
     }
 
     #[test]
+    fn round_f64_rounds_to_nearest_even() {
+        for k in -4000..4000 {
+            // Quarters (ties among them) and off-grid values, up to ±1000.
+            let x = k as f64 * 0.25 + 1e-3 * (k % 7) as f64;
+            assert_eq!(round_f64(x), x.round_ties_even(), "x = {x}");
+        }
+        assert_eq!(round_f64(-1e15 - 0.5), (-1e15f64 - 0.5).round_ties_even());
+    }
+
+    #[test]
     fn sin_cos_matches_std() {
         let mut worst = 0.0f64;
         for k in 0..400_000 {

@@ -452,9 +452,12 @@ impl<const W: usize> BlockRow<'_, W> {
     }
 
     /// [`BlockRow::sum_lanes`] for 16 lanes in AVX-512 intrinsics, the
-    /// same operations in the same order: the compiler kept the plain
-    /// version's accumulators and constants in memory. The disc test is a
-    /// mask, which zeroes the exponential's scaling (`vscalefps`).
+    /// same terms summed in the same order (the compiler kept the plain
+    /// version's accumulators and constants in memory, and called a
+    /// function per group). A leaf's four groups run straight-line; the
+    /// disc test is a mask, which zeroes the exponential's scaling
+    /// (`vscalefps`). At random x_c this loop waits on its table's bytes
+    /// from L3 more than on its arithmetic (BENCHMARKS.md).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,popcnt")]
     unsafe fn sum_avx512(&self) -> ([f64; 2], u64) {
