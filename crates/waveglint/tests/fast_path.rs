@@ -5,20 +5,25 @@
 mod common;
 
 use common::dir;
-use waveglint::heightfield::Isotropic;
+use waveglint::heightfield::{Heightfield, Isotropic};
 use waveglint::optics::{Direction, Model};
 use waveglint::wave::{Optics, Query, WaveBrdf, WaveSettings};
 
-#[test]
-fn fast_path_equals_scalar_evaluation_of_the_same_terms() {
-    // 100×76: non-multiples of the 8-texel leaves, so edge blocks and the
-    // wrap-around path are exercised; x_c near corners makes discs wrap.
-    let hf = Isotropic {
+/// A rough 100×76 surface: sides that are no multiples of the 8-texel
+/// leaves, so that edge blocks are exercised, and small enough that discs
+/// at x_c near its corners wrap around the tile.
+fn wrapped_surface() -> Heightfield {
+    Isotropic {
         rms_height: 0.3,
         correlation: 6.0,
     }
     .generate(100, 76, 1.0, 21)
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn fast_path_equals_scalar_evaluation_of_the_same_terms() {
+    let hf = wrapped_surface();
     let mut compared = 0;
     for model in [Model::Rohs, Model::Ghs, Model::Kirchhoff] {
         let brdf = WaveBrdf::new(
@@ -96,12 +101,7 @@ fn peak(brdf: &WaveBrdf, center: [f64; 2], wi: [f64; 2], wavelength: f64) -> f64
 /// are refused.
 #[test]
 fn grids_equal_the_brute_force_evaluator() {
-    let hf = Isotropic {
-        rms_height: 0.3,
-        correlation: 6.0,
-    }
-    .generate(100, 76, 1.0, 21)
-    .unwrap();
+    let hf = wrapped_surface();
     let mut compared = 0;
     for (model, n) in [(Model::Rohs, 1), (Model::Ohs, 1), (Model::Rohs, 2)] {
         let settings = WaveSettings {
@@ -198,12 +198,7 @@ fn grids_equal_the_brute_force_evaluator() {
 /// those that fall back (GHS, Kirchhoff).
 #[test]
 fn phase_tables_equal_the_untabled_and_brute_evaluators() {
-    let hf = Isotropic {
-        rms_height: 0.3,
-        correlation: 6.0,
-    }
-    .generate(100, 76, 1.0, 21)
-    .unwrap();
+    let hf = wrapped_surface();
     let wavelengths = [0.4, 0.5, 0.6, 0.7];
     let mut compared_brute = 0;
     for model in [Model::Rohs, Model::Ohs, Model::Ghs, Model::Kirchhoff] {

@@ -702,23 +702,27 @@ fn prefetch_rows(hf: &Heightfield, [c0, c1, r0, r1]: [usize; 4]) {
 /// Whether ψ̄ lies within `grow` of `−ξ3·b` (per axis: a conservative box test).
 #[inline]
 fn direction_meets_box(t: &TermConstants, b: [f32; 4], grow: f64) -> bool {
-    // `box_excess(t, b) <= grow`, term by term and without branches: the
-    // same arithmetic, a third of the instructions (no NaN-aware max).
-    let (x3, p) = (t.xi3, t.psi);
-    let b = b.map(|v| x3 * v as f64);
-    (-b[1] - p[0] <= grow) & (p[0] + b[0] <= grow) & (-b[3] - p[1] <= grow) & (p[1] + b[2] <= grow)
+    // `box_excess(t, b) <= grow`, term by term and without branches: a third
+    // of the instructions (no NaN-aware max).
+    let [a, b, c, d] = box_gaps(t, b);
+    (a <= grow) & (b <= grow) & (c <= grow) & (d <= grow)
 }
 
 /// How far ψ̄ lies outside the box `−ξ3·b` along the farther axis (≤ 0
 /// inside), for ξ3 > 0: [`direction_meets_box`] with every `grow` at once.
 #[inline]
 fn box_excess(t: &TermConstants, b: [f32; 4]) -> f64 {
+    let [a, b, c, d] = box_gaps(t, b);
+    a.max(b).max(c).max(d)
+}
+
+/// How far ψ̄ lies outside each of the four sides of the box `−ξ3·b`
+/// (`b` = [min H'x, max H'x, min H'y, max H'y]; ≤ 0 on the inner side).
+#[inline(always)]
+fn box_gaps(t: &TermConstants, b: [f32; 4]) -> [f64; 4] {
     let (x3, p) = (t.xi3, t.psi);
     let b = b.map(|v| x3 * v as f64);
-    (-b[1] - p[0])
-        .max(p[0] + b[0])
-        .max(-b[3] - p[1])
-        .max(p[1] + b[2])
+    [-b[1] - p[0], p[0] + b[0], -b[3] - p[1], p[1] + b[2]]
 }
 
 /// The per-query constants of the leaf loops in f32.
@@ -1264,8 +1268,7 @@ impl PhaseTables {
     /// The data of the leaf block whose first texel is (`r0`, `c0`).
     #[inline(always)]
     fn block(&self, c0: usize, r0: usize) -> &[f32] {
-        let b = (r0 / BLOCK) * self.blocks_per_row + c0 / BLOCK;
-        &self.data[b * self.stride..][..self.stride]
+        &self.block_row(r0)[c0 / BLOCK * self.stride..][..self.stride]
     }
 
     /// Asks the cache for a leaf block's slopes and the phasors of the
@@ -1385,10 +1388,10 @@ impl Axes {
     /// The column phasors of wavelength `j` for columns `c0..c0 + BLOCK`.
     #[inline(always)]
     fn cols(&self, j: usize, c0: usize) -> (&[f32; BLOCK], &[f32; BLOCK]) {
-        let at = j * self.c_len + c0 - self.c_base;
+        let (re, im) = self.cols_from(j, c0, BLOCK);
         (
-            self.col_re[at..at + BLOCK].try_into().expect("BLOCK wide"),
-            self.col_im[at..at + BLOCK].try_into().expect("BLOCK wide"),
+            re.try_into().expect("BLOCK wide"),
+            im.try_into().expect("BLOCK wide"),
         )
     }
 
