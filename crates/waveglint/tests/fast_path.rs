@@ -402,6 +402,43 @@ fn wavenumber_progression_equals_separate_queries() {
     assert_eq!(compared, 5 * 2 * 3 * 18);
 }
 
+/// `eval_batch` returns each query's own value, bit for bit, in the order
+/// given, whatever order it evaluates them in; a batch with an invalid
+/// query fails with that query's error.
+#[test]
+fn batch_equals_one_by_one() {
+    let hf = wrapped_surface();
+    let untabled = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
+    let tabled = WaveBrdf::new(&hf, WaveSettings::default())
+        .unwrap()
+        .with_wavelengths(&[0.5]);
+    // Centres over and beyond the tile (periodic), a lattice walked in an
+    // order that the Hilbert sort must permute.
+    let queries: Vec<Query> = (0..300)
+        .map(|k| {
+            let (a, b) = ((k * 37) % 300, (k * 101) % 300);
+            Query {
+                center: [a as f64 * 0.77 - 60.0, b as f64 * 0.61 - 40.0],
+                incident: dir(0.2, 0.1),
+                outgoing: dir(-0.2 + 0.001 * (k % 7) as f64, -0.1),
+                wavelength: if k % 3 == 0 { 0.6 } else { 0.5 },
+            }
+        })
+        .collect();
+    for brdf in [&untabled, &tabled] {
+        for optics in [Optics::Wave, Optics::Brute] {
+            let batch = brdf.eval_batch(optics, &queries).unwrap();
+            for (q, f) in queries.iter().zip(&batch) {
+                assert_eq!(f.to_bits(), brdf.eval(optics, q).unwrap().to_bits());
+            }
+        }
+    }
+    let mut bad = queries.clone();
+    bad[123].wavelength = -1.0;
+    let err = tabled.eval_batch(Optics::Wave, &bad).unwrap_err();
+    assert!(err.to_string().contains("wavelength -1"), "{err}");
+}
+
 /// No tables past the memory budget or for invalid wavelengths only;
 /// `with_wavelengths` tables only as many wavelengths as pay.
 #[test]

@@ -87,10 +87,14 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     // renderer builds for a fixed wavelength.
     let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
     for (label, brdf) in [("", &brdf), (", phase tables", &tabled)] {
-        let (qps, qps_brute) = point_queries(brdf, a.queries, a.runs)?;
+        let [qps, qps_batch, qps_brute] = point_queries(brdf, a.queries, a.runs)?;
         println!(
             "point queries, λ = 0.5 µm{label:<14}  wave {qps:10.0}/s   brute {qps_brute:10.0}/s   wave/brute {:6.1}×",
             qps / qps_brute
+        );
+        println!(
+            "  the same as one batch (eval_batch)    wave {qps_batch:10.0}/s   batch/one by one {:6.2}×",
+            qps_batch / qps
         );
     }
 
@@ -188,9 +192,10 @@ fn median_of(mut t: Vec<f64>) -> f64 {
 
 /// Queries per second at random x_c over the surface, random ω_i with
 /// |ω_i.xy| < 0.7 and ω_o within 0.3 of the mirror direction, in parallel
-/// (the median of `runs` passes over the batch); and the same for brute
-/// force once, on a smaller batch.
-fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<(f64, f64)> {
+/// (the median of `runs` passes): one by one in the order drawn, then as
+/// one [`WaveBrdf::eval_batch`]; and brute force one by one once, on a
+/// smaller batch.
+fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<[f64; 3]> {
     use rayon::prelude::*;
     let [ex, ey] = brdf.heightfield().extent();
     let mut rng = Pcg64::seed_from_u64(7);
@@ -215,24 +220,20 @@ fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<(f64
             wavelength: 0.5,
         });
     }
-    let rate = |optics: Optics, qs: &[Query]| -> waveglint::Result<f64> {
-        let start = Instant::now();
-        let sum: f64 = qs
-            .par_iter()
-            .map(|q| brdf.eval(optics, q))
-            .collect::<waveglint::Result<Vec<f64>>>()?
-            .iter()
-            .sum();
-        std::hint::black_box(sum);
-        Ok(qs.len() as f64 / start.elapsed().as_secs_f64())
+    let one_by_one = |optics: Optics, qs: &[Query]| -> waveglint::Result<()> {
+        let f = qs.par_iter().map(|q| brdf.eval(optics, q));
+        std::hint::black_box(f.collect::<waveglint::Result<Vec<f64>>>()?);
+        Ok(())
     };
-    let wave = median_of(
-        (0..runs.max(1))
-            .map(|_| rate(Optics::Wave, &queries))
-            .collect::<waveglint::Result<_>>()?,
-    );
-    let brute = rate(Optics::Brute, &queries[..(n / 50).max(1)])?;
-    Ok((wave, brute))
+    let batch = || {
+        brdf.eval_batch(Optics::Wave, &queries)
+            .map(|f| drop(std::hint::black_box(f)))
+    };
+    let wave = median(runs, || one_by_one(Optics::Wave, &queries))?;
+    let wave_batch = median(runs, batch)?;
+    let m = (n / 50).max(1);
+    let brute = median(1, || one_by_one(Optics::Brute, &queries[..m]))?;
+    Ok([n as f64 / wave, n as f64 / wave_batch, m as f64 / brute])
 }
 
 /// Accuracy at speed on a rough surface (rms slope 0.1): 1 and 2×2 kernels

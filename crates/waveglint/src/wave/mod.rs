@@ -8,6 +8,7 @@
 //! Whole lobes of OHS and R-OHS also have [`WaveBrdf::eval_grid`], the
 //! brute-force terms summed for every pixel at once as a matrix product.
 
+mod batch;
 mod brute;
 mod fft;
 mod gabor;
@@ -239,6 +240,46 @@ impl<'a> WaveBrdf<'a> {
     /// f_r(ω_i, ω_o) in 1/sr for one query.
     pub fn eval(&self, optics: Optics, q: &Query) -> Result<f64> {
         Ok(self.eval_counted(optics, q)?.0)
+    }
+
+    /// f_r for each of `queries`, in parallel, in their order. They are
+    /// evaluated along a Hilbert curve over x_c rather than as given, so
+    /// that queries near each other on the surface share cached leaves; each
+    /// value is exactly [`WaveBrdf::eval`]'s. Fails with the error of the
+    /// first invalid query.
+    ///
+    /// ```
+    /// use waveglint::heightfield::Isotropic;
+    /// use waveglint::optics::Direction;
+    /// use waveglint::wave::{Optics, Query, WaveBrdf, WaveSettings};
+    /// let hf = Isotropic::default().generate(64, 64, 1.0, 1)?;
+    /// let brdf = WaveBrdf::new(&hf, WaveSettings::default())?;
+    /// let query = |x: f64| Query {
+    ///     center: [x, 32.0],
+    ///     incident: Direction::from_xy(0.2, 0.1).unwrap(),
+    ///     outgoing: Direction::from_xy(-0.2, -0.1).unwrap(),
+    ///     wavelength: 0.5,
+    /// };
+    /// let queries: Vec<Query> = (0..64).map(|i| query(i as f64)).collect();
+    /// let f = brdf.eval_batch(Optics::Wave, &queries)?;
+    /// assert_eq!(f[5], brdf.eval(Optics::Wave, &queries[5])?);
+    /// # Ok::<(), waveglint::Error>(())
+    /// ```
+    pub fn eval_batch(&self, optics: Optics, queries: &[Query]) -> Result<Vec<f64>> {
+        for q in queries {
+            q.validate()?;
+        }
+        let order = batch::locality_order(queries, self.hf.extent(), self.hf.texel());
+        let sorted: Vec<Query> = order.par_iter().map(|&i| queries[i]).collect();
+        let values = sorted
+            .par_iter()
+            .map(|q| self.eval(optics, q))
+            .collect::<Result<Vec<f64>>>()?;
+        let mut out = vec![0.0; queries.len()];
+        for (&i, f) in order.iter().zip(values) {
+            out[i] = f;
+        }
+        Ok(out)
     }
 
     /// f_r for many outgoing directions sharing x_c, ω_i and λ, in parallel.
