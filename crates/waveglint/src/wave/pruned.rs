@@ -359,7 +359,8 @@ impl<const W: usize> BlockRow<'_, W> {
         self.sum_lanes()
     }
 
-    /// The leaf's column block `bc` passes the slope-box test.
+    /// The leaf's column block `bc` passes the slope-box test
+    /// ([`BlockRow::sum_avx512`] makes the same test in f64 lanes).
     #[inline(always)]
     fn meets(&self, bc: usize) -> bool {
         direction_meets_box(self.t, self.tree.leaf_box(bc, self.r0 / BLOCK), self.grow)
@@ -494,10 +495,22 @@ impl<const W: usize> BlockRow<'_, W> {
         let (cols_re, cols_im) = self
             .axes
             .cols_from(0, first * BLOCK, (last + 1 - first) * BLOCK);
+        // `box_gaps` in four f64 lanes, with the same roundings: ξ3·b, then
+        // ±(ξ3·b) ± ψ̄ (an exact ±1 product, one rounding).
+        let (x3, p) = (self.t.xi3, self.t.psi);
+        let x3 = _mm256_set1_pd(x3);
+        let sign = _mm256_setr_pd(1.0, -1.0, 1.0, -1.0);
+        let shift = _mm256_setr_pd(p[0], -p[0], p[1], -p[1]);
+        let grow = _mm256_set1_pd(self.grow);
         let mut count = 0;
         let (mut acc_re, mut acc_im) = (_mm512_setzero_ps(), _mm512_setzero_ps());
         for bc in first..=last {
-            if !self.meets(bc) {
+            // [b0, b1, b2, b3] → lanes [b0 + p0, −b1 − p0, b2 + p1, −b3 − p1]
+            // up to order: the gaps of `box_gaps`, all ≤ grow to pass.
+            let b = self.tree.leaf_box(bc, self.r0 / BLOCK);
+            let b = _mm256_mul_pd(x3, _mm256_cvtps_pd(_mm_loadu_ps(b.as_ptr())));
+            let gaps = _mm256_fmadd_pd(sign, b, shift);
+            if _mm256_cmp_pd_mask::<_CMP_LE_OQ>(gaps, grow) != 0xf {
                 continue;
             }
             let c0 = bc * BLOCK;
@@ -1616,7 +1629,9 @@ mod tests {
     /// sums to float rounding, whatever this CPU dispatches to: one
     /// wavelength with and without tables, several with tables, and
     /// wavenumbers in progression (the recurrences), on a surface whose odd
-    /// size leaves partial blocks at the edges, with discs that wrap.
+    /// size leaves partial blocks at the edges, with discs that wrap, and
+    /// with the same kernel counts, also where the slope-box test prunes
+    /// part of the disc (the AVX-512 block row has its own test).
     #[test]
     fn lane_widths_agree() {
         let hf = Isotropic {
@@ -1648,33 +1663,42 @@ mod tests {
                 .into_iter()
                 .enumerate()
             {
+                // Near the mirror direction, then 0.6 from it towards each
+                // side of the slope boxes, where their test prunes some of
+                // the disc's leaves and keeps others.
                 let (ix, iy) = (0.1 * m as f64 - 0.1, 0.2);
-                let q = |wavelength| Query {
-                    center,
-                    incident: Direction::from_xy(ix, iy).unwrap(),
-                    outgoing: Direction::from_xy(-ix + 0.05 * k as f64, -iy - 0.03).unwrap(),
-                    wavelength,
-                };
-                let t: Vec<TermConstants> = wavelengths
-                    .iter()
-                    .map(|&l| TermConstants::new(&q(l), &settings, hf.texel()))
-                    .collect();
-                let (mut narrow, mut wide) = (vec![0.0; t.len()], vec![0.0; t.len()]);
-                let mut s = Scratch::default();
-                let n8 = eval_impl::<BLOCK>(&mut s, &hf, &tree, center, &t, &mut narrow, tables);
-                let n16 = eval_impl::<MAX_LANES>(&mut s, &hf, &tree, center, &t, &mut wide, tables);
-                assert_eq!(n8, n16);
-                assert!(n8 > 100, "case {k}: {n8} kernels");
-                let scale = narrow.iter().cloned().fold(0.0, f64::max);
-                for (a, b) in narrow.iter().zip(&wide) {
-                    assert!(
-                        (a - b).abs() <= 1e-4 * scale,
-                        "case {k}, centre {center:?}: {a} vs {b}"
-                    );
-                    compared += 1;
+                let near = [0.05 * k as f64, -0.03];
+                for [fx, fy] in [near, [0.6, 0.0], [-0.6, 0.0], [0.0, 0.6], [0.0, -0.6]] {
+                    let (ox, oy) = (fx - ix, fy - iy);
+                    let q = |wavelength| Query {
+                        center,
+                        incident: Direction::from_xy(ix, iy).unwrap(),
+                        outgoing: Direction::from_xy(ox, oy).unwrap(),
+                        wavelength,
+                    };
+                    let t: Vec<TermConstants> = wavelengths
+                        .iter()
+                        .map(|&l| TermConstants::new(&q(l), &settings, hf.texel()))
+                        .collect();
+                    let (mut narrow, mut wide) = (vec![0.0; t.len()], vec![0.0; t.len()]);
+                    let mut s = Scratch::default();
+                    let n8 =
+                        eval_impl::<BLOCK>(&mut s, &hf, &tree, center, &t, &mut narrow, tables);
+                    let n16 =
+                        eval_impl::<MAX_LANES>(&mut s, &hf, &tree, center, &t, &mut wide, tables);
+                    assert_eq!(n8, n16);
+                    assert!(n8 > 100, "case {k}: {n8} kernels");
+                    let scale = narrow.iter().cloned().fold(0.0, f64::max);
+                    for (a, b) in narrow.iter().zip(&wide) {
+                        assert!(
+                            (a - b).abs() <= 1e-4 * scale,
+                            "case {k}, centre {center:?}: {a} vs {b}"
+                        );
+                        compared += 1;
+                    }
                 }
             }
         }
-        assert_eq!(compared, 3 * (1 + 1 + 3 + 8));
+        assert_eq!(compared, 5 * 3 * (1 + 1 + 3 + 8));
     }
 }
