@@ -34,6 +34,12 @@
 //! assert!((fast - slow).abs() <= 2e-3 * slow);
 //! # Ok::<(), waveglint::Error>(())
 //! ```
+//!
+//! Many point queries at once go faster through
+//! [`WaveBrdf::eval_batch`](wave::WaveBrdf::eval_batch), which evaluates them
+//! in an order that shares cache; whole lobes through [`lobe`]; a fixed
+//! wavelength's queries faster with the phase tables of
+//! [`WaveBrdf::with_wavelengths`](wave::WaveBrdf::with_wavelengths).
 
 pub mod atomic;
 pub mod error;
