@@ -13,6 +13,10 @@ use super::query::Query;
 /// most of each query's leaves in cache: a random query reads its disc's
 /// tables from L3 (BENCHMARKS.md), a batch in this order from L1 and L2.
 pub(crate) fn locality_order(queries: &[Query], extent: [f64; 2], texel: f64) -> Vec<usize> {
+    if u32::try_from(queries.len()).is_err() {
+        // Indices would not fit beside the key; such a batch keeps its order.
+        return (0..queries.len()).collect();
+    }
     let cell = BLOCK as f64 * texel;
     let cells = extent.map(|e| (e / cell).ceil().max(1.0) as u64);
     let side = cells[0].max(cells[1]).next_power_of_two().min(1 << 16);
