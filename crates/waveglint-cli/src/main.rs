@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use commands::{bench, demo, eval, figures, heightfield, lobe, render};
+use commands::{bench, demo, envmap, eval, figures, heightfield, lobe, render};
 
 /// Wave-optics reflection from micron-scale surface detail (Yan et al., SIGGRAPH 2018).
 #[derive(Parser, Debug)]
@@ -35,8 +35,13 @@ enum Command {
     Demo(demo::DemoArgs),
     /// Regenerate the paper's lobe figures (Figs. 9, 10, 11, a wavelength sweep) into an HTML page
     Figures(figures::FiguresArgs),
-    /// Render a scene (Mitsuba 3 XML subset) with wave-optics surfaces under point lights
+    /// Render a scene (Mitsuba 3 XML subset) with wave-optics surfaces: point, area and environment light, direct and indirect
     Render(render::RenderArgs),
+    /// Make environment maps (the grey studio)
+    Envmap {
+        #[command(subcommand)]
+        command: envmap::EnvmapCommand,
+    },
     /// Measure the figures of BENCHMARKS.md on data generated on the fly
     Bench(bench::BenchArgs),
 }
@@ -74,6 +79,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::run(a).map_err(|e| e.to_string()),
         Command::Figures(a) => figures::run(a).map_err(|e| e.to_string()),
         Command::Render(a) => render::run(a).map_err(|e| e.to_string()),
+        Command::Envmap { command } => envmap::run(command).map_err(|e| e.to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

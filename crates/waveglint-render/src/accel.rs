@@ -97,6 +97,13 @@ impl Accel {
         &self.shapes
     }
 
+    /// The world-space box of the scene's finite primitives (padded), or an
+    /// empty box (min > max) for a scene without any.
+    #[must_use]
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        (self.lo, self.hi)
+    }
+
     /// The nearest hit with `t_min < t < t_max`, with `.shape` set. `ray.d`
     /// need not be unit; t is the ray parameter. Deterministic: the same
     /// scene and ray give the same hit.

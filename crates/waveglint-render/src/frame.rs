@@ -34,4 +34,11 @@ impl Frame {
     pub fn to_local(&self, v: DVec3) -> DVec3 {
         DVec3::new(v.dot(self.t), v.dot(self.b), v.dot(self.n))
     }
+
+    /// A local vector back in world coordinates (the inverse of
+    /// [`Frame::to_local`]).
+    #[must_use]
+    pub fn to_world(&self, v: DVec3) -> DVec3 {
+        v.x * self.t + v.y * self.b + v.z * self.n
+    }
 }

@@ -1,21 +1,43 @@
-//! Rendering a frame, or a crop of it, in parallel tiles.
+//! Rendering a frame, or a crop of it, in parallel tiles: the paper's
+//! components ([`crate::integrator`]) from their own samples, summed.
 
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
 use crate::error::Result;
 use crate::film::{Crop, Image};
-use crate::integrator::{Integrator, RenderSettings};
+use crate::integrator::{point::point_direct, Integrator, RenderSettings, COMPONENT_NAMES};
+use crate::prepared::PreparedScene;
+use crate::sampler::{SampleStream, Sampler};
 use crate::scene::Scene;
 
 /// Side of the square tiles that threads take in turn.
 pub const TILE: u32 = 16;
 
-/// Renders `crop` of `scene`'s frame (the whole frame when `None`).
-/// `progress` is called from worker threads with the number of pixels each
-/// finished tile holds. Every pixel depends only on the scene, the settings
-/// and its own coordinates, so the image is the same whatever the thread
-/// count, and crops of a frame reassemble into it exactly.
+/// The seed salt of the indirect pass's sample positions and numbers.
+const INDIRECT_PASS: u64 = 1;
+
+/// The samplers of the two passes for `settings`: the direct samples
+/// (component 1; the scene's sampler, or `--spp`) and the indirect ones
+/// (components 2 and 3; `--spp-indirect`, by default the direct count).
+#[must_use]
+pub fn samplers(scene: &Scene, settings: &RenderSettings) -> (Sampler, Sampler) {
+    let direct = settings
+        .sample_count
+        .map_or(scene.sampler, |n| scene.sampler.with_sample_count(n));
+    let indirect = settings
+        .indirect_sample_count
+        .map_or(direct, |n| scene.sampler.with_sample_count(n));
+    (direct, indirect)
+}
+
+/// Renders `crop` of `scene`'s frame (the whole frame when `None`):
+/// linear sRGB, the sum of the three components, each also a layer named
+/// as [`COMPONENT_NAMES`]. `progress` is called from worker threads with the
+/// number of pixels each finished tile holds. Every pixel depends only on
+/// the scene, the settings and its own coordinates, so the image is the same
+/// whatever the thread count, and crops of a frame reassemble into it
+/// exactly.
 pub fn render(
     scene: &Scene,
     settings: RenderSettings,
@@ -24,23 +46,66 @@ pub fn render(
 ) -> Result<Image> {
     let crop = crop.unwrap_or(scene.film.full());
     scene.film.check(crop)?;
-    let integrator = Integrator::new(scene, settings)?;
-    let sampler = match integrator.settings().sample_count {
-        Some(n) => scene.sampler.with_sample_count(n),
-        None => scene.sampler,
-    };
-    let spp = sampler.sample_count();
-    let seed = integrator.settings().seed;
+    let ps = PreparedScene::new(scene, &settings)?;
+    let (direct, indirect) = samplers(scene, &settings);
+    let seed = settings.seed;
     let size = DVec2::new(f64::from(scene.film.width), f64::from(scene.film.height));
+    let integrator = scene.integrator;
+    let hide = match integrator {
+        Integrator::Direct(d) => d.hide_emitters,
+        Integrator::Path(p) => p.hide_emitters,
+    };
+    let do_direct = integrator.has_point_direct() && !ps.delta.is_empty();
+    // Components 2 and 3 need a non-delta emitter, or a delta one and a path
+    // that bounces.
+    let do_indirect = !ps.other.is_empty()
+        || (matches!(integrator, Integrator::Path(_)) && !ps.delta.is_empty());
+    let camera_ray = |sampler: &Sampler, salt: u64, x: u32, y: u32, i: u32| {
+        let film = (DVec2::new(f64::from(x), f64::from(y)) + sampler.offset(seed ^ salt, x, y, i)) / size;
+        scene.camera.ray(film)
+    };
+
+    // One pixel: its three components in linear sRGB.
+    let pixel = |x: u32, y: u32| -> Result<[DVec3; 3]> {
+        let wl = &ps.wavelengths;
+        let mut c = [DVec3::ZERO; 3];
+        if do_direct {
+            let spp = direct.sample_count();
+            let mut sum = DVec3::ZERO;
+            for i in 0..spp {
+                sum += wl.rgb(&point_direct(&ps, &camera_ray(&direct, 0, x, y, i), hide)?);
+            }
+            c[0] = sum / f64::from(spp);
+        }
+        if do_indirect {
+            let spp = indirect.sample_count();
+            let (mut point, mut other) = (DVec3::ZERO, DVec3::ZERO);
+            for i in 0..spp {
+                let ray = camera_ray(&indirect, INDIRECT_PASS, x, y, i);
+                let mut s = SampleStream::new(seed, INDIRECT_PASS, x, y, i);
+                match integrator {
+                    Integrator::Path(p) => {
+                        let (a, b) = p.trace(&ps, ray, &mut s)?;
+                        point += wl.rgb(&a);
+                        other += wl.rgb(&b);
+                    }
+                    Integrator::Direct(d) => other += wl.rgb(&d.trace(&ps, ray, &mut s)?),
+                }
+            }
+            c[1] = point / f64::from(spp);
+            c[2] = other / f64::from(spp);
+        }
+        Ok(c)
+    };
 
     let tiles_x = crop.width.div_ceil(TILE);
     let tiles_y = crop.height.div_ceil(TILE);
     let tiles: Vec<(u32, u32)> = (0..tiles_y)
         .flat_map(|ty| (0..tiles_x).map(move |tx| (tx, ty)))
         .collect();
-    let rendered: Vec<Vec<[f32; 3]>> = tiles
+    let rendered: Vec<Vec<[DVec3; 3]>> = tiles
         .par_iter()
-        .map(|&(tx, ty)| {
+        .map(|&(tx, ty)| -> Result<Vec<[DVec3; 3]>> {
             let x0 = crop.x + tx * TILE;
             let y0 = crop.y + ty * TILE;
             let x1 = (x0 + TILE).min(crop.x + crop.width);
@@ -48,32 +113,25 @@ pub fn render(
             let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
             for y in y0..y1 {
                 for x in x0..x1 {
-                    let mut sum = glam::DVec3::ZERO;
-                    for i in 0..spp {
-                        let film = (DVec2::new(f64::from(x), f64::from(y))
-                            + sampler.offset(seed, x, y, i))
-                            / size;
-                        sum += integrator.radiance(&scene.camera.ray(film));
-                    }
-                    let v = sum / f64::from(spp);
-                    out.push([v.x as f32, v.y as f32, v.z as f32]);
+                    out.push(pixel(x, y)?);
                 }
             }
             progress(out.len() as u64);
-            out
+            Ok(out)
         })
-        .collect();
+        .collect::<Result<_>>()?;
 
-    let mut image = Image {
-        width: crop.width,
-        height: crop.height,
-        rgb: vec![[0.0; 3]; (crop.width * crop.height) as usize],
-    };
+    let mut image = Image::black(crop.width, crop.height, &COMPONENT_NAMES);
+    let f32s = |v: DVec3| [v.x as f32, v.y as f32, v.z as f32];
     for (&(tx, ty), px) in tiles.iter().zip(&rendered) {
         let w = (crop.width - tx * TILE).min(TILE);
-        for (row, chunk) in px.chunks(w as usize).enumerate() {
-            let start = ((ty * TILE + row as u32) * crop.width + tx * TILE) as usize;
-            image.rgb[start..start + chunk.len()].copy_from_slice(chunk);
+        for (k, c) in px.iter().enumerate() {
+            let (row, col) = (k as u32 / w, k as u32 % w);
+            let i = ((ty * TILE + row) * crop.width + tx * TILE + col) as usize;
+            image.rgb[i] = f32s(c[0] + c[1] + c[2]);
+            for (layer, v) in image.layers.iter_mut().zip(c) {
+                layer.rgb[i] = f32s(*v);
+            }
         }
     }
     Ok(image)

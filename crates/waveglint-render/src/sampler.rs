@@ -1,7 +1,9 @@
-//! Sub-pixel sample positions: the `independent` and `stratified` samplers.
+//! Sub-pixel sample positions (the `independent` and `stratified` samplers)
+//! and the random numbers of each camera sample ([`SampleStream`]).
 //!
-//! Every position is a pure function of (seed, pixel, sample index), so a
-//! frame renders identically whatever the tiling, thread count or crop.
+//! Every number is a pure function of (seed, pass, pixel, sample index,
+//! dimension), so a frame renders identically whatever the tiling, thread
+//! count or crop.
 
 use glam::DVec2;
 
@@ -58,6 +60,39 @@ impl Sampler {
                 (cell + within) / f64::from(n)
             }
         }
+    }
+}
+
+/// The random numbers of one camera sample: draw `d` is a hash of (seed,
+/// pass, pixel, sample index, d), so paths of different pixels, samples or
+/// passes never share numbers and no state crosses threads.
+#[derive(Clone, Debug)]
+pub struct SampleStream {
+    key: u64,
+    dimension: u64,
+}
+
+impl SampleStream {
+    /// The stream of sample `index` of pixel (x, y) in pass `pass` (the
+    /// render's passes, e.g. direct and indirect light, draw independently).
+    #[must_use]
+    pub fn new(seed: u64, pass: u64, x: u32, y: u32, index: u32) -> Self {
+        let pixel = u64::from(y) << 32 | u64::from(x);
+        Self {
+            key: mix(mix(seed ^ mix(pass)) ^ mix(pixel ^ mix(u64::from(index)))),
+            dimension: 0,
+        }
+    }
+
+    /// The next number, uniform in [0, 1).
+    pub fn next_1d(&mut self) -> f64 {
+        self.dimension += 1;
+        unit(mix(self.key ^ mix(self.dimension)))
+    }
+
+    /// The next two numbers.
+    pub fn next_2d(&mut self) -> [f64; 2] {
+        [self.next_1d(), self.next_1d()]
     }
 }
 
@@ -121,5 +156,25 @@ mod tests {
         );
         assert_eq!(s.offset(7, 1, 2, 0), s.offset(7, 1, 2, 0));
         assert_ne!(s.offset(7, 1, 2, 0), s.offset(8, 1, 2, 0));
+    }
+
+    /// Successive dimensions, passes, pixels and samples draw different
+    /// numbers; the same key draws the same; the draws are uniform.
+    #[test]
+    fn streams_are_independent_and_repeatable() {
+        let draws = |pass, x, index| {
+            let mut s = SampleStream::new(3, pass, x, 5, index);
+            [s.next_1d(), s.next_1d()]
+        };
+        let a = draws(0, 1, 0);
+        assert_eq!(a, draws(0, 1, 0));
+        assert_ne!(a[0], a[1]);
+        for other in [draws(1, 1, 0), draws(0, 2, 0), draws(0, 1, 1)] {
+            assert!(other[0] != a[0] && other[1] != a[1]);
+        }
+        let mut s = SampleStream::new(1, 0, 0, 0, 0);
+        let n = 100_000;
+        let mean: f64 = (0..n).map(|_| s.next_1d()).sum::<f64>() / f64::from(n);
+        assert!((mean - 0.5).abs() < 0.005, "{mean}");
     }
 }

@@ -6,7 +6,9 @@ use std::path::Path;
 use glam::DVec3;
 use waveglint::optics::Metal;
 use waveglint::wave::CUT_SIGMAS;
-use waveglint_render::{render, Crop, Image, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+use waveglint_render::{
+    render, Crop, Image, RenderSettings, Scene, SurfaceOptics, Wavelengths, COMPONENT_NAMES,
+};
 
 /// The paper's regular sub-pixel grid, one sample at each pixel's centre.
 const REGULAR: &str = r#"<sampler type="stratified">
@@ -247,11 +249,12 @@ fn deterministic_and_crops_reassemble() {
     assert_eq!(full, again);
     assert!(full.rgb.iter().any(|p| p[0] > 0.0));
 
-    let mut pasted = Image {
-        width: 40,
-        height: 30,
-        rgb: vec![[f32::NAN; 3]; 1200],
-    };
+    // NaN everywhere, so that a pixel no crop covers fails the comparison.
+    let mut pasted = Image::black(40, 30, &COMPONENT_NAMES);
+    pasted.rgb.fill([f32::NAN; 3]);
+    for l in &mut pasted.layers {
+        l.rgb.fill([f32::NAN; 3]);
+    }
     for crop in [
         Crop {
             x: 0,

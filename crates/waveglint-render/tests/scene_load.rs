@@ -8,6 +8,8 @@ use waveglint::optics::{Metal, Model};
 use waveglint::Heightfield;
 use waveglint_render::bsdf::{Bsdf, Distribution, Ior, Material};
 use waveglint_render::camera::Camera;
+use waveglint_render::emitter::{Emitter, PointLight};
+use waveglint_render::integrator::{Integrator, Path as PathTracer};
 use waveglint_render::sampler::Sampler;
 use waveglint_render::scene::xml::Spectrum;
 use waveglint_render::shape::SurfaceHit;
@@ -284,12 +286,20 @@ fn film_and_sampler_values_and_defaults() {
     let s = film("", r#"<sampler type="stratified"/>"#);
     assert_eq!(s.sampler.sample_count(), 4);
 
-    // A box rfilter and an integrator are accepted.
+    // An integrator with its parameters; Mitsuba's defaults for the rest.
     let s = load(&scene(
-        r#"<integrator type="path"><integer name="max_depth" value="3"/></integrator>
-           <integrator type="direct"/>"#,
+        r#"<integrator type="path"><integer name="max_depth" value="3"/></integrator>"#,
     ));
     assert_eq!((s.film.width, s.film.height), (8, 6));
+    assert_eq!(
+        s.integrator,
+        Integrator::Path(PathTracer {
+            max_depth: 3,
+            rr_depth: 5,
+            hide_emitters: false
+        })
+    );
+    assert_eq!(load(&scene("")).integrator, Integrator::default());
 }
 
 // ---- emitters -------------------------------------------------------------
@@ -303,7 +313,14 @@ fn point_emitters() {
 <emitter type="point"><integer name="intensity" value="2"/><point name="position" value="0, 0, 1"/></emitter>
 <emitter type="point"/>"#,
     ));
-    let l = &s.lights;
+    let l: Vec<PointLight> = s
+        .emitters
+        .iter()
+        .map(|e| match e {
+            Emitter::Point(p) => *p,
+            other => panic!("{other:?}"),
+        })
+        .collect();
     assert_eq!(l.len(), 5);
     assert_eq!(l[0].position, DVec3::new(1.0, 2.0, 3.0));
     assert_eq!(l[0].intensity, DVec3::new(0.5, 1.0, 2.0));
@@ -540,31 +557,31 @@ fn simple_bsdfs_and_their_defaults() {
     }
     match m(5) {
         Bsdf::RoughConductor(r) => {
-            assert_eq!(r.distribution, Distribution::Beckmann);
-            assert_eq!((r.alpha_u, r.alpha_v), (0.1, 0.1));
+            assert_eq!(r.microfacet.distribution, Distribution::Beckmann);
+            assert_eq!((r.microfacet.alpha_u, r.microfacet.alpha_v), (0.1, 0.1));
             assert_eq!(r.fresnel.ior, Ior::Perfect);
         }
         other => panic!("{other:?}"),
     }
     match m(6) {
         Bsdf::RoughConductor(r) => {
-            assert_eq!(r.distribution, Distribution::Ggx);
-            assert_eq!((r.alpha_u, r.alpha_v), (0.2, 0.3));
+            assert_eq!(r.microfacet.distribution, Distribution::Ggx);
+            assert_eq!((r.microfacet.alpha_u, r.microfacet.alpha_v), (0.2, 0.3));
             assert_eq!(r.fresnel.ior, Ior::Metal(Metal::Cu));
         }
         other => panic!("{other:?}"),
     }
     match m(7) {
         Bsdf::RoughConductor(r) => {
-            assert_eq!(r.distribution, Distribution::Beckmann);
-            assert_eq!((r.alpha_u, r.alpha_v), (0.05, 0.4));
+            assert_eq!(r.microfacet.distribution, Distribution::Beckmann);
+            assert_eq!((r.microfacet.alpha_u, r.microfacet.alpha_v), (0.05, 0.4));
         }
         other => panic!("{other:?}"),
     }
     assert!(!material(&s, 7).two_sided);
     assert!(material(&s, 8).two_sided);
     match m(8) {
-        Bsdf::RoughConductor(r) => assert_eq!(r.distribution, Distribution::Ggx),
+        Bsdf::RoughConductor(r) => assert_eq!(r.microfacet.distribution, Distribution::Ggx),
         other => panic!("{other:?}"),
     }
     // η alone: κ = 0.
@@ -896,7 +913,7 @@ fn includes() {
     .unwrap();
     let s = Scene::load(&main, &[]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((s.film.width, s.film.height), (10, 5));
-    assert_eq!(s.lights.len(), 1);
+    assert_eq!(s.emitters.len(), 1);
     let s = Scene::load(&main, &[("w".into(), "7".into())]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.film.width, 7);
 
@@ -942,9 +959,9 @@ fn unknown_plugin_types() {
         &["<bsdf type=\"plastic\">", "unknown bsdf type \"plastic\""],
     );
     fails_at(
-        &scene(r#"<emitter type="spot"/>"#),
-        "spot",
-        &["<emitter type=\"spot\">", "unknown emitter type \"spot\""],
+        &scene(r#"<emitter type="sunsky"/>"#),
+        "sunsky",
+        &["<emitter type=\"sunsky\">", "unknown emitter type \"sunsky\""],
     );
     let sensor = r#"<scene version="3.0.0">
     <sensor type="orthographic">
@@ -1319,11 +1336,16 @@ fn bad_values() {
 
 #[test]
 fn structural_errors() {
-    // An area emitter inside a shape, at the emitter's line.
+    // An area emitter outside a shape, and a second integrator.
     fails_at(
-        &scene("<shape type=\"rectangle\">\n<emitter type=\"area\"/>\n</shape>"),
+        &scene("<emitter type=\"area\"/>"),
         "type=\"area\"",
-        &["<emitter type=\"area\">", "area emitters"],
+        &["<emitter type=\"area\">", "inside the <shape>"],
+    );
+    fails_at(
+        &scene("<integrator type=\"path\"/>\n<integrator type=\"direct\"/>"),
+        "type=\"direct\"",
+        &["<integrator type=\"direct\">", "a second integrator"],
     );
     // No sensor: at the <scene>.
     let xml = "<!-- a comment -->\n<scene version=\"3.0.0\">\n<shape type=\"sphere\"/>\n</scene>";

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod demo;
+pub mod envmap;
 pub mod eval;
 pub mod figures;
 pub mod heightfield;

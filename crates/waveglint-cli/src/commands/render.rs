@@ -35,9 +35,12 @@ pub struct RenderArgs {
     /// How `wave` surfaces are evaluated: wave optics, or geometric optics on the same heightfield
     #[arg(long, default_value = "wave", value_parser = surface_optics)]
     pub optics: SurfaceOptics,
-    /// Samples per pixel [default: the scene's sampler]
+    /// Samples per pixel of direct light from point lights, on the scene's sampler pattern [default: the scene's sampler]
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub spp: Option<u32>,
+    /// Samples per pixel of all other light (indirect, environment, area) [default: --spp]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp_indirect: Option<u32>,
     /// Seed of the sample positions
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -90,6 +93,7 @@ impl RenderArgs {
             wavelengths,
             optics: self.optics,
             sample_count: self.spp,
+            indirect_sample_count: self.spp_indirect,
             seed: self.seed,
         })
     }

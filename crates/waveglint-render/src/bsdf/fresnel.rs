@@ -6,7 +6,7 @@ use num_complex::Complex64;
 use waveglint::optics::{conductor_reflectance, Metal};
 
 use crate::scene::xml::Spectrum;
-use crate::spectrum_mode::Wavelengths;
+use crate::spectrum::{SampledSpectrum, Upsampler, Wavelengths, MAX_WAVELENGTHS};
 
 /// Where a conductor's η + iκ comes from.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,31 +27,52 @@ pub struct ConductorFresnel {
 }
 
 impl ConductorFresnel {
-    /// The unpolarised reflectance at incidence cosine `cos_d` and wavelength
-    /// λ (µm), before `specular_reflectance`.
+    /// The complex IOR at λ (µm), or None for a perfect mirror.
     #[must_use]
-    pub fn reflectance(&self, cos_d: f64, wavelength: f64) -> f64 {
+    pub fn ior_at(&self, wavelength: f64) -> Option<Complex64> {
         match &self.ior {
-            Ior::Perfect => 1.0,
-            Ior::Metal(m) => m.reflectance(cos_d, wavelength),
+            Ior::Perfect => None,
+            Ior::Metal(m) => Some(m.ior(wavelength)),
             Ior::Given { eta, k } => {
                 let nm = wavelength * 1000.0;
-                conductor_reflectance(cos_d, Complex64::new(eta.eval(nm), k.eval(nm)))
+                Some(Complex64::new(eta.eval(nm), k.eval(nm)))
             }
         }
     }
 
-    /// The colour of `F(λ, θ_d) · weight(λ)` over the render's wavelengths,
-    /// times `specular_reflectance`: `weight` carries a wavelength-dependent
-    /// BRDF (the wave lobe), or is 1.
+    /// The IOR at each of the render's wavelengths and the tint as a
+    /// spectrum, so that a path evaluates F without table look-ups.
     #[must_use]
-    pub fn rgb(&self, cos_d: f64, wavelengths: &Wavelengths, weight: &[f64]) -> DVec3 {
-        let v: Vec<f64> = wavelengths
-            .values()
-            .iter()
-            .zip(weight)
-            .map(|(&l, &w)| w * self.reflectance(cos_d, l))
-            .collect();
-        wavelengths.to_rgb(&v) * self.specular_reflectance
+    pub fn prepare(&self, wavelengths: &Wavelengths, up: &Upsampler) -> FresnelSpectrum {
+        let mut ior = [None; MAX_WAVELENGTHS];
+        for (slot, &l) in ior.iter_mut().zip(wavelengths.values()) {
+            *slot = self.ior_at(l);
+        }
+        FresnelSpectrum {
+            ior,
+            len: wavelengths.len(),
+            tint: up.reflectance(self.specular_reflectance),
+        }
+    }
+}
+
+/// F(λ_j, θ_d) at a render's wavelengths.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FresnelSpectrum {
+    ior: [Option<Complex64>; MAX_WAVELENGTHS],
+    len: usize,
+    tint: SampledSpectrum,
+}
+
+impl FresnelSpectrum {
+    /// `F(λ_j, θ_d) · specular_reflectance(λ_j)` at incidence cosine `cos_d`
+    /// (the unpolarised conductor Fresnel equations, [`conductor_reflectance`]).
+    #[must_use]
+    pub fn eval(&self, cos_d: f64) -> SampledSpectrum {
+        let cos_d = cos_d.clamp(0.0, 1.0);
+        SampledSpectrum::from_fn(self.len, |j| match self.ior[j] {
+            None => 1.0,
+            Some(eta) => conductor_reflectance(cos_d, eta),
+        }) * self.tint
     }
 }

@@ -8,22 +8,24 @@
 //! | roughness            | float           | λ/(4√2πσ_c) | σ_r, the intrinsic roughness in slope units (λ = 0.5 µm, or the render's single λ) |
 //! | material, eta, k, specular_reflectance | |         | as for `wave`                                               |
 //!
-//! `f = D_P(ω_h) F(λ, θ_d) / (4 cosθ_i cosθ_o)` with D_P the patch-NDF of the
-//! footprint at the hit point.
+//! [`Lobe::Full`]: `f = D_P(ω_h) F(λ, θ_d) / (4 cosθ_i cosθ_o)` with D_P the
+//! patch-NDF of the footprint at the hit point. [`Lobe::Kernels`], for light
+//! other than direct point light, and sampling: the Gaussian lobe of the
+//! surface's Gabor kernels, as for `wave` (R-OHS), so that Table 1's
+//! "Indirect + env." is the same computation for geometric and wave optics.
 
 use glam::{DVec2, DVec3};
 use waveglint::geometric::{GeometricBrdf, GeometricSettings};
-use waveglint::Heightfield;
+use waveglint::optics::Model;
+use waveglint::wave::WaveSettings;
 
+use super::kernels::Kernels;
+use super::{BsdfFlags, BsdfSample, FresnelSpectrum, Lobe, PrepareContext};
 use crate::bsdf::fresnel::ConductorFresnel;
 use crate::bsdf::microgeometry::Microgeometry;
 use crate::bsdf::wave::{cos_d, direction, MIN_COSINE};
 use crate::error::Result;
-use crate::spectrum_mode::Wavelengths;
-
-/// The wavelength (µm) whose diffraction blur sets the default roughness in
-/// spectral renders.
-pub const REFERENCE_WAVELENGTH: f64 = 0.5;
+use crate::spectrum::{SampledSpectrum, Wavelengths};
 
 /// The geometric-optics BSDF of one heightfield.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,45 +36,83 @@ pub struct Glint {
     /// σ_r; `None` for the wave lobe's own blur at the render's wavelength.
     pub roughness: Option<f64>,
     pub fresnel: ConductorFresnel,
+    /// The diffraction model of the kernel lobe: R-OHS for a scene's `glint`,
+    /// the `wave` BSDF's own when it renders with geometric optics.
+    pub lobe_model: Model,
 }
 
 impl Glint {
-    /// Fits the position-normal elements of `hf` and their hierarchy.
-    pub fn prepare<'a>(
-        &self,
-        hf: &'a Heightfield,
-        wavelengths: &Wavelengths,
-    ) -> Result<GeometricBrdf<'a>> {
-        let lambda = match wavelengths {
+    /// Fits the position-normal elements of the heightfield and their
+    /// hierarchy, and the kernel lobe.
+    pub(super) fn prepare<'s>(&self, ctx: &PrepareContext<'_, 's>) -> Result<GlintBsdf<'s>> {
+        let hf = &ctx.surfaces[self.micro.surface];
+        let lambda = match ctx.wavelengths {
             Wavelengths::Single(l) => *l,
-            Wavelengths::Spectral(_) => REFERENCE_WAVELENGTH,
+            Wavelengths::Spectral(_) => Wavelengths::REFERENCE,
         };
         let mut settings = GeometricSettings::matching_wave(self.coherence, lambda);
         if let Some(r) = self.roughness {
             settings.roughness = r;
         }
-        Ok(GeometricBrdf::new(hf, settings)?)
+        let lobe_settings = WaveSettings {
+            model: self.lobe_model,
+            coherence: self.coherence,
+        };
+        Ok(GlintBsdf {
+            micro: self.micro,
+            brdf: GeometricBrdf::new(hf, settings)?,
+            kernels: Kernels::new(hf, lobe_settings, ctx.wavelengths)?,
+            fresnel: self.fresnel.prepare(ctx.wavelengths, ctx.upsampler),
+        })
+    }
+}
+
+/// A `glint` BSDF prepared for a render.
+pub struct GlintBsdf<'s> {
+    micro: Microgeometry,
+    brdf: GeometricBrdf<'s>,
+    kernels: Kernels<'s>,
+    fresnel: FresnelSpectrum,
+}
+
+impl GlintBsdf<'_> {
+    fn center(&self, uv: DVec2) -> [f64; 2] {
+        self.micro.center(uv, self.brdf.heightfield())
     }
 
-    /// `f(ω_i, ω_o) F(λ, θ_d)` at texture coordinates `uv`, in linear sRGB.
+    /// `f(ω_i, ω_o) F(λ, θ_d)` of `lobe` at texture coordinates `uv`.
     #[must_use]
-    pub fn eval(
-        &self,
-        brdf: &GeometricBrdf,
-        wavelengths: &Wavelengths,
-        wi: DVec3,
-        wo: DVec3,
-        uv: DVec2,
-    ) -> DVec3 {
+    pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> SampledSpectrum {
+        let fresnel = self.fresnel.eval(cos_d(wi, wo));
         if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
-            return DVec3::ZERO;
+            return fresnel * 0.0;
         }
-        let center = self.micro.center(uv, brdf.heightfield());
-        let f = brdf.eval(center, direction(wi), direction(wo));
+        let center = self.center(uv);
+        let f = match lobe {
+            Lobe::Full => self.brdf.eval(center, direction(wi), direction(wo)),
+            Lobe::Kernels => self.kernels.f(center, wi, wo),
+        };
         if !f.is_finite() || f <= 0.0 {
-            return DVec3::ZERO;
+            return fresnel * 0.0;
         }
-        let f = vec![f; wavelengths.values().len()];
-        self.fresnel.rgb(cos_d(wi, wo), wavelengths, &f)
+        fresnel * f
+    }
+
+    /// ω_i from the kernel lobe, as for `wave`.
+    #[must_use]
+    pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
+        let (wi, f) = self.kernels.sample(self.center(uv), wo, u)?;
+        Some(BsdfSample {
+            wi,
+            f: self.fresnel.eval(cos_d(wi, wo)) * f,
+            pdf: f * wi.z,
+            flags: BsdfFlags::GLOSSY,
+        })
+    }
+
+    /// The kernel lobe's density of ω_i per solid angle.
+    #[must_use]
+    pub fn pdf(&self, wi: DVec3, wo: DVec3, uv: DVec2) -> f64 {
+        self.kernels.pdf(self.center(uv), wi, wo)
     }
 }

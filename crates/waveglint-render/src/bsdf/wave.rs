@@ -14,18 +14,33 @@
 //! | eta, k               | float, spectrum | —        | complex IOR instead of `material`                         |
 //! | specular_reflectance | rgb, float      | 1        | a factor on F                                             |
 //!
-//! Each camera sample is one coherence-area query at the hit point's µm
-//! coordinates: `f_r(λ) F(λ, θ_d)` at every wavelength of the render.
+//! Two lobes (paper §5; docs/rendering.md):
+//! - [`Lobe::Full`], for direct light from point lights: one coherence-area
+//!   query of the pruned Gabor evaluator at the hit point's µm coordinates,
+//!   `f_r(λ) F(λ, θ_d)` at every wavelength of the render;
+//! - [`Lobe::Kernels`], for all other light: the Gaussian part of the
+//!   kernels ([`KernelLobe`]) at the render's lobe wavelength
+//!   ([`Wavelengths::lobe_wavelength`]), times F(λ, θ_d). It is what
+//!   [`WaveBsdf::sample`] draws from, with weight F: the paper's "sampling
+//!   weight 1" times Fresnel.
+//!
+//! The kernel lobe is taken with ω_o (towards the viewer, known when a path
+//! samples) as its given direction; for OHS and R-OHS it depends on ω_i + ω_o
+//! only, so the roles do not matter. It has one kernel a texel of the
+//! heightfield whatever `subdivide`: subdividing refines the full lobe's
+//! accuracy (paper Fig. 7), while narrower kernels would only widen the
+//! Gaussian lobe's diffraction blur, an artefact of the discretisation.
 
 use glam::{DVec2, DVec3};
 use waveglint::optics::Direction;
 use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
-use waveglint::Heightfield;
 
+use super::kernels::Kernels;
+use super::{BsdfFlags, BsdfSample, FresnelSpectrum, Glint, Lobe, PrepareContext};
 use crate::bsdf::fresnel::ConductorFresnel;
 use crate::bsdf::microgeometry::Microgeometry;
 use crate::error::Result;
-use crate::spectrum_mode::Wavelengths;
+use crate::spectrum::SampledSpectrum;
 
 /// Directions this close to the horizon reflect nothing (the models' c_i,
 /// c_o factors vanish there anyway).
@@ -41,42 +56,92 @@ pub struct Wave {
 }
 
 impl Wave {
-    /// Builds the pruning hierarchy over `hf`, the heightfield of `self.micro`,
-    /// and the per-texel phase tables of the render's `wavelengths`
-    /// ([`WaveBrdf::with_wavelengths`]: OHS and R-OHS, within its memory
-    /// budget), which every query of the render then uses.
-    pub fn prepare<'a>(&self, hf: &'a Heightfield, wavelengths: &[f64]) -> Result<WaveBrdf<'a>> {
-        Ok(WaveBrdf::subdivided(hf, self.settings, self.subdivide)?.with_wavelengths(wavelengths))
+    /// Builds the pruning hierarchy over the heightfield of `self.micro`
+    /// (subdivided as asked), the per-texel phase tables of the render's
+    /// wavelengths ([`WaveBrdf::with_wavelengths`]: OHS and R-OHS, within its
+    /// memory budget), and the kernel lobe on the same kernels.
+    pub(super) fn prepare<'s>(&'s self, ctx: &PrepareContext<'_, 's>) -> Result<WaveBsdf<'s>> {
+        let hf = &ctx.surfaces[self.micro.surface];
+        let brdf = WaveBrdf::subdivided(hf, self.settings, self.subdivide)?
+            .with_wavelengths(ctx.wavelengths.values());
+        Ok(WaveBsdf {
+            wave: self,
+            brdf,
+            kernels: Kernels::new(hf, self.settings, ctx.wavelengths)?,
+            fresnel: self.fresnel.prepare(ctx.wavelengths, ctx.upsampler),
+            wavelengths: ctx.wavelengths.values().to_vec(),
+        })
     }
 
-    /// `f_r(ω_i, ω_o; λ) F(λ, θ_d)` at texture coordinates `uv`, in linear
-    /// sRGB; ω_i and ω_o are unit vectors in the local frame.
+    /// The same surface, σ_c and metal in geometric optics (the paper's
+    /// comparison, Fig. 12's bottom row); its kernel lobe keeps this BSDF's
+    /// model, so that light other than direct point light renders the same.
     #[must_use]
-    pub fn eval(
-        &self,
-        brdf: &WaveBrdf,
-        wavelengths: &Wavelengths,
-        wi: DVec3,
-        wo: DVec3,
-        uv: DVec2,
-    ) -> DVec3 {
+    pub fn as_glint(&self) -> Glint {
+        Glint {
+            micro: self.micro,
+            coherence: self.settings.coherence,
+            roughness: None,
+            fresnel: self.fresnel.clone(),
+            lobe_model: self.settings.model,
+        }
+    }
+}
+
+/// A `wave` BSDF prepared for a render.
+pub struct WaveBsdf<'s> {
+    wave: &'s Wave,
+    brdf: WaveBrdf<'s>,
+    kernels: Kernels<'s>,
+    fresnel: FresnelSpectrum,
+    wavelengths: Vec<f64>,
+}
+
+impl WaveBsdf<'_> {
+    fn center(&self, uv: DVec2) -> [f64; 2] {
+        self.wave.micro.center(uv, self.brdf.heightfield())
+    }
+
+    /// `f(ω_i, ω_o; λ) F(λ, θ_d)` of `lobe` at texture coordinates `uv`.
+    pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> Result<SampledSpectrum> {
+        let n = self.wavelengths.len();
         if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
-            return DVec3::ZERO;
+            return Ok(SampledSpectrum::zero(n));
         }
-        let center = self.micro.center(uv, brdf.heightfield());
-        let f = brdf
-            .eval_spectral(
-                Optics::Wave,
-                center,
-                direction(wi),
-                direction(wo),
-                wavelengths.values(),
-            )
-            .unwrap_or_default();
-        if f.is_empty() {
-            return DVec3::ZERO;
-        }
-        self.fresnel.rgb(cos_d(wi, wo), wavelengths, &f)
+        let center = self.center(uv);
+        let f = match lobe {
+            Lobe::Full => {
+                let f = self.brdf.eval_spectral(
+                    Optics::Wave,
+                    center,
+                    direction(wi),
+                    direction(wo),
+                    &self.wavelengths,
+                )?;
+                SampledSpectrum::from_fn(n, |j| f[j])
+            }
+            Lobe::Kernels => SampledSpectrum::splat(n, self.kernels.f(center, wi, wo)),
+        };
+        Ok(f * self.fresnel.eval(cos_d(wi, wo)))
+    }
+
+    /// ω_i from the kernel lobe: a kernel picked by its weight, then its
+    /// directional Gaussian (paper §5); the weight is F.
+    #[must_use]
+    pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
+        let (wi, f) = self.kernels.sample(self.center(uv), wo, u)?;
+        Some(BsdfSample {
+            wi,
+            f: self.fresnel.eval(cos_d(wi, wo)) * f,
+            pdf: f * wi.z,
+            flags: BsdfFlags::GLOSSY,
+        })
+    }
+
+    /// The kernel lobe's density of ω_i per solid angle.
+    #[must_use]
+    pub fn pdf(&self, wi: DVec3, wo: DVec3, uv: DVec2) -> f64 {
+        self.kernels.pdf(self.center(uv), wi, wo)
     }
 }
 
@@ -89,7 +154,7 @@ pub(crate) fn direction(w: DVec3) -> Direction {
     }
 }
 
-/// cos θ_d, between ω_i and the half vector (PHYSICS.md: Fresnel's angle).
+/// cos θ_d, between ω_i and the half vector (docs/physics.md: Fresnel's angle).
 pub(crate) fn cos_d(wi: DVec3, wo: DVec3) -> f64 {
     wi.dot((wi + wo).normalize()).clamp(0.0, 1.0)
 }

@@ -1,6 +1,7 @@
 //! From the parsed XML tree to a [`Scene`]: one function per element kind.
 
 use std::collections::HashMap;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::DVec3;
@@ -10,16 +11,17 @@ use waveglint::Heightfield;
 
 use crate::accel::Accel;
 use crate::bsdf::{
-    Bsdf, Conductor, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Material, Microgeometry,
-    RoughConductor, Wave,
+    Bsdf, Conductor, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Material, Microfacet,
+    Microgeometry, RoughConductor, Wave,
 };
 use crate::camera::{Camera, FovAxis};
-use crate::emitter::PointLight;
+use crate::emitter::envmap::LatLong;
+use crate::emitter::{Emitter, EmitterFlags};
 use crate::error::Result;
 use crate::film::Film;
 use crate::mesh::{obj::load_obj, ply::load_ply};
 use crate::sampler::Sampler;
-use crate::scene::heightfield;
+use crate::scene::{emitter, heightfield, integrator};
 use crate::scene::xml::{Element, Spectrum};
 use crate::scene::Scene;
 use crate::shape::{Cylinder, Disk, Rectangle, Shape, Sphere};
@@ -28,8 +30,11 @@ use crate::shape::{Cylinder, Disk, Rectangle, Shape, Sphere};
 pub(super) fn build(root: &Element) -> Result<Scene> {
     let mut b = Builder::default();
     let mut sensor = None;
+    let mut integrator = None;
     let mut shapes = Vec::new();
     let mut shape_material = Vec::new();
+    let mut shape_emitter = Vec::new();
+    let mut environment = false;
     for child in &root.children {
         match child.tag.as_str() {
             "sensor" => {
@@ -39,12 +44,32 @@ pub(super) fn build(root: &Element) -> Result<Scene> {
                 sensor = Some(child.clone());
             }
             "shape" => {
-                let (shape, material) = b.shape(child)?;
+                let (shape, material, area) = b.shape(child, shapes.len())?;
                 shapes.push(shape);
                 shape_material.push(material);
+                shape_emitter.push(area.map(|a| {
+                    b.emitters.push(a);
+                    b.emitters.len() - 1
+                }));
             }
-            "emitter" => b.lights.push(point_light(child)?),
-            "integrator" => integrator(child)?,
+            "emitter" => {
+                let e = emitter::top_level(child, &mut b.maps)?;
+                if e.flags().contains(EmitterFlags::INFINITE) {
+                    if environment {
+                        return Err(child.error(
+                            "a second environment emitter; a scene has at most one (constant or envmap), as in Mitsuba",
+                        ));
+                    }
+                    environment = true;
+                }
+                b.emitters.push(e);
+            }
+            "integrator" => {
+                if integrator.is_some() {
+                    return Err(child.error("a second integrator; a scene has one"));
+                }
+                integrator = Some(integrator::build(child)?);
+            }
             // Declared for later <ref>s.
             "bsdf" | "heightfield" | "texture" => {}
             _ => return Err(child.error("is not allowed at the top level of a scene")),
@@ -56,10 +81,12 @@ pub(super) fn build(root: &Element) -> Result<Scene> {
         camera,
         film,
         sampler,
+        integrator: integrator.unwrap_or_default(),
         accel: Accel::new(shapes),
         shape_material,
         materials: b.materials,
-        lights: b.lights,
+        shape_emitter,
+        emitters: b.emitters,
         surfaces: b.surfaces,
     })
 }
@@ -72,7 +99,9 @@ struct Builder {
     material_of: HashMap<Key, usize>,
     surfaces: Vec<Heightfield>,
     surface_of: HashMap<Key, usize>,
-    lights: Vec<PointLight>,
+    emitters: Vec<Emitter>,
+    /// Environment maps by file, read once.
+    maps: HashMap<PathBuf, std::sync::Arc<LatLong>>,
 }
 
 /// What identifies an element for sharing: its id, which is unique in a
@@ -90,17 +119,6 @@ impl Key {
             Some(id) => Key::Id(id.clone()),
             None => Key::Address(Arc::as_ptr(e)),
         }
-    }
-}
-
-/// The `integrator` element: direct illumination is what this renderer does.
-fn integrator(e: &Element) -> Result<()> {
-    match e.plugin.as_str() {
-        // A path tracer's scene renders with its direct-light part.
-        "direct" | "path" => Ok(()),
-        other => Err(e.error(format!(
-            "unknown integrator \"{other}\"; this renderer computes direct light from point lights (direct or path)"
-        ))),
     }
 }
 
@@ -205,35 +223,6 @@ fn sampler_of(e: &Element) -> Result<Sampler> {
     }
 }
 
-/// `point` emitter.
-///
-/// | parameter | type             | default |
-/// |-----------|------------------|---------|
-/// | position  | point            | the origin of to_world |
-/// | to_world  | transform        | identity |
-/// | intensity | rgb, spectrum, float | 1 (W/sr) |
-fn point_light(e: &Element) -> Result<PointLight> {
-    if e.plugin != "point" {
-        return Err(e.error(format!(
-            "unknown emitter type \"{}\"; this renderer supports point lights",
-            e.plugin
-        )));
-    }
-    e.check_known(&["position", "to_world", "intensity"])?;
-    let origin = e.transform("to_world")?.transform_point3(DVec3::ZERO);
-    let position = e.point_or("position", origin)?;
-    let intensity = e.rgb("intensity")?.unwrap_or(DVec3::ONE);
-    if !(intensity.is_finite() && intensity.min_element() >= 0.0) {
-        return Err(e.error(format!(
-            "intensity {intensity} is not a non-negative colour"
-        )));
-    }
-    Ok(PointLight {
-        position,
-        intensity,
-    })
-}
-
 impl Builder {
     /// A `shape` and the index of its material.
     ///
@@ -245,8 +234,10 @@ impl Builder {
     /// | cylinder  | p0 (0,0,0), p1 (0,0,1), radius (1), to_world, flip_normals |
     /// | obj, ply  | filename, to_world, flip_normals, face_normals (false) |
     ///
-    /// A shape without a `bsdf` is diffuse with reflectance 0.5, as in Mitsuba.
-    fn shape(&mut self, e: &Element) -> Result<(Shape, usize)> {
+    /// A shape without a `bsdf` is diffuse with reflectance 0.5, or 0 when it
+    /// emits, as in Mitsuba. A nested `area` emitter comes back beside it;
+    /// `index` is the shape's index in the scene.
+    fn shape(&mut self, e: &Element, index: usize) -> Result<(Shape, usize, Option<Emitter>)> {
         let to_world = e.transform("to_world")?;
         let flip = e.boolean_or("flip_normals", false)?;
         let shape = match e.plugin.as_str() {
@@ -298,31 +289,30 @@ impl Builder {
             }
         };
         let mut material = None;
+        let mut area = None;
         for child in &e.children {
             match child.tag.as_str() {
                 "bsdf" if material.is_none() => material = Some(self.material(child)?),
                 "bsdf" => return Err(child.error("a shape takes one bsdf")),
-                "emitter" => {
-                    return Err(child.error(
-                        "area emitters are not supported; use point lights at the top level",
-                    ))
-                }
+                "emitter" if area.is_none() => area = Some(emitter::area(child, &shape, index)?),
+                "emitter" => return Err(child.error("a shape takes one emitter")),
                 _ => return Err(child.error("is not allowed inside a shape")),
             }
         }
         let material = match material {
             Some(m) => m,
             None => {
+                let albedo = if area.is_some() { 0.0 } else { 0.5 };
                 self.materials.push(Material {
                     bsdf: Bsdf::Diffuse(Diffuse {
-                        reflectance: DVec3::splat(0.5),
+                        reflectance: DVec3::splat(albedo),
                     }),
                     two_sided: false,
                 });
                 self.materials.len() - 1
             }
         };
-        Ok((shape, material))
+        Ok((shape, material, area))
     }
 
     /// The index of the material that `e` (a `bsdf`) describes, built once
@@ -386,9 +376,11 @@ impl Builder {
                 let alpha_u = positive(e, "alpha_u", e.float_or("alpha_u", alpha)?)?;
                 let alpha_v = positive(e, "alpha_v", e.float_or("alpha_v", alpha)?)?;
                 Bsdf::RoughConductor(RoughConductor {
-                    distribution,
-                    alpha_u,
-                    alpha_v,
+                    microfacet: Microfacet {
+                        distribution,
+                        alpha_u,
+                        alpha_v,
+                    },
                     fresnel: fresnel(e, "none")?,
                 })
             }
@@ -441,6 +433,7 @@ impl Builder {
                     coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
                     roughness,
                     fresnel: fresnel(e, "Al")?,
+                    lobe_model: Model::Rohs,
                 })
             }
             "twosided" => return Err(e.error("twosided cannot nest inside another bsdf")),

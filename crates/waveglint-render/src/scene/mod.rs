@@ -1,10 +1,13 @@
 //! Scenes: the XML format and what it describes.
 //!
 //! [`Scene::load`] reads a subset of Mitsuba 3's scene format (see
-//! [`xml`]) and builds the camera, film, sampler, shapes in a BVH, materials,
-//! point lights and the heightfields of the microgeometry surfaces.
+//! [`xml`]) and builds the camera, film, sampler, integrator, shapes in a
+//! BVH, materials, emitters and the heightfields of the microgeometry
+//! surfaces.
 
+mod emitter;
 pub mod heightfield;
+mod integrator;
 mod load;
 pub mod transform;
 pub mod xml;
@@ -16,9 +19,10 @@ use waveglint::Heightfield;
 use crate::accel::Accel;
 use crate::bsdf::Material;
 use crate::camera::Camera;
-use crate::emitter::PointLight;
+use crate::emitter::Emitter;
 use crate::error::Result;
 use crate::film::Film;
+use crate::integrator::Integrator;
 use crate::sampler::Sampler;
 
 /// A loaded scene.
@@ -26,12 +30,18 @@ pub struct Scene {
     pub camera: Camera,
     pub film: Film,
     pub sampler: Sampler,
+    /// The `<integrator>`, or Mitsuba's default (`path`).
+    pub integrator: Integrator,
     /// The shapes and their BVH.
     pub accel: Accel,
     /// For each shape of `accel`, its index in `materials`.
     pub shape_material: Vec<usize>,
     pub materials: Vec<Material>,
-    pub lights: Vec<PointLight>,
+    /// For each shape of `accel`, the index in `emitters` of its area
+    /// emitter, if it has one.
+    pub shape_emitter: Vec<Option<usize>>,
+    /// Every emitter: those at the top level and the shapes' area emitters.
+    pub emitters: Vec<Emitter>,
     /// The heightfields that `wave` and `glint` BSDFs refer to by index.
     pub surfaces: Vec<Heightfield>,
 }

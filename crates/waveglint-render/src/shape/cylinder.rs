@@ -95,6 +95,30 @@ impl Cylinder {
         })
     }
 
+    /// Whether uniform (φ, z) is uniform in area: the tube's cross-section is
+    /// a circle and its axis orthogonal to it.
+    pub(super) fn is_circular(&self) -> bool {
+        let (x, y, z) = (
+            self.to_world.vector(DVec3::X),
+            self.to_world.vector(DVec3::Y),
+            self.to_world.vector(DVec3::Z),
+        );
+        let tol = 1e-9 * x.length_squared().max(y.length_squared());
+        (x.length_squared() - y.length_squared()).abs() <= tol
+            && x.dot(y).abs() <= tol
+            && x.dot(z).abs() <= 1e-9 * x.length() * z.length()
+            && y.dot(z).abs() <= 1e-9 * y.length() * z.length()
+    }
+
+    /// A point uniform in (φ, z) and its normal: uniform in area when
+    /// [`Cylinder::is_circular`].
+    pub(super) fn sample(&self, u: [f64; 2]) -> (DVec3, DVec3) {
+        let (s, c) = (TAU * u[0]).sin_cos();
+        let p = self.to_world.point(DVec3::new(c, s, u[1]));
+        let n = self.to_world.normal(DVec3::new(c, s, 0.0));
+        (p, if self.flip_normals { -n } else { n })
+    }
+
     /// ∫ |∂p/∂u × ∂p/∂v| du dv; the integrand depends on φ only and is
     /// smooth and periodic, so the midpoint rule converges spectrally (and
     /// is exact for a circular tube).

@@ -71,6 +71,14 @@ impl Disk {
     }
 
     /// π times the area scale of the affine map in the disk's plane.
+    /// A point uniform in area (concentric map) and its normal.
+    pub(super) fn sample(&self, u: [f64; 2]) -> (DVec3, DVec3) {
+        let q = crate::warp::square_to_disk_concentric(u);
+        let p = self.to_world.point(DVec3::new(q.x, q.y, 0.0));
+        let n = self.to_world.normal(DVec3::Z);
+        (p, if self.flip_normals { -n } else { n })
+    }
+
     pub(super) fn area(&self) -> f64 {
         PI * self
             .to_world

@@ -8,12 +8,14 @@
 mod cylinder;
 mod disk;
 mod rectangle;
+mod sampling;
 mod sphere;
 mod triangle_mesh;
 
 pub use cylinder::Cylinder;
 pub use disk::Disk;
 pub use rectangle::Rectangle;
+pub use sampling::{ShapeSample, ShapeSampler};
 pub use sphere::Sphere;
 pub use triangle_mesh::TriangleMesh;
 

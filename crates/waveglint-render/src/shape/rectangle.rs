@@ -66,6 +66,16 @@ impl Rectangle {
         })
     }
 
+    /// A point uniform in area and its normal (an affine map keeps the
+    /// density uniform).
+    pub(super) fn sample(&self, u: [f64; 2]) -> (DVec3, DVec3) {
+        let p = self
+            .to_world
+            .point(DVec3::new(2.0 * u[0] - 1.0, 2.0 * u[1] - 1.0, 0.0));
+        let n = self.to_world.normal(DVec3::Z);
+        (p, if self.flip_normals { -n } else { n })
+    }
+
     pub(super) fn area(&self) -> f64 {
         // An affine map scales planar areas by |M x̂ × M ŷ|.
         4.0 * self

@@ -84,6 +84,17 @@ impl Sphere {
         })
     }
 
+    /// Centre and radius in world space when `to_world` is a similarity (so
+    /// the sphere stays round), else None.
+    pub(super) fn round(&self) -> Option<(DVec3, f64)> {
+        Some((self.to_world.translation, self.to_world.uniform_scale()?))
+    }
+
+    /// Whether the outward normal is flipped inwards.
+    pub(super) fn flipped(&self) -> bool {
+        self.flip_normals
+    }
+
     /// 4π(sr)² for similarity maps; an ellipsoid has no closed form, so
     /// otherwise integrate |∂p/∂θ × ∂p/∂φ| (Simpson in θ, midpoint in φ,
     /// which is spectrally accurate for the periodic φ integrand).

@@ -64,6 +64,22 @@ impl TriangleMesh {
         (a.min(b).min(c), a.max(b).max(c))
     }
 
+    /// Area of triangle `i`.
+    pub(super) fn triangle_area(&self, i: usize) -> f64 {
+        let [a, b, c] = self.vertices(i);
+        0.5 * (b - a).cross(c - a).length()
+    }
+
+    /// A point of triangle `i` uniform in area and its geometric normal (as
+    /// oriented by `flip_normals`).
+    pub(super) fn sample_triangle(&self, i: usize, u: [f64; 2]) -> (DVec3, DVec3) {
+        let [a, b, c] = self.vertices(i);
+        let (b1, b2) = crate::warp::square_to_triangle(u);
+        let p = (1.0 - b1 - b2) * a + b1 * b + b2 * c;
+        let n = (b - a).cross(c - a).normalize_or_zero();
+        (p, if self.flip_normals { -n } else { n })
+    }
+
     /// Total area of the triangles.
     pub(super) fn area(&self) -> f64 {
         (0..self.triangles.len())

@@ -1,0 +1,319 @@
+//! `envmap`: an environment map at infinity, a latitude-longitude image.
+//!
+//! | parameter | type      | default  | meaning |
+//! |-----------|-----------|----------|---------|
+//! | filename  | string    | —        | a float EXR (RGB(A) or one channel) or a Radiance `.hdr`, width = 2 × height |
+//! | scale     | float     | 1        | a factor on the radiance |
+//! | to_world  | transform | identity | orients it |
+//!
+//! Mitsuba 3's conventions, so that the same file lights a scene the same:
+//! in the map's own frame +y is up; texture coordinates (u, v) ∈ [0, 1]²
+//! are the direction `(sin φ sin θ, cos θ, −cos φ sin θ)` with φ = 2πu and
+//! θ = πv (u = 0 looks along −z, u = ¼ along +x; row 0 is the zenith).
+//! Radiance is interpolated bilinearly: in u between texel centres
+//! (u = (x + ½)/W at column x), periodically; in v from row 0 at v = 0 to
+//! row H − 1 at v = 1.
+//!
+//! Importance sampling: a piecewise-constant density over the cells between
+//! those texel centres, each ∝ the largest luminance of its four corners ×
+//! sin θ at its centre (so that it is positive wherever the radiance is),
+//! uniform within a cell; per solid angle `p(ω) = p(u, v) / (2π² sin θ)`.
+
+use std::f64::consts::PI;
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{DMat4, DVec3};
+use rayon::prelude::*;
+
+use super::DirectionSample;
+use crate::distribution::Distribution2D;
+use crate::error::{Error, Result};
+use crate::spectrum::{SampledSpectrum, Upsampler};
+
+/// The largest side a map may have, to refuse absurd files before reading.
+pub const MAX_WIDTH: usize = 1 << 16;
+
+/// A latitude-longitude image: `width = 2 · height` linear RGB texels,
+/// row-major from the zenith.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LatLong {
+    pub width: usize,
+    pub height: usize,
+    pub rgb: Vec<[f32; 3]>,
+}
+
+impl LatLong {
+    /// Checks the shape and the values: width = 2 · height ≥ 4, every texel
+    /// finite and non-negative.
+    pub fn validate(&self) -> std::result::Result<(), String> {
+        if self.height < 2 || self.width != 2 * self.height {
+            return Err(format!(
+                "is {}×{}; an environment map is latitude-longitude, width = 2 × height (at least 4×2)",
+                self.width, self.height
+            ));
+        }
+        if self.rgb.len() != self.width * self.height {
+            return Err(format!("holds {} texels, not {}", self.rgb.len(), self.width * self.height));
+        }
+        if let Some(i) = self.rgb.iter().position(|p| !p.iter().all(|c| c.is_finite() && *c >= 0.0)) {
+            let p = self.rgb[i];
+            return Err(format!(
+                "texel ({}, {}) is ({}, {}, {}); radiance must be finite and non-negative",
+                i % self.width,
+                i / self.width,
+                p[0],
+                p[1],
+                p[2]
+            ));
+        }
+        Ok(())
+    }
+
+    /// Reads a float EXR (R, G, B; a single channel as grey) or a Radiance
+    /// `.hdr`, by extension, and validates it.
+    pub fn load(path: &Path) -> Result<Self> {
+        let bad = |message: String| Error::Mesh {
+            path: path.to_path_buf(),
+            message,
+        };
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let map = match ext.as_deref() {
+            Some("exr") => read_exr(path).map_err(bad)?,
+            Some("hdr") => read_hdr(path).map_err(bad)?,
+            _ => return Err(bad("unknown environment map extension; expected .exr or .hdr".into())),
+        };
+        map.validate().map_err(bad)?;
+        Ok(map)
+    }
+
+    /// Writes it as a float RGB EXR, atomically.
+    pub fn write_exr(&self, path: &Path) -> Result<()> {
+        Ok(waveglint::image::write_rgb_exr(path, self.width, self.height, &self.rgb)?)
+    }
+}
+
+fn read_exr(path: &Path) -> std::result::Result<LatLong, String> {
+    use exr::prelude::*;
+    let unreadable = |e: exr::error::Error| format!("not a readable OpenEXR file ({e})");
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let meta = exr::meta::MetaData::read_from_buffered(std::io::BufReader::new(file), false)
+        .map_err(unreadable)?;
+    let header = meta.headers.first().ok_or("OpenEXR file has no layers")?;
+    let size = header.layer_size;
+    if size.0 > MAX_WIDTH || size.1 > MAX_WIDTH / 2 {
+        return Err(format!("is {}×{}, larger than {MAX_WIDTH}×{}", size.0, size.1, MAX_WIDTH / 2));
+    }
+    let names: Vec<String> = header.channels.list.iter().map(|c| c.name.to_string()).collect();
+    let grey = names.len() == 1;
+    if !grey && !["R", "G", "B"].iter().all(|c| names.iter().any(|n| n == c)) {
+        return Err(format!("has channels {}; expected R, G, B or one channel", names.join(", ")));
+    }
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .map_err(unreadable)?;
+    let layer = image.layer_data;
+    let (w, h) = (layer.size.0, layer.size.1);
+    let channel = |name: &str| -> Vec<f32> {
+        let c = if grey {
+            &layer.channel_data.list[0]
+        } else {
+            layer
+                .channel_data
+                .list
+                .iter()
+                .find(|c| c.name.eq(name))
+                .expect("checked in the header")
+        };
+        c.sample_data.values_as_f32().collect()
+    };
+    let (r, g, b) = (channel("R"), channel("G"), channel("B"));
+    Ok(LatLong {
+        width: w,
+        height: h,
+        rgb: (0..w * h).map(|i| [r[i], g[i], b[i]]).collect(),
+    })
+}
+
+fn read_hdr(path: &Path) -> std::result::Result<LatLong, String> {
+    use image::codecs::hdr::HdrDecoder;
+    use image::ImageDecoder;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let decoder = HdrDecoder::new(std::io::BufReader::new(file))
+        .map_err(|e| format!("not a readable Radiance .hdr file ({e})"))?;
+    let (w, h) = decoder.dimensions();
+    let (w, h) = (w as usize, h as usize);
+    if w > MAX_WIDTH || h > MAX_WIDTH / 2 {
+        return Err(format!("is {w}×{h}, larger than {MAX_WIDTH}×{}", MAX_WIDTH / 2));
+    }
+    let mut bytes = vec![0u8; decoder.total_bytes() as usize];
+    decoder
+        .read_image(&mut bytes)
+        .map_err(|e| format!("not a readable Radiance .hdr file ({e})"))?;
+    let rgb = bytes
+        .chunks_exact(12)
+        .map(|p| {
+            let f = |i: usize| f32::from_ne_bytes([p[i], p[i + 1], p[i + 2], p[i + 3]]);
+            [f(0), f(4), f(8)]
+        })
+        .collect();
+    Ok(LatLong {
+        width: w,
+        height: h,
+        rgb,
+    })
+}
+
+/// An environment map: the image, a scale and an orientation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Envmap {
+    pub map: Arc<LatLong>,
+    pub scale: f64,
+    pub to_world: DMat4,
+}
+
+impl Envmap {
+    pub(super) fn prepare(&self, up: &Upsampler) -> EnvmapSpectrum<'_> {
+        let map = &*self.map;
+        let n = up.len();
+        // Each texel's spectrum, times the scale.
+        let values: Vec<f32> = map
+            .rgb
+            .par_iter()
+            .flat_map_iter(|p| {
+                let s = up.illuminant(DVec3::new(p[0].into(), p[1].into(), p[2].into())) * self.scale;
+                (0..n).map(move |j| s.as_slice()[j] as f32)
+            })
+            .collect();
+        let (w, h) = (map.width, map.height);
+        let luminance = |x: usize, y: usize| {
+            let p = map.rgb[y * w + x % w];
+            0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])
+        };
+        // Cells between texel centres: column i from centre i to i + 1, row j
+        // from row j to j + 1.
+        let cells: Vec<f64> = (0..h - 1)
+            .flat_map(|j| (0..w).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)]
+                    .map(|(x, y)| luminance(x, y));
+                let theta = PI * (j as f64 + 0.5) / (h - 1) as f64;
+                corners.into_iter().fold(0.0, f64::max) * theta.sin()
+            })
+            .collect();
+        EnvmapSpectrum {
+            map,
+            values,
+            n,
+            distribution: Distribution2D::new(&cells, w, h - 1),
+            to_world: self.to_world,
+            to_local: self.to_world.inverse(),
+        }
+    }
+}
+
+/// An environment map at the render's wavelengths.
+#[derive(Clone, Debug)]
+pub struct EnvmapSpectrum<'s> {
+    map: &'s LatLong,
+    /// K values a texel, row-major.
+    values: Vec<f32>,
+    n: usize,
+    /// None for an all-black map.
+    distribution: Option<Distribution2D>,
+    to_world: DMat4,
+    to_local: DMat4,
+}
+
+impl EnvmapSpectrum<'_> {
+    fn texel(&self, x: usize, y: usize) -> &[f32] {
+        let i = (y * self.map.width + x) * self.n;
+        &self.values[i..i + self.n]
+    }
+
+    /// The radiance at texture coordinates (u, v), bilinear as Mitsuba's.
+    fn at_uv(&self, u: f64, v: f64) -> SampledSpectrum {
+        let (w, h) = (self.map.width, self.map.height);
+        let px = (u - u.floor()) * w as f64 - 0.5;
+        let py = v.clamp(0.0, 1.0) * (h - 1) as f64;
+        let (x0, y0) = (px.floor(), py.floor().min((h - 2) as f64));
+        let (fx, fy) = (px - x0, py - y0);
+        let x0 = (x0 as isize).rem_euclid(w as isize) as usize;
+        let x1 = (x0 + 1) % w;
+        let y0 = y0 as usize;
+        let corners = [
+            (x0, y0, (1.0 - fx) * (1.0 - fy)),
+            (x1, y0, fx * (1.0 - fy)),
+            (x0, y0 + 1, (1.0 - fx) * fy),
+            (x1, y0 + 1, fx * fy),
+        ];
+        SampledSpectrum::from_fn(self.n, |j| {
+            corners
+                .iter()
+                .map(|&(x, y, wt)| wt * f64::from(self.texel(x, y)[j]))
+                .sum()
+        })
+    }
+
+    /// (u, v) of a world direction.
+    fn uv_of(&self, d: DVec3) -> (f64, f64) {
+        let l = self.to_local.transform_vector3(d).normalize();
+        let u = l.x.atan2(-l.z) / (2.0 * PI);
+        (u - u.floor(), l.y.clamp(-1.0, 1.0).acos() / PI)
+    }
+
+    /// The radiance arriving from world direction `d`.
+    #[must_use]
+    pub fn eval(&self, d: DVec3) -> SampledSpectrum {
+        let (u, v) = self.uv_of(d);
+        self.at_uv(u, v)
+    }
+
+    /// A direction drawn by luminance × sin θ.
+    #[must_use]
+    pub fn sample_direction(&self, u: [f64; 2]) -> Option<DirectionSample> {
+        let dist = self.distribution.as_ref()?;
+        let (cell, pdf_uv) = dist.sample(u);
+        let w = self.map.width as f64;
+        let tu = (cell[0] * w + 0.5) / w;
+        let tv = cell[1];
+        let (theta, phi) = (PI * tv, 2.0 * PI * tu);
+        let sin_t = theta.sin();
+        if !(sin_t > 0.0) || !(pdf_uv > 0.0) {
+            return None;
+        }
+        let local = DVec3::new(phi.sin() * sin_t, theta.cos(), -phi.cos() * sin_t);
+        let wi = self.to_world.transform_vector3(local).normalize();
+        Some(DirectionSample {
+            wi,
+            distance: f64::INFINITY,
+            radiance: self.at_uv(tu, tv),
+            pdf: pdf_uv / (2.0 * PI * PI * sin_t),
+            delta: false,
+        })
+    }
+
+    /// The density of [`EnvmapSpectrum::sample_direction`] at world direction `d`.
+    #[must_use]
+    pub fn pdf_direction(&self, d: DVec3) -> f64 {
+        let Some(dist) = &self.distribution else {
+            return 0.0;
+        };
+        let (u, v) = self.uv_of(d);
+        let w = self.map.width as f64;
+        let cu = u - 0.5 / w;
+        let sin_t = (PI * v).sin();
+        if !(sin_t > 0.0) {
+            return 0.0;
+        }
+        dist.pdf([cu - cu.floor(), v]) / (2.0 * PI * PI * sin_t)
+    }
+}

@@ -1,0 +1,58 @@
+//! `point`: an isotropic point light.
+//!
+//! | parameter | type                 | default                | meaning |
+//! |-----------|----------------------|------------------------|---------|
+//! | position  | point                | the origin of to_world | where it is |
+//! | to_world  | transform            | identity               | places it (instead of `position`) |
+//! | intensity | rgb, spectrum, float | 1                      | radiant intensity I, W/sr |
+//!
+//! The irradiance at distance r facing it is I/r².
+
+use glam::DVec3;
+
+use super::DirectionSample;
+use crate::spectrum::{SampledSpectrum, Upsampler};
+
+/// An isotropic point light: radiant intensity I (per colour channel, in
+/// W/sr) at `position`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    pub position: DVec3,
+    pub intensity: DVec3,
+}
+
+impl PointLight {
+    pub(super) fn prepare(&self, up: &Upsampler) -> PointLightSpectrum {
+        PointLightSpectrum {
+            position: self.position,
+            intensity: up.illuminant(self.intensity),
+        }
+    }
+}
+
+/// A point light at the render's wavelengths.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointLightSpectrum {
+    pub position: DVec3,
+    pub intensity: SampledSpectrum,
+}
+
+impl PointLightSpectrum {
+    /// The direction to the light, I/r², as a delta.
+    #[must_use]
+    pub fn sample_direction(&self, p: DVec3) -> Option<DirectionSample> {
+        let to = self.position - p;
+        let d2 = to.length_squared();
+        if !(d2 > 0.0) {
+            return None;
+        }
+        let distance = d2.sqrt();
+        Some(DirectionSample {
+            wi: to / distance,
+            distance,
+            radiance: self.intensity / d2,
+            pdf: 1.0,
+            delta: true,
+        })
+    }
+}

@@ -1,0 +1,166 @@
+//! A scene prepared for one render: its BSDFs and emitters at the render's
+//! wavelengths (with the hierarchies of the microgeometry surfaces), and the
+//! queries the integrators share: the first hit along a ray, the shading
+//! point there, and shadow rays.
+
+use glam::{DVec2, DVec3};
+
+use crate::bsdf::{self, PrepareContext};
+use crate::emitter;
+use crate::error::Result;
+use crate::frame::Frame;
+use crate::integrator::RenderSettings;
+use crate::ray::Ray;
+use crate::scene::Scene;
+use crate::shape::SurfaceHit;
+use crate::spectrum::{Upsampler, Wavelengths};
+
+/// A scene ready to trace.
+pub struct PreparedScene<'s> {
+    pub scene: &'s Scene,
+    pub wavelengths: Wavelengths,
+    /// One per material of the scene, in its order.
+    bsdfs: Vec<bsdf::Prepared<'s>>,
+    /// One per emitter of the scene, in its order.
+    pub emitters: Vec<emitter::Prepared<'s>>,
+    /// Indices of the delta emitters (components 1 and 2).
+    pub delta: Vec<usize>,
+    /// Indices of the other emitters (component 3).
+    pub other: Vec<usize>,
+    /// Indices of the emitters at infinity.
+    pub infinite: Vec<usize>,
+    /// Offset of ray origins from surfaces, relative to the scene's size.
+    epsilon: f64,
+}
+
+/// A surface point seen along a ray, ready to shade.
+pub struct Shading<'p, 's> {
+    pub hit: SurfaceHit,
+    /// The geometric normal on the side the ray came from.
+    pub ng: DVec3,
+    /// The shading frame on that side.
+    pub frame: Frame,
+    /// ω_o, towards where the ray came from, in the local frame.
+    pub wo: DVec3,
+    pub uv: DVec2,
+    pub bsdf: &'p bsdf::Prepared<'s>,
+}
+
+impl<'s> PreparedScene<'s> {
+    /// Prepares every BSDF (building the hierarchies of `wave` and `glint`
+    /// surfaces) and emitter of `scene` for `settings`.
+    pub fn new(scene: &'s Scene, settings: &RenderSettings) -> Result<Self> {
+        settings.wavelengths.validate()?;
+        let wavelengths = settings.wavelengths.clone();
+        let upsampler = Upsampler::new(&wavelengths);
+        let bsdfs = {
+            let ctx = PrepareContext {
+                wavelengths: &wavelengths,
+                upsampler: &upsampler,
+                optics: settings.optics,
+                surfaces: &scene.surfaces,
+            };
+            scene
+                .materials
+                .iter()
+                .map(|m| m.bsdf.prepare(&ctx))
+                .collect::<Result<Vec<_>>>()?
+        };
+        let emitters = scene
+            .emitters
+            .iter()
+            .map(|e| e.prepare(&upsampler, scene.accel.shapes()))
+            .collect::<Result<Vec<_>>>()?;
+        let flags: Vec<_> = scene.emitters.iter().map(emitter::Emitter::flags).collect();
+        let pick = |f: &dyn Fn(emitter::EmitterFlags) -> bool| -> Vec<usize> {
+            (0..flags.len()).filter(|&i| f(flags[i])).collect()
+        };
+        let delta = pick(&|f| f.is_delta());
+        let other = pick(&|f| !f.is_delta());
+        let infinite = pick(&|f| f.contains(emitter::EmitterFlags::INFINITE));
+        let (lo, hi) = scene.accel.bounds();
+        let extent = [lo, hi]
+            .into_iter()
+            .filter(|v| v.is_finite())
+            .map(|v| v.abs().max_element())
+            .fold(scene.camera.position().abs().max_element(), f64::max);
+        Ok(Self {
+            scene,
+            wavelengths,
+            bsdfs,
+            emitters,
+            delta,
+            other,
+            infinite,
+            epsilon: 1e-7 * extent.max(1e-3),
+        })
+    }
+
+    /// The nearest surface along `ray` beyond `t_min`; with `skip_emitters`,
+    /// the nearest that is not an area emitter (Mitsuba's `hide_emitters`
+    /// looks through them).
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray, skip_emitters: bool) -> Option<SurfaceHit> {
+        let mut ray = *ray;
+        loop {
+            let hit = self.scene.accel.intersect(&ray, 0.0, f64::INFINITY)?;
+            if !(skip_emitters && self.scene.shape_emitter[hit.shape].is_some()) {
+                return Some(hit);
+            }
+            ray = self.spawn(hit.p, hit.ng, ray.d);
+        }
+    }
+
+    /// The area emitter of the shape hit, if any.
+    #[must_use]
+    pub fn emitter_at(&self, hit: &SurfaceHit) -> Option<usize> {
+        self.scene.shape_emitter[hit.shape]
+    }
+
+    /// The shading point at `hit` seen along `d` (unit), or None when the
+    /// surface is one-sided and seen from behind (black, as in Mitsuba).
+    #[must_use]
+    pub fn shade(&self, hit: SurfaceHit, d: DVec3) -> Option<Shading<'_, 's>> {
+        let index = self.scene.shape_material[hit.shape];
+        let two_sided = self.scene.materials[index].two_sided;
+        let towards = -d;
+        let (mut ng, mut ns) = (hit.ng, hit.ns);
+        if towards.dot(ng) < 0.0 {
+            if !two_sided {
+                return None;
+            }
+            ng = -ng;
+            ns = -ns;
+        }
+        let frame = Frame::new(ns, hit.dpdu);
+        Some(Shading {
+            hit,
+            ng,
+            frame,
+            wo: frame.to_local(towards),
+            uv: hit.uv,
+            bsdf: &self.bsdfs[index],
+        })
+    }
+
+    /// A ray leaving `p` along `d`, its origin moved off the surface of
+    /// normal `ng` to the side `d` points to.
+    #[must_use]
+    pub fn spawn(&self, p: DVec3, ng: DVec3, d: DVec3) -> Ray {
+        let side = if d.dot(ng) >= 0.0 { ng } else { -ng };
+        Ray::new(p + side * self.epsilon, d)
+    }
+
+    /// Whether nothing blocks the segment from `p` (normal `ng`) along `wi`
+    /// over `distance` (∞ for an emitter at infinity).
+    #[must_use]
+    pub fn unoccluded(&self, p: DVec3, ng: DVec3, wi: DVec3, distance: f64) -> bool {
+        let ray = self.spawn(p, ng, wi);
+        let t_max = if distance.is_finite() {
+            distance * (1.0 - 1e-7) - 2.0 * self.epsilon
+        } else {
+            f64::INFINITY
+        };
+        t_max > 0.0 && !self.scene.accel.occluded(&ray, 0.0, t_max)
+    }
+}
