@@ -2,50 +2,76 @@
 //! mesh's triangles by area) and over the unit square (an environment map's
 //! cells by luminance × sin θ), each with its density beside the draw.
 
-/// A discrete distribution over `weights.len()` items, ∝ the weights.
+/// A discrete distribution over `weights.len()` items, ∝ the weights, drawn
+/// in constant time by Walker's alias method (Vose's construction): a draw
+/// reads two entries wherever it lands, which matters for the large
+/// distributions of environment maps, whose binary searches missed cache.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Distribution1D {
-    /// cdf[i] = Σ_{j<i} w_j / Σ w, with cdf[n] = 1.
-    cdf: Vec<f64>,
+    /// For each slot: the probability of keeping it, its alias, and the
+    /// item's own probability.
+    slots: Vec<Slot>,
     /// Σ w.
     total: f64,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Slot {
+    keep: f64,
+    alias: u32,
+    pmf: f64,
+}
+
 impl Distribution1D {
     /// The distribution ∝ `weights` (each finite and ≥ 0); None when they sum
-    /// to 0 or are not all finite and non-negative.
+    /// to 0, are not all finite and non-negative, or are more than 2³².
     #[must_use]
     pub fn new(weights: &[f64]) -> Option<Self> {
-        if weights.is_empty() || !weights.iter().all(|w| w.is_finite() && *w >= 0.0) {
+        let n = weights.len();
+        if n == 0 || u32::try_from(n).is_err() || !weights.iter().all(|w| w.is_finite() && *w >= 0.0) {
             return None;
         }
-        let mut cdf = Vec::with_capacity(weights.len() + 1);
-        let mut sum = 0.0;
-        cdf.push(0.0);
-        for &w in weights {
-            sum += w;
-            cdf.push(sum);
-        }
-        if !(sum > 0.0 && sum.is_finite()) {
+        let total: f64 = weights.iter().sum();
+        if !(total > 0.0 && total.is_finite()) {
             return None;
         }
-        for c in &mut cdf {
-            *c /= sum;
+        let mut slots: Vec<Slot> = weights
+            .iter()
+            .enumerate()
+            .map(|(i, &w)| Slot {
+                keep: w / total * n as f64,
+                alias: i as u32,
+                pmf: w / total,
+            })
+            .collect();
+        let (mut small, mut large): (Vec<usize>, Vec<usize>) =
+            (0..n).partition(|&i| slots[i].keep < 1.0);
+        while let (Some(&s), Some(&l)) = (small.last(), large.last()) {
+            small.pop();
+            slots[s].alias = l as u32;
+            slots[l].keep -= 1.0 - slots[s].keep;
+            if slots[l].keep < 1.0 {
+                large.pop();
+                small.push(l);
+            }
         }
-        *cdf.last_mut().expect("n + 1 entries") = 1.0;
-        Some(Self { cdf, total: sum })
+        // What rounding leaves in either list is kept with certainty.
+        for i in small.into_iter().chain(large) {
+            slots[i].keep = 1.0;
+        }
+        Some(Self { slots, total })
     }
 
     /// The number of items.
     #[must_use]
     pub fn len(&self) -> usize {
-        self.cdf.len() - 1
+        self.slots.len()
     }
 
     /// Whether there is no item (never, once built).
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.slots.is_empty()
     }
 
     /// The sum of the weights.
@@ -57,40 +83,36 @@ impl Distribution1D {
     /// The probability of item `i`.
     #[must_use]
     pub fn pmf(&self, i: usize) -> f64 {
-        self.cdf[i + 1] - self.cdf[i]
+        self.slots[i].pmf
     }
 
-    /// The item that `u` ∈ [0, 1) selects, its probability, and `u`
-    /// re-stretched to [0, 1) within the item (so that one number serves
-    /// twice). Items of probability 0 are never selected.
+    /// The item that `u` ∈ [0, 1) selects, its probability, and a second
+    /// uniform number in [0, 1) made from what is left of `u` (so that one
+    /// number serves twice). Items of probability 0 are never selected.
     #[must_use]
     pub fn sample(&self, u: f64) -> (usize, f64, f64) {
-        // The last i with cdf[i] ≤ u, among items of non-zero probability.
-        let n = self.len();
-        let mut i = self.cdf.partition_point(|&c| c <= u).saturating_sub(1).min(n - 1);
-        while self.pmf(i) == 0.0 && i > 0 {
-            i -= 1;
-        }
-        while self.pmf(i) == 0.0 {
-            i += 1;
-        }
-        let p = self.pmf(i);
-        let rest = ((u - self.cdf[i]) / p).clamp(0.0, 1.0 - f64::EPSILON / 2.0);
-        (i, p, rest)
+        let n = self.slots.len();
+        let x = u.clamp(0.0, 1.0) * n as f64;
+        let slot = (x as usize).min(n - 1);
+        let f = (x - slot as f64).clamp(0.0, 1.0);
+        let s = self.slots[slot];
+        let (i, rest) = if f < s.keep {
+            (slot, f / s.keep)
+        } else {
+            (s.alias as usize, (f - s.keep) / (1.0 - s.keep))
+        };
+        (i, self.slots[i].pmf, rest.clamp(0.0, 1.0 - f64::EPSILON / 2.0))
     }
 }
 
 /// A piecewise-constant density over [0, 1]² on a grid of `width × height`
-/// cells, ∝ the cells' weights: a marginal over rows, a conditional within
-/// each row.
+/// cells, ∝ the cells' weights: a cell drawn from a [`Distribution1D`] over
+/// all of them, then a point uniform in it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Distribution2D {
     width: usize,
     height: usize,
-    rows: Vec<Distribution1D>,
-    /// Rows of zero weight have no conditional; their index in `rows` is None.
-    row_of: Vec<Option<usize>>,
-    marginal: Distribution1D,
+    cells: Distribution1D,
 }
 
 impl Distribution2D {
@@ -101,45 +123,23 @@ impl Distribution2D {
         if width == 0 || height == 0 || weights.len() != width * height {
             return None;
         }
-        let mut rows = Vec::new();
-        let mut row_of = Vec::with_capacity(height);
-        let mut sums = Vec::with_capacity(height);
-        for r in weights.chunks(width) {
-            match Distribution1D::new(r) {
-                Some(d) => {
-                    sums.push(d.total());
-                    row_of.push(Some(rows.len()));
-                    rows.push(d);
-                }
-                None => {
-                    if !r.iter().all(|w| w.is_finite() && *w >= 0.0) {
-                        return None;
-                    }
-                    sums.push(0.0);
-                    row_of.push(None);
-                }
-            }
-        }
         Some(Self {
             width,
             height,
-            rows,
-            row_of,
-            marginal: Distribution1D::new(&sums)?,
+            cells: Distribution1D::new(weights)?,
         })
     }
 
     /// A point of [0, 1)² and its density there (per unit area of the square).
     #[must_use]
     pub fn sample(&self, u: [f64; 2]) -> ([f64; 2], f64) {
-        let (row, p_row, v) = self.marginal.sample(u[1]);
-        let conditional = &self.rows[self.row_of[row].expect("a selected row has weight")];
-        let (col, p_col, w) = conditional.sample(u[0]);
+        let (cell, p, rest) = self.cells.sample(u[0]);
+        let (col, row) = (cell % self.width, cell / self.width);
         let point = [
-            (col as f64 + w) / self.width as f64,
-            (row as f64 + v) / self.height as f64,
+            (col as f64 + rest) / self.width as f64,
+            (row as f64 + u[1]) / self.height as f64,
         ];
-        (point, p_row * p_col * (self.width * self.height) as f64)
+        (point, p * (self.width * self.height) as f64)
     }
 
     /// The density at a point of [0, 1]² (per unit area of the square).
@@ -147,12 +147,7 @@ impl Distribution2D {
     pub fn pdf(&self, point: [f64; 2]) -> f64 {
         let col = ((point[0] * self.width as f64) as usize).min(self.width - 1);
         let row = ((point[1] * self.height as f64) as usize).min(self.height - 1);
-        match self.row_of[row] {
-            Some(r) => {
-                self.marginal.pmf(row) * self.rows[r].pmf(col) * (self.width * self.height) as f64
-            }
-            None => 0.0,
-        }
+        self.cells.pmf(row * self.width + col) * (self.width * self.height) as f64
     }
 }
 
@@ -166,13 +161,20 @@ mod tests {
         assert_eq!(d.pmf(1), 0.0);
         let n = 40_000;
         let mut counts = [0usize; 3];
+        let mut rest_mean = [0.0; 3];
         for i in 0..n {
             let (k, p, rest) = d.sample((i as f64 + 0.5) / n as f64);
             assert_eq!(p, d.pmf(k));
             assert!((0.0..1.0).contains(&rest));
             counts[k] += 1;
+            rest_mean[k] += rest;
         }
         assert_eq!(counts, [10_000, 0, 30_000]);
+        // The leftover number is uniform within each item.
+        for k in [0, 2] {
+            let m = rest_mean[k] / counts[k] as f64;
+            assert!((m - 0.5).abs() < 0.01, "{k}: {m}");
+        }
         assert!(Distribution1D::new(&[0.0, 0.0]).is_none());
         assert!(Distribution1D::new(&[1.0, f64::NAN]).is_none());
     }

@@ -152,15 +152,23 @@ impl<'s> PreparedScene<'s> {
     }
 
     /// Whether nothing blocks the segment from `p` (normal `ng`) along `wi`
-    /// over `distance` (∞ for an emitter at infinity).
+    /// over `distance` (∞ for an emitter at infinity). A finite segment is
+    /// aimed from the offset origin at its end point, so that it stops just
+    /// short of a light's own surface even where it meets that surface at a
+    /// grazing angle (an origin offset sideways would otherwise meet it
+    /// earlier there).
     #[must_use]
     pub fn unoccluded(&self, p: DVec3, ng: DVec3, wi: DVec3, distance: f64) -> bool {
         let ray = self.spawn(p, ng, wi);
-        let t_max = if distance.is_finite() {
-            distance * (1.0 - 1e-7) - 2.0 * self.epsilon
-        } else {
-            f64::INFINITY
-        };
-        t_max > 0.0 && !self.scene.accel.occluded(&ray, 0.0, t_max)
+        if !distance.is_finite() {
+            return !self.scene.accel.occluded(&ray, 0.0, f64::INFINITY);
+        }
+        let to = p + wi * distance - ray.o;
+        let length = to.length();
+        length > 0.0
+            && !self
+                .scene
+                .accel
+                .occluded(&Ray::new(ray.o, to / length), 0.0, length * (1.0 - 1e-6))
     }
 }

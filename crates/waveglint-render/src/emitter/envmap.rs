@@ -29,7 +29,7 @@ use rayon::prelude::*;
 use super::DirectionSample;
 use crate::distribution::Distribution2D;
 use crate::error::{Error, Result};
-use crate::spectrum::{SampledSpectrum, Upsampler};
+use crate::spectrum::{SampledSpectrum, Upsampler, MAX_WAVELENGTHS};
 
 /// The largest side a map may have, to refuse absurd files before reading.
 pub const MAX_WIDTH: usize = 1 << 16;
@@ -190,7 +190,7 @@ impl Envmap {
             .par_iter()
             .flat_map_iter(|p| {
                 let s = up.illuminant(DVec3::new(p[0].into(), p[1].into(), p[2].into())) * self.scale;
-                (0..n).map(move |j| s.as_slice()[j] as f32)
+                (0..n).map(move |j| s.as_slice()[j])
             })
             .collect();
         let (w, h) = (map.width, map.height);
@@ -234,33 +234,31 @@ pub struct EnvmapSpectrum<'s> {
 }
 
 impl EnvmapSpectrum<'_> {
-    fn texel(&self, x: usize, y: usize) -> &[f32] {
-        let i = (y * self.map.width + x) * self.n;
-        &self.values[i..i + self.n]
-    }
-
     /// The radiance at texture coordinates (u, v), bilinear as Mitsuba's.
     fn at_uv(&self, u: f64, v: f64) -> SampledSpectrum {
         let (w, h) = (self.map.width, self.map.height);
         let px = (u - u.floor()) * w as f64 - 0.5;
         let py = v.clamp(0.0, 1.0) * (h - 1) as f64;
         let (x0, y0) = (px.floor(), py.floor().min((h - 2) as f64));
-        let (fx, fy) = (px - x0, py - y0);
+        let (fx, fy) = ((px - x0) as f32, (py - y0) as f32);
         let x0 = (x0 as isize).rem_euclid(w as isize) as usize;
         let x1 = (x0 + 1) % w;
         let y0 = y0 as usize;
+        let n = self.n;
+        let at = |x: usize, y: usize| &self.values[(y * w + x) * n..(y * w + x + 1) * n];
         let corners = [
-            (x0, y0, (1.0 - fx) * (1.0 - fy)),
-            (x1, y0, fx * (1.0 - fy)),
-            (x0, y0 + 1, (1.0 - fx) * fy),
-            (x1, y0 + 1, fx * fy),
+            (at(x0, y0), (1.0 - fx) * (1.0 - fy)),
+            (at(x1, y0), fx * (1.0 - fy)),
+            (at(x0, y0 + 1), (1.0 - fx) * fy),
+            (at(x1, y0 + 1), fx * fy),
         ];
-        SampledSpectrum::from_fn(self.n, |j| {
-            corners
-                .iter()
-                .map(|&(x, y, wt)| wt * f64::from(self.texel(x, y)[j]))
-                .sum()
-        })
+        let mut sum = [0.0f32; MAX_WAVELENGTHS];
+        for (texel, weight) in corners {
+            for (s, t) in sum.iter_mut().zip(texel) {
+                *s += weight * t;
+            }
+        }
+        SampledSpectrum::from_fn(n, |j| f64::from(sum[j]))
     }
 
     /// (u, v) of a world direction.

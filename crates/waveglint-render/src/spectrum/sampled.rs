@@ -6,12 +6,13 @@ use std::ops::{Add, AddAssign, Div, Mul, MulAssign};
 pub const MAX_WAVELENGTHS: usize = 16;
 
 /// Values at the render's wavelengths (its [`Wavelengths`](super::Wavelengths),
-/// in their order). The storage has room for [`MAX_WAVELENGTHS`]; the lanes
-/// past `len` are kept at zero, so arithmetic runs over the whole array
-/// (two vector registers) without looking at `len`.
+/// in their order), in f32 as pbrt-v4's: a path's throughput needs no more,
+/// and 16 lanes fit one 64-byte vector and cache line. The storage has room
+/// for [`MAX_WAVELENGTHS`]; the lanes past `len` are kept at zero, so
+/// arithmetic runs over the whole array without looking at `len`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SampledSpectrum {
-    values: [f64; MAX_WAVELENGTHS],
+    values: [f32; MAX_WAVELENGTHS],
     len: u8,
 }
 
@@ -40,7 +41,7 @@ impl SampledSpectrum {
         assert!(len <= MAX_WAVELENGTHS, "{len} wavelengths, at most {MAX_WAVELENGTHS}");
         let mut values = [0.0; MAX_WAVELENGTHS];
         for (i, v) in values.iter_mut().take(len).enumerate() {
-            *v = f(i);
+            *v = f(i) as f32;
         }
         Self {
             values,
@@ -50,8 +51,20 @@ impl SampledSpectrum {
 
     /// The values as a slice of `len`.
     #[must_use]
-    pub fn as_slice(&self) -> &[f64] {
+    pub fn as_slice(&self) -> &[f32] {
         &self.values[..usize::from(self.len)]
+    }
+
+    /// Value `i` as f64.
+    #[must_use]
+    pub fn get(&self, i: usize) -> f64 {
+        f64::from(self.as_slice()[i])
+    }
+
+    /// The values in f64 (for the library's spectrum → colour conversion).
+    #[must_use]
+    pub fn to_f64(&self) -> [f64; MAX_WAVELENGTHS] {
+        self.values.map(f64::from)
     }
 
     /// The number of wavelengths.
@@ -69,7 +82,7 @@ impl SampledSpectrum {
     /// The largest value (0 for an empty spectrum).
     #[must_use]
     pub fn max(&self) -> f64 {
-        self.as_slice().iter().copied().fold(0.0, f64::max)
+        f64::from(self.as_slice().iter().copied().fold(0.0, f32::max))
     }
 
     /// Whether every value is zero.
@@ -87,10 +100,10 @@ impl SampledSpectrum {
     /// Each value mapped by `f` (the unused lanes stay zero).
     #[must_use]
     pub fn map(&self, mut f: impl FnMut(f64) -> f64) -> Self {
-        Self::from_fn(self.len(), |i| f(self.values[i]))
+        Self::from_fn(self.len(), |i| f(f64::from(self.values[i])))
     }
 
-    fn zip(self, rhs: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+    fn zip(self, rhs: Self, f: impl Fn(f32, f32) -> f32) -> Self {
         debug_assert_eq!(self.len, rhs.len, "spectra of different lengths");
         let mut values = [0.0; MAX_WAVELENGTHS];
         for ((o, a), b) in values.iter_mut().zip(self.values).zip(rhs.values) {
@@ -134,6 +147,7 @@ impl Mul<f64> for SampledSpectrum {
     fn mul(mut self, rhs: f64) -> Self {
         // Only the used lanes, so that a factor of ∞ or NaN leaves the
         // others zero.
+        let rhs = rhs as f32;
         for v in &mut self.values[..usize::from(self.len)] {
             *v *= rhs;
         }

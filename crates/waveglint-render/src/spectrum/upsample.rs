@@ -232,12 +232,12 @@ mod tests {
             ] {
                 let s = up.reflectance(rgb);
                 let back = wl.rgb(&s);
-                assert!((back - rgb).abs().max_element() < 1e-8, "{rgb} → {back}");
+                assert!((back - rgb).abs().max_element() < 1e-6, "{rgb} → {back}");
                 assert!(s.as_slice().iter().all(|&v| (0.0..=1.0).contains(&v)), "{s:?}");
             }
             // An illuminant brighter than 1 keeps its colour and scale.
             let light = DVec3::new(3.0, 2.0, 0.5);
-            assert!((wl.rgb(&up.illuminant(light)) - light).abs().max_element() < 1e-7);
+            assert!((wl.rgb(&up.illuminant(light)) - light).abs().max_element() < 1e-5);
         }
     }
 
@@ -246,9 +246,9 @@ mod tests {
     #[test]
     fn greys_are_flat_and_single_wavelengths_follow_the_spectrum() {
         let up = Upsampler::new(&spectral(8));
-        assert_eq!(up.reflectance(DVec3::splat(0.3)).as_slice(), &[0.3; 8]);
+        assert_eq!(up.reflectance(DVec3::splat(0.3)).as_slice(), &[0.3f32; 8]);
         let red = DVec3::new(0.8, 0.2, 0.1);
-        let at = |l: f64| Upsampler::new(&Wavelengths::Single(l)).reflectance(red).as_slice()[0];
+        let at = |l: f64| Upsampler::new(&Wavelengths::Single(l)).reflectance(red).get(0);
         assert!(at(0.65) > 0.7 && at(0.45) < 0.2, "{} {}", at(0.65), at(0.45));
         // The fine fit's colour is the target too.
         let fine = SpectralSampling::with_spacing(FINE_BINS, BinSpacing::Wavenumber).unwrap();

@@ -94,7 +94,7 @@ impl Wavelengths {
     /// The colour of a path's spectrum.
     #[must_use]
     pub fn rgb(&self, s: &SampledSpectrum) -> DVec3 {
-        self.to_rgb(s.as_slice())
+        self.to_rgb(&s.to_f64()[..s.len()])
     }
 
     /// The spectrum of `f(λ)`, λ in µm, at the render's wavelengths.

@@ -1,0 +1,182 @@
+//! Against Mitsuba 3 itself (issue 14): scenes that use only standard
+//! plugins, rendered by the `mitsuba` package from PyPI (variant
+//! `scalar_rgb`) and by this renderer, agree within the noise of their
+//! sample counts: block means differ by noise alone, measured from two
+//! seeds of each renderer (z of the image mean < 3, z_rms of the blocks
+//! < 1.3; see `common::images`).
+//!
+//! This renderer is spectral and Mitsuba's variant RGB: they agree exactly
+//! where light meets one colour on its way (a coloured emitter on grey
+//! surfaces, or coloured surfaces under white light), since upsampling
+//! returns each RGB colour exactly (docs/rendering.md); products of several
+//! colours along a path differ by design, so the scenes avoid them.
+//!
+//! Needs `python3` with `mitsuba` (`pip install mitsuba`). Without it the
+//! tests say so and pass, unless `WAVEGLINT_CI=1` (set by `.ci/run`, which
+//! installs it), where a missing Mitsuba fails them.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::images::{agreement, blocks, noise};
+use waveglint_render::{render, RenderSettings, Scene};
+
+const SCRIPT: &str = r#"
+import sys, mitsuba as mi, numpy as np
+mi.set_variant('scalar_rgb')
+scene = mi.load_file(sys.argv[1])
+img = np.array(mi.render(scene, spp=int(sys.argv[3]), seed=int(sys.argv[4])), dtype=np.float32)
+img[..., :3].astype('<f4').tofile(sys.argv[2])
+"#;
+
+/// Whether Mitsuba can be run; panics in CI when it cannot.
+fn mitsuba_available() -> bool {
+    let ok = Command::new("python3")
+        .args(["-c", "import mitsuba; mitsuba.set_variant('scalar_rgb')"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        assert!(
+            std::env::var("WAVEGLINT_CI").as_deref() != Ok("1"),
+            "WAVEGLINT_CI=1 but python3 cannot import mitsuba (pip install mitsuba)"
+        );
+        eprintln!("skipped: python3 cannot import mitsuba (pip install mitsuba to run this comparison)");
+    }
+    ok
+}
+
+/// Mitsuba's render of `scene` as linear RGB pixels.
+fn mitsuba(scene: &Path, spp: u32, seed: u32) -> Vec<[f32; 3]> {
+    let dir = scene.parent().unwrap();
+    let script = dir.join("render.py");
+    std::fs::write(&script, SCRIPT).unwrap();
+    let out = dir.join(format!("mitsuba-{seed}.bin"));
+    let run = Command::new("python3")
+        .arg(&script)
+        .arg(scene)
+        .arg(&out)
+        .arg(spp.to_string())
+        .arg(seed.to_string())
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "mitsuba failed: {}", String::from_utf8_lossy(&run.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    bytes
+        .chunks_exact(12)
+        .map(|p| std::array::from_fn(|c| f32::from_le_bytes(p[4 * c..4 * c + 4].try_into().unwrap())))
+        .collect()
+}
+
+/// Writes `xml` (with the studio map beside it as studio.exr) and compares
+/// the two renderers at `spp` samples a pixel on `width`-wide frames, by
+/// blocks of `b` pixels.
+fn compare(name: &str, xml: &str, width: usize, spp: u32, b: usize) {
+    if !mitsuba_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    waveglint_render::emitter::studio::studio(128)
+        .write_exr(&dir.path().join("studio.exr"))
+        .unwrap();
+    let file: PathBuf = dir.path().join("scene.xml");
+    std::fs::write(&file, xml).unwrap();
+    let scene = Scene::load(&file, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let ours = |seed| {
+        let s = RenderSettings {
+            sample_count: Some(spp),
+            seed,
+            ..RenderSettings::default()
+        };
+        blocks(&render(&scene, s, None, &|_| {}).unwrap().rgb, width, b)
+    };
+    let theirs = |seed| blocks(&mitsuba(&file, spp, seed), width, b);
+    let (o1, o2, m1, m2) = (ours(1), ours(2), theirs(1), theirs(2));
+    let a = agreement(&o1, &m1, noise(&o1, &o2), noise(&m1, &m2));
+    eprintln!("{name}: {a:?}");
+    assert!(a.z_mean.abs() < 3.0 && a.z_rms < 1.3, "{name}: {a:?}");
+}
+
+const CAMERA: &str = r#"<sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, -6, 2.5" target="0, 0, 0.7" up="0, 0, 1"/></transform>
+        <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="48"/><rfilter type="box"/></film>
+        <sampler type="independent"/>
+    </sensor>"#;
+
+const OBJECTS: &str = r#"<shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="-1.2" y="0" z="0.7"/><float name="radius" value="0.6"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="0" y="0.3" z="0.7"/><float name="radius" value="0.6"/>
+        <bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="1.2" y="0" z="0.7"/><float name="radius" value="0.6"/>
+        <bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.4"/></bsdf>
+    </shape>"#;
+
+fn scene(integrator: &str, lights: &str, extra: &str) -> String {
+    format!("<scene version=\"3.0.0\">\n{integrator}\n{CAMERA}\n{lights}\n{OBJECTS}\n{extra}\n</scene>")
+}
+
+#[test]
+fn envmap_and_area_light_path_depth_4() {
+    let xml = scene(
+        r#"<integrator type="path"><integer name="max_depth" value="4"/></integrator>"#,
+        r#"<emitter type="envmap"><string name="filename" value="studio.exr"/><float name="scale" value="0.5"/>
+            <transform name="to_world"><rotate x="1" angle="90"/></transform></emitter>
+        <shape type="rectangle">
+            <transform name="to_world"><scale value="0.6"/><rotate x="1" angle="180"/><translate x="1.5" y="0" z="3"/></transform>
+            <emitter type="area"><rgb name="radiance" value="8, 7, 6"/></emitter>
+        </shape>"#,
+        r#"<shape type="sphere"><point name="center" x="0" y="-1.3" z="0.3"/><float name="radius" value="0.3"/>
+            <bsdf type="conductor"/></shape>"#,
+    );
+    compare("envmap + area, path depth 4", &xml, 64, 64, 4);
+}
+
+#[test]
+fn constant_environment_unbounded_path() {
+    let xml = scene(
+        r#"<integrator type="path"/>"#,
+        r#"<emitter type="constant"><rgb name="radiance" value="0.8"/></emitter>"#,
+        "",
+    );
+    compare("constant, path unbounded", &xml, 64, 64, 4);
+}
+
+#[test]
+fn point_spot_directional_direct() {
+    let xml = scene(
+        r#"<integrator type="direct"/>"#,
+        r#"<emitter type="point"><point name="position" x="2" y="-2" z="4"/><rgb name="intensity" value="20, 16, 12"/></emitter>
+        <emitter type="spot">
+            <transform name="to_world"><lookat origin="-3, -1, 3" target="0, 0, 0.5" up="0, 0, 1"/></transform>
+            <rgb name="intensity" value="30"/><float name="cutoff_angle" value="25"/>
+        </emitter>
+        <emitter type="directional"><vector name="direction" x="0.3" y="0.5" z="-1"/><rgb name="irradiance" value="0.6, 0.7, 0.9"/></emitter>"#,
+        "",
+    );
+    compare("point, spot, directional, direct", &xml, 64, 16, 4);
+}
+
+#[test]
+fn sphere_light_coloured_surfaces_hidden_emitters() {
+    let xml = scene(
+        r#"<integrator type="path"><integer name="max_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator>"#,
+        r#"<shape type="sphere"><point name="center" x="0.5" y="-1" z="2.2"/><float name="radius" value="0.5"/>
+            <emitter type="area"><rgb name="radiance" value="5"/></emitter></shape>
+        <shape type="disk"><transform name="to_world"><scale value="0.5"/><rotate x="1" angle="180"/><translate x="-1.5" y="0.5" z="2.5"/></transform>
+            <emitter type="area"><rgb name="radiance" value="4"/></emitter></shape>"#,
+        r#"<shape type="rectangle"><transform name="to_world"><scale value="0.5"/><rotate x="1" angle="90"/><translate x="0" y="1.5" z="0.5"/></transform>
+            <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.3, 0.2"/></bsdf></bsdf></shape>"#,
+    );
+    compare("sphere and disk lights, coloured wall, hide_emitters, depth 3", &xml, 64, 64, 4);
+}

@@ -1,0 +1,236 @@
+//! Every BSDF's and emitter's sampler against its own density (issue 14):
+//! a χ² test of the directions drawn ([`common::chi2`]), ∫ pdf = 1 (less
+//! what a lobe loses below the horizon), and a sample's weight equal to
+//! `f cos θ / pdf` with f from `eval`.
+
+mod common;
+
+use common::chi2::{chi2, Domain};
+use glam::{DMat4, DVec2, DVec3};
+use waveglint::heightfield::{Brushed, Isotropic};
+use waveglint::optics::Model;
+use waveglint::wave::WaveSettings;
+use waveglint::Heightfield;
+use waveglint_render::bsdf::{
+    Bsdf, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Lobe, Microfacet, Microgeometry,
+    PrepareContext, RoughConductor, Wave,
+};
+use waveglint_render::emitter::envmap::LatLong;
+use waveglint_render::emitter::studio::studio;
+use waveglint_render::emitter::{Emitter, Envmap};
+use waveglint_render::shape::{Disk, Rectangle, Shape, ShapeSampler, Sphere};
+use waveglint_render::spectrum::{Upsampler, Wavelengths};
+use waveglint_render::{Ray, SurfaceOptics};
+
+/// The smallest p-value accepted: the tests are deterministic (fixed seeds),
+/// and a correct sampler passes with p spread uniformly, so this fails one
+/// correct test in a thousand per seed, once and for all.
+const P_MIN: f64 = 1e-3;
+
+fn perfect() -> ConductorFresnel {
+    ConductorFresnel {
+        ior: Ior::Perfect,
+        specular_reflectance: DVec3::ONE,
+    }
+}
+
+fn dir(x: f64, y: f64) -> DVec3 {
+    DVec3::new(x, y, (1.0 - x * x - y * y).sqrt())
+}
+
+/// χ²-tests `bsdf` for ω_o = `wo` over `domain`, checks sample = pdf and
+/// weight = f cos/pdf, and that the draws that failed or fell outside the
+/// domain are as many as the density puts there; returns ∫ pdf over the
+/// domain.
+fn check_bsdf(name: &str, bsdf: &Bsdf, surfaces: &[Heightfield], wo: DVec3, domain: Domain) -> f64 {
+    let wl = Wavelengths::Single(0.5);
+    let up = Upsampler::new(&wl);
+    let ctx = PrepareContext {
+        wavelengths: &wl,
+        upsampler: &up,
+        optics: SurfaceOptics::Wave,
+        surfaces,
+    };
+    let p = bsdf.prepare(&ctx).unwrap();
+    let uv = DVec2::new(0.37, 0.61);
+    let result = chi2(
+        domain,
+        400_000,
+        7,
+        |u| {
+            let s = p.sample(wo, uv, u)?;
+            // The sample's own pdf and weight agree with pdf() and eval().
+            let pdf = p.pdf(s.wi, wo, uv);
+            assert!((s.pdf - pdf).abs() <= 1e-9 * pdf, "{name}: sample pdf {} vs pdf {pdf}", s.pdf);
+            let f = p.eval(s.wi, wo, uv, Lobe::Kernels).unwrap();
+            let want = f.get(0) * s.wi.z / pdf;
+            let got = s.weight().get(0);
+            assert!((got - want).abs() <= 1e-5 * want.max(1e-3), "{name}: weight {got} vs f cos/pdf {want}");
+            Some(s.wi)
+        },
+        |wi| p.pdf(wi, wo, uv),
+    );
+    assert!(
+        result.p_value > P_MIN,
+        "{name}: χ² = {:.1} on {} dof, p = {:.2e}; worst bin {} observed {} expected {:.1}",
+        result.statistic,
+        result.dof,
+        result.p_value,
+        result.worst.0,
+        result.worst.1,
+        result.worst.2
+    );
+    assert!(
+        (result.outside - (1.0 - result.integral)).abs() < 3e-3,
+        "{name}: {} of the draws outside, but 1 − ∫pdf = {}",
+        result.outside,
+        1.0 - result.integral
+    );
+    result.integral
+}
+
+#[test]
+fn diffuse_samples_its_cosine_density() {
+    let d = Bsdf::Diffuse(Diffuse {
+        reflectance: DVec3::splat(0.6),
+    });
+    let integral = check_bsdf("diffuse", &d, &[], dir(0.3, 0.2), Domain::Sphere { n: 16, sub: 12 });
+    assert!((integral - 1.0).abs() < 1e-3, "{integral}");
+}
+
+#[test]
+fn rough_conductors_sample_their_visible_normals() {
+    for distribution in [Distribution::Ggx, Distribution::Beckmann] {
+        for (au, av, wo) in [(0.3, 0.3, dir(0.0, 0.0)), (0.2, 0.45, dir(0.5, -0.3)), (0.5, 0.15, dir(-0.8, 0.1))] {
+            let r = Bsdf::RoughConductor(RoughConductor {
+                microfacet: Microfacet {
+                    distribution,
+                    alpha_u: au,
+                    alpha_v: av,
+                },
+                fresnel: perfect(),
+            });
+            let name = format!("{distribution:?} α = ({au}, {av}), ω_o = {wo}");
+            let integral = check_bsdf(&name, &r, &[], wo, Domain::Sphere { n: 24, sub: 12 });
+            // Rays reflected below the horizon are lost: ∫ pdf ≤ 1.
+            assert!(integral <= 1.0 + 2e-3 && integral > 0.5, "{name}: ∫pdf = {integral}");
+        }
+    }
+}
+
+fn micro() -> Microgeometry {
+    Microgeometry {
+        surface: 0,
+        uv_scale: 10_000.0,
+    }
+}
+
+#[test]
+fn wave_and_glint_sample_their_kernel_lobe() {
+    let iso = Isotropic::default().generate(256, 256, 1.0, 3).unwrap();
+    let brushed = Brushed::default().generate(256, 256, 1.0, 4).unwrap();
+    for (surface, hf) in [("isotropic", iso), ("brushed", brushed)] {
+        let surfaces = [hf];
+        for (model, wo) in [(Model::Rohs, dir(0.2, 0.1)), (Model::Kirchhoff, dir(-0.5, 0.3))] {
+            let wave = Bsdf::Wave(Wave {
+                micro: micro(),
+                settings: WaveSettings {
+                    model,
+                    coherence: 10.0,
+                },
+                subdivide: 1,
+                fresnel: perfect(),
+            });
+            let domain = Domain::Disc {
+                c: [-wo.x, -wo.y],
+                h: 0.5,
+                n: 24,
+                sub: 12,
+            };
+            let name = format!("wave {model:?} on {surface}");
+            // The window holds nearly all of the lobe.
+            let integral = check_bsdf(&name, &wave, &surfaces, wo, domain);
+            assert!(integral > 0.97, "{name}: ∫pdf over the window = {integral}");
+        }
+        let glint = Bsdf::Glint(Glint {
+            micro: micro(),
+            coherence: 10.0,
+            roughness: None,
+            fresnel: perfect(),
+            lobe_model: Model::Rohs,
+        });
+        let wo = dir(0.3, -0.2);
+        let domain = Domain::Disc {
+            c: [-wo.x, -wo.y],
+            h: 0.5,
+            n: 24,
+            sub: 12,
+        };
+        check_bsdf(&format!("glint on {surface}"), &glint, &surfaces, wo, domain);
+    }
+}
+
+#[test]
+fn envmap_samples_luminance_times_sin_theta() {
+    // The studio's soft boxes, and a map with black regions and one bright
+    // texel, turned by to_world.
+    let mut spot = LatLong {
+        width: 64,
+        height: 32,
+        rgb: vec![[0.0; 3]; 64 * 32],
+    };
+    for i in 0..64 * 12 {
+        spot.rgb[i] = [0.2, 0.3, 0.1];
+    }
+    spot.rgb[20 * 64 + 40] = [50.0, 40.0, 30.0];
+    for (name, map) in [("studio", studio(128)), ("spot", spot)] {
+        let e = Emitter::Envmap(Envmap {
+            map: std::sync::Arc::new(map),
+            scale: 2.0,
+            to_world: DMat4::from_rotation_x(1.0) * DMat4::from_rotation_z(0.3),
+        });
+        let wl = Wavelengths::default();
+        let up = Upsampler::new(&wl);
+        let p = e.prepare(&up, &[]).unwrap();
+        let r = chi2(
+            Domain::Sphere { n: 32, sub: 48 },
+            1_000_000,
+            11,
+            |u| p.sample_direction(DVec3::ZERO, [u[0], u[1]]).map(|s| s.wi),
+            |w| p.pdf_direction(DVec3::ZERO, w, None),
+        );
+        assert!(r.p_value > P_MIN, "{name}: {r:?}");
+        assert!((r.integral - 1.0).abs() < 2e-3 && r.outside == 0.0, "{name}: {r:?}");
+        // The radiance a sample carries is eval's in its direction.
+        let s = p.sample_direction(DVec3::ZERO, [0.3, 0.7]).unwrap();
+        assert_eq!(s.radiance, p.eval_infinite(s.wi).unwrap());
+    }
+}
+
+#[test]
+fn area_emitters_sample_their_shapes() {
+    let shapes = [
+        Shape::Rectangle(Rectangle::new(
+            DMat4::from_translation(DVec3::new(0.3, -0.2, 2.0)) * DMat4::from_scale(DVec3::new(1.5, 0.5, 1.0)) * DMat4::from_rotation_x(2.5),
+            false,
+        )),
+        Shape::Disk(Disk::new(DMat4::from_translation(DVec3::new(0.0, 0.0, -1.5)), true)),
+        Shape::Sphere(Sphere::new(DVec3::new(1.0, 2.0, 0.5), 0.7, DMat4::IDENTITY, false)),
+    ];
+    for (k, shape) in shapes.iter().enumerate() {
+        let sampler = ShapeSampler::new(shape).unwrap();
+        let p = DVec3::new(0.1, 0.05, 0.0);
+        let r = chi2(
+            Domain::Sphere { n: 48, sub: 32 },
+            500_000,
+            13 + k as u64,
+            |u| sampler.sample(p, [u[0], u[1]]).map(|s| (s.p - p).normalize()),
+            |w| match shape.intersect(0, &Ray::new(p, w), 0.0, f64::INFINITY) {
+                Some(h) => sampler.pdf(p, h.p, h.ng),
+                None => 0.0,
+            },
+        );
+        assert!(r.p_value > P_MIN, "shape {k}: {r:?}");
+        assert!((r.integral - 1.0).abs() < 5e-3 && r.outside == 0.0, "shape {k}: {r:?}");
+    }
+}
