@@ -7,6 +7,10 @@
     <default name="height" value="720"/>
     <default name="spp" value="4"/>
     <default name="intensity" value="0.002"/>
+    <!-- The paper's Patch is direct light from its point light; -D integrator=path
+         adds indirect light, for a variant with an environment. -->
+    <default name="integrator" value="direct"/>
+    <integrator type="$integrator"/>
 
     <sensor type="perspective">
         <float name="fov" value="30"/>

@@ -882,4 +882,43 @@ fn render_errors() {
         "width = 0",
         Some(&out),
     );
+
+    // An environment map that is not latitude-longitude: at its element.
+    let square = p(dir.path(), "square.exr");
+    waveglint::image::write_rgb_exr(Path::new(&square), 8, 8, &[[1.0; 3]; 64]).unwrap();
+    let env = p(dir.path(), "env.xml");
+    std::fs::write(
+        &env,
+        std::fs::read_to_string(&scene).unwrap().replace(
+            "<emitter type=\"point\">",
+            &format!("<emitter type=\"envmap\"><string name=\"filename\" value=\"{square}\"/></emitter>\n    <emitter type=\"point\">"),
+        ),
+    )
+    .unwrap();
+    fails(
+        &["render", &env, "-o", &out, "--png", &png],
+        1,
+        "width = 2 × height",
+        Some(&out),
+    );
+    assert!(!Path::new(&png).exists());
+}
+
+#[test]
+fn envmap_studio_writes_a_latlong_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = p(dir.path(), "studio.exr");
+    let o = waveglint(&["envmap", "studio", "--out", &out, "--width", "64"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w, h, px) = read_rgb_exr(&out);
+    assert_eq!((w, h), (64, 32));
+    assert!(px
+        .iter()
+        .all(|p| p[0] == p[1] && p[1] == p[2] && p[0] > 0.0));
+    fails(
+        &["envmap", "studio", "--out", &out, "--width", "33"],
+        2,
+        "even",
+        None,
+    );
 }

@@ -28,7 +28,10 @@ impl Distribution1D {
     #[must_use]
     pub fn new(weights: &[f64]) -> Option<Self> {
         let n = weights.len();
-        if n == 0 || u32::try_from(n).is_err() || !weights.iter().all(|w| w.is_finite() && *w >= 0.0) {
+        if n == 0
+            || u32::try_from(n).is_err()
+            || !weights.iter().all(|w| w.is_finite() && *w >= 0.0)
+        {
             return None;
         }
         let total: f64 = weights.iter().sum();
@@ -101,7 +104,11 @@ impl Distribution1D {
         } else {
             (s.alias as usize, (f - s.keep) / (1.0 - s.keep))
         };
-        (i, self.slots[i].pmf, rest.clamp(0.0, 1.0 - f64::EPSILON / 2.0))
+        (
+            i,
+            self.slots[i].pmf,
+            rest.clamp(0.0, 1.0 - f64::EPSILON / 2.0),
+        )
     }
 }
 

@@ -99,7 +99,11 @@ impl Image {
     /// (to reassemble a frame rendered in pieces), layers included.
     pub fn paste(&mut self, tile: &Image, crop: Crop) -> Result<()> {
         let same_layers = tile.layers.len() == self.layers.len()
-            && tile.layers.iter().zip(&self.layers).all(|(a, b)| a.name == b.name);
+            && tile
+                .layers
+                .iter()
+                .zip(&self.layers)
+                .all(|(a, b)| a.name == b.name);
         let fits = crop.width == tile.width
             && crop.height == tile.height
             && crop.x + crop.width <= self.width
@@ -128,7 +132,9 @@ impl Image {
     /// Writes the sum as R, G, B and each layer as `name.R`, `name.G`,
     /// `name.B`, float32, in one EXR, atomically.
     pub fn write_exr(&self, path: &Path) -> Result<()> {
-        use exr::prelude::{AnyChannel, AnyChannels, FlatSamples, Image as ExrImage, SmallVec, WritableImage};
+        use exr::prelude::{
+            AnyChannel, AnyChannels, FlatSamples, Image as ExrImage, SmallVec, WritableImage,
+        };
         let mut channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = SmallVec::new();
         let mut push = |name: String, px: &[[f32; 3]]| {
             for (c, suffix) in ["R", "G", "B"].iter().enumerate() {
@@ -150,9 +156,10 @@ impl Image {
             AnyChannels::sort(channels),
         );
         let mut bytes = std::io::Cursor::new(Vec::new());
-        image.write().to_buffered(&mut bytes).map_err(|e| {
-            Error::Invalid(format!("{}: cannot encode EXR: {e}", path.display()))
-        })?;
+        image
+            .write()
+            .to_buffered(&mut bytes)
+            .map_err(|e| Error::Invalid(format!("{}: cannot encode EXR: {e}", path.display())))?;
         waveglint::atomic::write_atomic(path, &bytes.into_inner())?;
         Ok(())
     }

@@ -31,7 +31,7 @@ pub mod warp;
 
 pub use error::{Error, Result};
 pub use film::{Crop, Image, Layer};
-pub use integrator::{Components, Integrator, RenderSettings, SurfaceOptics, COMPONENT_NAMES};
+pub use integrator::{Integrator, Passes, RenderSettings, SurfaceOptics, COMPONENT_NAMES};
 pub use ray::Ray;
 pub use render::render;
 pub use scene::Scene;

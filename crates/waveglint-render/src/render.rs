@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use crate::error::Result;
 use crate::film::{Crop, Image};
-use crate::integrator::{point::point_direct, Integrator, RenderSettings, COMPONENT_NAMES};
+use crate::integrator::{point::point_direct, Integrator, Passes, RenderSettings, COMPONENT_NAMES};
 use crate::prepared::PreparedScene;
 use crate::sampler::{SampleStream, Sampler};
 use crate::scene::Scene;
@@ -55,13 +55,17 @@ pub fn render(
         Integrator::Direct(d) => d.hide_emitters,
         Integrator::Path(p) => p.hide_emitters,
     };
-    let do_direct = integrator.has_point_direct() && !ps.delta.is_empty();
+    let do_direct = settings.passes != Passes::Indirect
+        && integrator.has_point_direct()
+        && !ps.delta.is_empty();
     // Components 2 and 3 need a non-delta emitter, or a delta one and a path
     // that bounces.
-    let do_indirect = !ps.other.is_empty()
-        || (matches!(integrator, Integrator::Path(_)) && !ps.delta.is_empty());
+    let do_indirect = settings.passes != Passes::Direct
+        && (!ps.other.is_empty()
+            || (matches!(integrator, Integrator::Path(_)) && !ps.delta.is_empty()));
     let camera_ray = |sampler: &Sampler, salt: u64, x: u32, y: u32, i: u32| {
-        let film = (DVec2::new(f64::from(x), f64::from(y)) + sampler.offset(seed ^ salt, x, y, i)) / size;
+        let film =
+            (DVec2::new(f64::from(x), f64::from(y)) + sampler.offset(seed ^ salt, x, y, i)) / size;
         scene.camera.ray(film)
     };
 

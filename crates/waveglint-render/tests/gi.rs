@@ -64,8 +64,16 @@ fn furnace(bsdf: &str) -> String {
 #[test]
 fn white_furnace() {
     let cases = [
-        ("diffuse ρ = 1", r#"<bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf>"#, 3e-3),
-        ("mirror conductor", r#"<bsdf type="conductor"><string name="material" value="none"/></bsdf>"#, 1e-6),
+        (
+            "diffuse ρ = 1",
+            r#"<bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf>"#,
+            3e-3,
+        ),
+        (
+            "mirror conductor",
+            r#"<bsdf type="conductor"><string name="material" value="none"/></bsdf>"#,
+            1e-6,
+        ),
         (
             "wave, F = 1",
             r#"<bsdf type="wave">
@@ -79,7 +87,10 @@ fn white_furnace() {
     for (name, bsdf, tol) in cases {
         let img = go(&load(&furnace(bsdf)), settings(1024, 1));
         let c = centre(&img, 6);
-        assert!((c - 1.0).abs() < tol, "{name}: the centre reflects {c}, not 1");
+        assert!(
+            (c - 1.0).abs() < tol,
+            "{name}: the centre reflects {c}, not 1"
+        );
     }
 }
 
@@ -112,7 +123,10 @@ fn path_depth_counts_segments() {
     for depth in [0, 1, 2, 3, 5] {
         let want: f64 = (0..depth).map(|k| 0.5f64.powi(k)).sum();
         let got = centre(&go(&scene(i64::from(depth)), settings(16, 2)), 8);
-        assert!((got - want).abs() < 1e-5, "max_depth {depth}: {got}, want {want}");
+        assert!(
+            (got - want).abs() < 1e-5,
+            "max_depth {depth}: {got}, want {want}"
+        );
     }
     let got = centre(&go(&scene(-1), settings(256, 2)), 8);
     assert!((got - 2.0).abs() < 0.01, "unbounded: {got}");
@@ -152,7 +166,9 @@ fn sphere_light_irradiance_closed_form() {
 fn direct_scene(emitter_samples: u32, bsdf_samples: u32) -> Scene {
     let dir = tempfile::tempdir().unwrap();
     let studio = dir.path().join("studio.exr");
-    waveglint_render::emitter::studio::studio(64).write_exr(&studio).unwrap();
+    waveglint_render::emitter::studio::studio(64)
+        .write_exr(&studio)
+        .unwrap();
     load(&format!(
         r#"<scene version="3.0.0">
     <integrator type="direct">
@@ -212,7 +228,11 @@ fn mis_agrees_with_each_technique() {
         }
     }
     // MIS has less noise than either technique alone.
-    assert!(renders[2].1 < renders[0].1 && renders[2].1 < renders[1].1, "noise {:?}", renders.iter().map(|r| r.1).collect::<Vec<_>>());
+    assert!(
+        renders[2].1 < renders[0].1 && renders[2].1 < renders[1].1,
+        "noise {:?}",
+        renders.iter().map(|r| r.1).collect::<Vec<_>>()
+    );
 }
 
 /// The error against a high-spp render falls as 1/√spp: 16× the samples
@@ -227,9 +247,17 @@ fn error_falls_as_one_over_root_spp() {
     let reference = blocks(&go(&scene, single(1024, 9)).rgb, 48, 4);
     let rms = |spp: u32| {
         let b = blocks(&go(&scene, single(spp, 3)).rgb, 48, 4);
-        (b.iter().zip(&reference).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / b.len() as f64).sqrt()
+        (b.iter()
+            .zip(&reference)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            / b.len() as f64)
+            .sqrt()
     };
     let (e4, e64) = (rms(4), rms(64));
     let ratio = e4 / e64;
-    assert!((ratio - 4.0).abs() < 0.8, "error at 4 spp {e4}, at 64 spp {e64}: ratio {ratio}, want 4");
+    assert!(
+        (ratio - 4.0).abs() < 0.8,
+        "error at 4 spp {e4}, at 64 spp {e64}: ratio {ratio}, want 4"
+    );
 }

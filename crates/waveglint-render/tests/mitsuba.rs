@@ -42,7 +42,9 @@ fn mitsuba_available() -> bool {
             std::env::var("WAVEGLINT_CI").as_deref() != Ok("1"),
             "WAVEGLINT_CI=1 but python3 cannot import mitsuba (pip install mitsuba)"
         );
-        eprintln!("skipped: python3 cannot import mitsuba (pip install mitsuba to run this comparison)");
+        eprintln!(
+            "skipped: python3 cannot import mitsuba (pip install mitsuba to run this comparison)"
+        );
     }
     ok
 }
@@ -61,11 +63,17 @@ fn mitsuba(scene: &Path, spp: u32, seed: u32) -> Vec<[f32; 3]> {
         .arg(seed.to_string())
         .output()
         .unwrap();
-    assert!(run.status.success(), "mitsuba failed: {}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "mitsuba failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let bytes = std::fs::read(&out).unwrap();
     bytes
         .chunks_exact(12)
-        .map(|p| std::array::from_fn(|c| f32::from_le_bytes(p[4 * c..4 * c + 4].try_into().unwrap())))
+        .map(|p| {
+            std::array::from_fn(|c| f32::from_le_bytes(p[4 * c..4 * c + 4].try_into().unwrap()))
+        })
         .collect()
 }
 
@@ -123,7 +131,9 @@ const OBJECTS: &str = r#"<shape type="rectangle">
     </shape>"#;
 
 fn scene(integrator: &str, lights: &str, extra: &str) -> String {
-    format!("<scene version=\"3.0.0\">\n{integrator}\n{CAMERA}\n{lights}\n{OBJECTS}\n{extra}\n</scene>")
+    format!(
+        "<scene version=\"3.0.0\">\n{integrator}\n{CAMERA}\n{lights}\n{OBJECTS}\n{extra}\n</scene>"
+    )
 }
 
 #[test]
@@ -178,5 +188,11 @@ fn sphere_light_coloured_surfaces_hidden_emitters() {
         r#"<shape type="rectangle"><transform name="to_world"><scale value="0.5"/><rotate x="1" angle="90"/><translate x="0" y="1.5" z="0.5"/></transform>
             <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.3, 0.2"/></bsdf></bsdf></shape>"#,
     );
-    compare("sphere and disk lights, coloured wall, hide_emitters, depth 3", &xml, 64, 64, 4);
+    compare(
+        "sphere and disk lights, coloured wall, hide_emitters, depth 3",
+        &xml,
+        64,
+        64,
+        4,
+    );
 }

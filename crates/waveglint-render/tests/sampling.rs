@@ -61,11 +61,18 @@ fn check_bsdf(name: &str, bsdf: &Bsdf, surfaces: &[Heightfield], wo: DVec3, doma
             let s = p.sample(wo, uv, u)?;
             // The sample's own pdf and weight agree with pdf() and eval().
             let pdf = p.pdf(s.wi, wo, uv);
-            assert!((s.pdf - pdf).abs() <= 1e-9 * pdf, "{name}: sample pdf {} vs pdf {pdf}", s.pdf);
+            assert!(
+                (s.pdf - pdf).abs() <= 1e-9 * pdf,
+                "{name}: sample pdf {} vs pdf {pdf}",
+                s.pdf
+            );
             let f = p.eval(s.wi, wo, uv, Lobe::Kernels).unwrap();
             let want = f.get(0) * s.wi.z / pdf;
             let got = s.weight().get(0);
-            assert!((got - want).abs() <= 1e-5 * want.max(1e-3), "{name}: weight {got} vs f cos/pdf {want}");
+            assert!(
+                (got - want).abs() <= 1e-5 * want.max(1e-3),
+                "{name}: weight {got} vs f cos/pdf {want}"
+            );
             Some(s.wi)
         },
         |wi| p.pdf(wi, wo, uv),
@@ -94,14 +101,24 @@ fn diffuse_samples_its_cosine_density() {
     let d = Bsdf::Diffuse(Diffuse {
         reflectance: DVec3::splat(0.6),
     });
-    let integral = check_bsdf("diffuse", &d, &[], dir(0.3, 0.2), Domain::Sphere { n: 16, sub: 12 });
+    let integral = check_bsdf(
+        "diffuse",
+        &d,
+        &[],
+        dir(0.3, 0.2),
+        Domain::Sphere { n: 16, sub: 12 },
+    );
     assert!((integral - 1.0).abs() < 1e-3, "{integral}");
 }
 
 #[test]
 fn rough_conductors_sample_their_visible_normals() {
     for distribution in [Distribution::Ggx, Distribution::Beckmann] {
-        for (au, av, wo) in [(0.3, 0.3, dir(0.0, 0.0)), (0.2, 0.45, dir(0.5, -0.3)), (0.5, 0.15, dir(-0.8, 0.1))] {
+        for (au, av, wo) in [
+            (0.3, 0.3, dir(0.0, 0.0)),
+            (0.2, 0.45, dir(0.5, -0.3)),
+            (0.5, 0.15, dir(-0.8, 0.1)),
+        ] {
             let r = Bsdf::RoughConductor(RoughConductor {
                 microfacet: Microfacet {
                     distribution,
@@ -113,7 +130,10 @@ fn rough_conductors_sample_their_visible_normals() {
             let name = format!("{distribution:?} α = ({au}, {av}), ω_o = {wo}");
             let integral = check_bsdf(&name, &r, &[], wo, Domain::Sphere { n: 24, sub: 12 });
             // Rays reflected below the horizon are lost: ∫ pdf ≤ 1.
-            assert!(integral <= 1.0 + 2e-3 && integral > 0.5, "{name}: ∫pdf = {integral}");
+            assert!(
+                integral <= 1.0 + 2e-3 && integral > 0.5,
+                "{name}: ∫pdf = {integral}"
+            );
         }
     }
 }
@@ -131,7 +151,10 @@ fn wave_and_glint_sample_their_kernel_lobe() {
     let brushed = Brushed::default().generate(256, 256, 1.0, 4).unwrap();
     for (surface, hf) in [("isotropic", iso), ("brushed", brushed)] {
         let surfaces = [hf];
-        for (model, wo) in [(Model::Rohs, dir(0.2, 0.1)), (Model::Kirchhoff, dir(-0.5, 0.3))] {
+        for (model, wo) in [
+            (Model::Rohs, dir(0.2, 0.1)),
+            (Model::Kirchhoff, dir(-0.5, 0.3)),
+        ] {
             let wave = Bsdf::Wave(Wave {
                 micro: micro(),
                 settings: WaveSettings {
@@ -166,7 +189,13 @@ fn wave_and_glint_sample_their_kernel_lobe() {
             n: 24,
             sub: 12,
         };
-        check_bsdf(&format!("glint on {surface}"), &glint, &surfaces, wo, domain);
+        check_bsdf(
+            &format!("glint on {surface}"),
+            &glint,
+            &surfaces,
+            wo,
+            domain,
+        );
     }
 }
 
@@ -200,7 +229,10 @@ fn envmap_samples_luminance_times_sin_theta() {
             |w| p.pdf_direction(DVec3::ZERO, w, None),
         );
         assert!(r.p_value > P_MIN, "{name}: {r:?}");
-        assert!((r.integral - 1.0).abs() < 2e-3 && r.outside == 0.0, "{name}: {r:?}");
+        assert!(
+            (r.integral - 1.0).abs() < 2e-3 && r.outside == 0.0,
+            "{name}: {r:?}"
+        );
         // The radiance a sample carries is eval's in its direction.
         let s = p.sample_direction(DVec3::ZERO, [0.3, 0.7]).unwrap();
         assert_eq!(s.radiance, p.eval_infinite(s.wi).unwrap());
@@ -211,11 +243,21 @@ fn envmap_samples_luminance_times_sin_theta() {
 fn area_emitters_sample_their_shapes() {
     let shapes = [
         Shape::Rectangle(Rectangle::new(
-            DMat4::from_translation(DVec3::new(0.3, -0.2, 2.0)) * DMat4::from_scale(DVec3::new(1.5, 0.5, 1.0)) * DMat4::from_rotation_x(2.5),
+            DMat4::from_translation(DVec3::new(0.3, -0.2, 2.0))
+                * DMat4::from_scale(DVec3::new(1.5, 0.5, 1.0))
+                * DMat4::from_rotation_x(2.5),
             false,
         )),
-        Shape::Disk(Disk::new(DMat4::from_translation(DVec3::new(0.0, 0.0, -1.5)), true)),
-        Shape::Sphere(Sphere::new(DVec3::new(1.0, 2.0, 0.5), 0.7, DMat4::IDENTITY, false)),
+        Shape::Disk(Disk::new(
+            DMat4::from_translation(DVec3::new(0.0, 0.0, -1.5)),
+            true,
+        )),
+        Shape::Sphere(Sphere::new(
+            DVec3::new(1.0, 2.0, 0.5),
+            0.7,
+            DMat4::IDENTITY,
+            false,
+        )),
     ];
     for (k, shape) in shapes.iter().enumerate() {
         let sampler = ShapeSampler::new(shape).unwrap();
@@ -224,13 +266,20 @@ fn area_emitters_sample_their_shapes() {
             Domain::Sphere { n: 48, sub: 32 },
             500_000,
             13 + k as u64,
-            |u| sampler.sample(p, [u[0], u[1]]).map(|s| (s.p - p).normalize()),
+            |u| {
+                sampler
+                    .sample(p, [u[0], u[1]])
+                    .map(|s| (s.p - p).normalize())
+            },
             |w| match shape.intersect(0, &Ray::new(p, w), 0.0, f64::INFINITY) {
                 Some(h) => sampler.pdf(p, h.p, h.ng),
                 None => 0.0,
             },
         );
         assert!(r.p_value > P_MIN, "shape {k}: {r:?}");
-        assert!((r.integral - 1.0).abs() < 5e-3 && r.outside == 0.0, "shape {k}: {r:?}");
+        assert!(
+            (r.integral - 1.0).abs() < 5e-3 && r.outside == 0.0,
+            "shape {k}: {r:?}"
+        );
     }
 }

@@ -961,7 +961,10 @@ fn unknown_plugin_types() {
     fails_at(
         &scene(r#"<emitter type="sunsky"/>"#),
         "sunsky",
-        &["<emitter type=\"sunsky\">", "unknown emitter type \"sunsky\""],
+        &[
+            "<emitter type=\"sunsky\">",
+            "unknown emitter type \"sunsky\"",
+        ],
     );
     let sensor = r#"<scene version="3.0.0">
     <sensor type="orthographic">
@@ -1374,5 +1377,133 @@ fn structural_errors() {
         &scene(&rect("<bsdf type=\"twosided\"/>")),
         "twosided",
         &["<bsdf type=\"twosided\">", "one nested bsdf"],
+    );
+}
+
+// ---- emitters, integrators: parameters and bad input (issue 14) ------------
+
+#[test]
+fn every_emitter_type_loads_with_mitsuba_defaults() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("sky.exr");
+    waveglint_render::emitter::studio::studio(16)
+        .write_exr(&map)
+        .unwrap();
+    let s = load(&scene(&format!(
+        r#"<emitter type="spot"><transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0"/></transform></emitter>
+<emitter type="directional"><vector name="direction" x="0" y="0" z="-2"/></emitter>
+<emitter type="envmap"><string name="filename" value="{}"/><float name="scale" value="3"/></emitter>
+<shape type="sphere"><emitter type="area"><rgb name="radiance" value="2, 3, 4"/></emitter></shape>"#,
+        map.display()
+    )));
+    assert_eq!(s.emitters.len(), 4);
+    match &s.emitters[0] {
+        Emitter::Spot(sp) => assert_eq!(
+            (sp.cutoff_angle, sp.beam_width, sp.intensity),
+            (20.0, 15.0, DVec3::ONE)
+        ),
+        other => panic!("{other:?}"),
+    }
+    match &s.emitters[1] {
+        Emitter::Directional(d) => assert_eq!(d.direction, DVec3::new(0.0, 0.0, -1.0)),
+        other => panic!("{other:?}"),
+    }
+    match &s.emitters[2] {
+        Emitter::Envmap(e) => assert_eq!((e.map.width, e.map.height, e.scale), (16, 8, 3.0)),
+        other => panic!("{other:?}"),
+    }
+    match &s.emitters[3] {
+        Emitter::Area(a) => assert_eq!((a.shape, a.radiance), (0, DVec3::new(2.0, 3.0, 4.0))),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(s.shape_emitter, vec![Some(3)]);
+    // An emitting shape without a bsdf is black, as in Mitsuba.
+    match &s.materials[s.shape_material[0]].bsdf {
+        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::ZERO),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn bad_emitters_and_integrators_are_errors_at_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, w: usize, h: usize, value: f32| {
+        let p = dir.path().join(name);
+        waveglint::image::write_rgb_exr(&p, w, h, &vec![[value, 1.0, 1.0]; w * h]).unwrap();
+        p
+    };
+    let square = write("square.exr", 8, 8, 1.0);
+    let nan = write("nan.exr", 8, 4, f32::NAN);
+    let negative = write("negative.exr", 8, 4, -1.0);
+    let missing = dir.path().join("missing.exr");
+    let envmap = |p: &Path| {
+        format!(
+            "<emitter type=\"envmap\">\n<string name=\"filename\" value=\"{}\"/>\n</emitter>",
+            p.display()
+        )
+    };
+    for (path, part) in [
+        (&missing, "missing.exr"),
+        (&square, "width = 2 × height"),
+        (&nan, "must be finite and non-negative"),
+        (&negative, "must be finite and non-negative"),
+    ] {
+        fails_at(
+            &scene(&envmap(path)),
+            "type=\"envmap\"",
+            &["<emitter type=\"envmap\">", part],
+        );
+    }
+    // An area emitter on a shape that cannot be sampled uniformly in area.
+    fails_at(
+        &scene("<shape type=\"sphere\">\n<transform name=\"to_world\"><scale x=\"1\" y=\"2\" z=\"1\"/></transform>\n<emitter type=\"area\"/>\n</shape>"),
+        "type=\"area\"",
+        &["<emitter type=\"area\">", "ellipsoid"],
+    );
+    fails_at(
+        &scene("<shape type=\"disk\">\n<emitter type=\"area\">\n<rgb name=\"radiance\" value=\"1, -1, 1\"/>\n</emitter>\n</shape>"),
+        "type=\"area\"",
+        &["<emitter type=\"area\">", "radiance", "non-negative"],
+    );
+    fails_at(
+        &scene("<emitter type=\"spot\">\n<float name=\"beam_width\" value=\"30\"/>\n</emitter>"),
+        "type=\"spot\"",
+        &["beam_width = 30"],
+    );
+    fails_at(
+        &scene("<emitter type=\"constant\"/>\n<emitter type=\"constant\"><float name=\"radiance\" value=\"2\"/></emitter>"),
+        "value=\"2\"",
+        &["a second environment emitter"],
+    );
+    // Bad values at the element; an unknown parameter at its own line.
+    for (body, at, part) in [
+        (
+            "<integer name=\"max_depth\" value=\"-2\"/>",
+            "type=\"path\"",
+            "max_depth = -2",
+        ),
+        (
+            "<integer name=\"rr_depth\" value=\"0\"/>",
+            "type=\"path\"",
+            "rr_depth = 0",
+        ),
+        (
+            "<integer name=\"samples\" value=\"3\"/>",
+            "\"samples\"",
+            "unknown parameter \"samples\"",
+        ),
+    ] {
+        fails_at(
+            &scene(&format!(
+                "<integrator type=\"path\">\n{body}\n</integrator>"
+            )),
+            at,
+            &["<integrator type=\"path\">", part],
+        );
+    }
+    fails_at(
+        &scene("<integrator type=\"path\">\n<sampler type=\"independent\"/>\n</integrator>"),
+        "<sampler",
+        &["not allowed inside an integrator"],
     );
 }

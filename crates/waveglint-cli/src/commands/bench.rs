@@ -34,6 +34,9 @@ pub struct BenchArgs {
     /// Width of the Table 1 renders (height 9/16 of it)
     #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(8..=8192))]
     pub scene_width: u32,
+    /// Samples per pixel of Table 1's "Indirect + env." column
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp_indirect: u32,
 }
 
 pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
@@ -106,11 +109,17 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 /// Table 1 of the paper for Patch (isotropic heightfield, 4 samples per
-/// pixel, direct light): the render time of each mode, median of `runs`.
+/// pixel on the regular grid): the time of each column — Direct, Indirect +
+/// env. and All for geometric optics, one wavelength and 8 — median of
+/// `runs`. Patch has only its point light (the paper's scene, whose
+/// "Indirect + env." is empty); "Patch + studio" adds the studio
+/// environment and a path tracer with `spp_indirect` samples for the
+/// other columns.
 fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
-    use waveglint_render::{render, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+    use waveglint_render::{render, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths};
     let dir = std::env::temp_dir().join(format!("waveglint-bench-{}", std::process::id()));
     let scenes = crate::patch::write_scenes(&dir)?;
+    let lit = crate::patch::write_studio_variant(&dir, &scenes[0])?;
     let defines = [
         ("width".to_string(), a.scene_width.to_string()),
         (
@@ -120,12 +129,15 @@ fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         ("spp".to_string(), "4".to_string()),
     ];
     let t = Instant::now();
-    let scene = Scene::load(&scenes[0], &defines)?;
+    let patch = Scene::load(&scenes[0], &defines)?;
     let load = t.elapsed().as_secs_f64();
+    let mut path_defines = defines.to_vec();
+    path_defines.push(("integrator".to_string(), "path".to_string()));
+    let studio = Scene::load(&lit, &path_defines)?;
     let _ = std::fs::remove_dir_all(&dir);
     println!(
-        "Table 1, Patch (isotropic 1024² heightfield, R-OHS, σ_c = 10 µm, aluminium): {}×{}, 4 spp, direct light; scene load {load:.2} s; median of {} runs",
-        scene.film.width, scene.film.height, a.runs
+        "Table 1, Patch (isotropic 1024² heightfield, R-OHS, σ_c = 10 µm, aluminium): {}×{}, 4 spp direct, {} spp indirect + env. (Patch + studio); scene load {load:.2} s; median of {} runs",
+        patch.film.width, patch.film.height, a.spp_indirect, a.runs
     );
     // Spectral: the CLI's and the renderer's default, 8 bins equal in wavenumber.
     let spectral =
@@ -147,28 +159,54 @@ fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             SurfaceOptics::Wave,
         ),
     ];
-    let mut times = Vec::new();
+    let time =
+        |scene: &Scene, settings: &RenderSettings| -> Result<f64, Box<dyn std::error::Error>> {
+            let mut runs = Vec::new();
+            for _ in 0..a.runs {
+                let t = Instant::now();
+                render(scene, settings.clone(), None, &|_| {})?;
+                runs.push(t.elapsed().as_secs_f64());
+            }
+            Ok(median_of(runs))
+        };
+    println!(
+        "  {:<26} {:>10} {:>16} {:>10}",
+        "", "Direct", "Indirect + env.", "All"
+    );
+    let mut direct = Vec::new();
+    let mut all = Vec::new();
     for (label, wavelengths, optics) in modes {
         let settings = RenderSettings {
             wavelengths,
             optics,
+            indirect_sample_count: Some(a.spp_indirect),
             ..RenderSettings::default()
         };
-        let mut runs = Vec::new();
-        for _ in 0..a.runs {
-            let t = Instant::now();
-            render(&scene, settings.clone(), None, &|_| {})?;
-            runs.push(t.elapsed().as_secs_f64());
-        }
-        runs.sort_by(f64::total_cmp);
-        let secs = runs[runs.len() / 2];
-        println!("  direct ({label:<24}) {secs:8.2} s");
-        times.push(secs);
+        let d = time(
+            &patch,
+            &RenderSettings {
+                passes: Passes::Direct,
+                ..settings.clone()
+            },
+        )?;
+        let i = time(
+            &studio,
+            &RenderSettings {
+                passes: Passes::Indirect,
+                ..settings.clone()
+            },
+        )?;
+        let t = time(&studio, &settings)?;
+        println!("  {label:<26} {d:>8.2} s {i:>14.2} s {t:>8.2} s");
+        direct.push(d);
+        all.push(t);
     }
     println!(
-        "  single / geometric {:.2}×, spectral / single {:.2}×",
-        times[1] / times[0],
-        times[2] / times[1]
+        "  Direct: single / geometric {:.2}×, spectral / single {:.2}×; All (Patch + studio): single / geometric {:.2}×, spectral / geometric {:.2}×",
+        direct[1] / direct[0],
+        direct[2] / direct[1],
+        all[1] / all[0],
+        all[2] / all[0]
     );
     Ok(())
 }

@@ -26,7 +26,9 @@ pub struct StudioArgs {
 fn width(s: &str) -> Result<usize, String> {
     match s.trim().parse::<usize>() {
         Ok(w) if (4..=16384).contains(&w) && w % 2 == 0 => Ok(w),
-        _ => Err(format!("'{s}' is not a width; expected an even number from 4 to 16384")),
+        _ => Err(format!(
+            "'{s}' is not a width; expected an even number from 4 to 16384"
+        )),
     }
 }
 
@@ -35,7 +37,12 @@ pub fn run(c: EnvmapCommand) -> waveglint_render::Result<()> {
         EnvmapCommand::Studio(a) => {
             let map = studio(a.width);
             map.write_exr(&a.out)?;
-            eprintln!("{}×{} studio environment → {}", map.width, map.height, a.out.display());
+            eprintln!(
+                "{}×{} studio environment → {}",
+                map.width,
+                map.height,
+                a.out.display()
+            );
             Ok(())
         }
     }

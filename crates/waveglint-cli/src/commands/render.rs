@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use waveglint::optics::{BinSpacing, SpectralSampling};
-use waveglint_render::{render, Crop, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+use waveglint_render::{render, Crop, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths};
 
 use crate::args::{exr_path, png_path};
 use crate::progress;
@@ -41,9 +41,12 @@ pub struct RenderArgs {
     /// Samples per pixel of all other light (indirect, environment, area) [default: --spp]
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub spp_indirect: Option<u32>,
-    /// Seed of the sample positions
+    /// Seed of the sample positions and of every random number
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Which components to render: all, direct (point lights' direct light only) or indirect (everything else)
+    #[arg(long, value_name = "all|direct|indirect", default_value = "all", value_parser = passes)]
+    pub passes: Passes,
     /// Render only the pixels x..x+w, y..y+h of the frame (crops reassemble exactly)
     #[arg(long, value_name = "X,Y,W,H", value_parser = crop)]
     pub crop: Option<Crop>,
@@ -57,6 +60,15 @@ fn surface_optics(s: &str) -> Result<SurfaceOptics, String> {
         "wave" => Ok(SurfaceOptics::Wave),
         "geometric" => Ok(SurfaceOptics::Geometric),
         _ => Err(format!("'{s}' is not one of wave, geometric")),
+    }
+}
+
+fn passes(s: &str) -> Result<Passes, String> {
+    match s {
+        "all" => Ok(Passes::All),
+        "direct" => Ok(Passes::Direct),
+        "indirect" => Ok(Passes::Indirect),
+        _ => Err(format!("'{s}' is not one of all, direct, indirect")),
     }
 }
 
@@ -95,6 +107,7 @@ impl RenderArgs {
             sample_count: self.spp,
             indirect_sample_count: self.spp_indirect,
             seed: self.seed,
+            passes: self.passes,
         })
     }
 }
@@ -118,11 +131,20 @@ pub fn run(a: RenderArgs) -> waveglint_render::Result<()> {
     luminance.sort_by(f32::total_cmp);
     let mean = luminance.iter().map(|&v| f64::from(v)).sum::<f64>() / luminance.len() as f64;
     let p99 = luminance[(luminance.len() - 1) * 99 / 100];
+    let layers: Vec<String> = image
+        .layers
+        .iter()
+        .map(|l| {
+            let m = l.rgb.iter().map(|p| f64::from(p[1])).sum::<f64>() / l.rgb.len() as f64;
+            format!("{} {m:.4}", l.name)
+        })
+        .collect();
     eprintln!(
-        "{}×{} pixels in {t_render:.2} s (scene load {t_load:.2} s) → {}; G channel mean {mean:.4}, 99th percentile {p99:.4}",
+        "{}×{} pixels in {t_render:.2} s (scene load {t_load:.2} s) → {}; G channel mean {mean:.4} ({}), 99th percentile {p99:.4}",
         crop.width,
         crop.height,
-        a.out.display()
+        a.out.display(),
+        layers.join(", ")
     );
     Ok(())
 }

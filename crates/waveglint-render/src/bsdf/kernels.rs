@@ -40,7 +40,9 @@ impl<'s> Kernels<'s> {
         if wo.z <= MIN_COSINE {
             return None;
         }
-        let d = self.lobe.sample(center, direction(wo), self.wavelength, u)?;
+        let d = self
+            .lobe
+            .sample(center, direction(wo), self.wavelength, u)?;
         let wi = DVec3::new(d.x, d.y, d.z);
         let f = self.f(center, wi, wo);
         (f > 0.0).then_some((wi, f))

@@ -53,7 +53,7 @@ impl Microfacet {
         let a2t2 = (w.x * w.x * self.alpha_u * self.alpha_u
             + w.y * w.y * self.alpha_v * self.alpha_v)
             / (w.z * w.z);
-        if !(a2t2 > 0.0) {
+        if a2t2.is_nan() || a2t2 <= 0.0 {
             return 0.0;
         }
         match self.distribution {
@@ -223,7 +223,11 @@ mod tests {
     use super::*;
 
     fn dir(theta: f64, phi: f64) -> DVec3 {
-        DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+        DVec3::new(
+            theta.sin() * phi.cos(),
+            theta.sin() * phi.sin(),
+            theta.cos(),
+        )
     }
 
     /// ∫ D(h) cosθ_h dω_h = 1 and ∫ D_w(h) dω_h = 1 (Smith's exact Λ), by

@@ -56,7 +56,7 @@ impl AreaSpectrum<'_> {
         let s = self.sampler.sample(p, u)?;
         let to = s.p - p;
         let distance = to.length();
-        if !(distance > 0.0) {
+        if distance.is_nan() || distance <= 0.0 {
             return None;
         }
         let wi = to / distance;

@@ -54,9 +54,17 @@ impl LatLong {
             ));
         }
         if self.rgb.len() != self.width * self.height {
-            return Err(format!("holds {} texels, not {}", self.rgb.len(), self.width * self.height));
+            return Err(format!(
+                "holds {} texels, not {}",
+                self.rgb.len(),
+                self.width * self.height
+            ));
         }
-        if let Some(i) = self.rgb.iter().position(|p| !p.iter().all(|c| c.is_finite() && *c >= 0.0)) {
+        if let Some(i) = self
+            .rgb
+            .iter()
+            .position(|p| !p.iter().all(|c| c.is_finite() && *c >= 0.0))
+        {
             let p = self.rgb[i];
             return Err(format!(
                 "texel ({}, {}) is ({}, {}, {}); radiance must be finite and non-negative",
@@ -84,7 +92,11 @@ impl LatLong {
         let map = match ext.as_deref() {
             Some("exr") => read_exr(path).map_err(bad)?,
             Some("hdr") => read_hdr(path).map_err(bad)?,
-            _ => return Err(bad("unknown environment map extension; expected .exr or .hdr".into())),
+            _ => {
+                return Err(bad(
+                    "unknown environment map extension; expected .exr or .hdr".into(),
+                ))
+            }
         };
         map.validate().map_err(bad)?;
         Ok(map)
@@ -92,7 +104,12 @@ impl LatLong {
 
     /// Writes it as a float RGB EXR, atomically.
     pub fn write_exr(&self, path: &Path) -> Result<()> {
-        Ok(waveglint::image::write_rgb_exr(path, self.width, self.height, &self.rgb)?)
+        Ok(waveglint::image::write_rgb_exr(
+            path,
+            self.width,
+            self.height,
+            &self.rgb,
+        )?)
     }
 }
 
@@ -105,12 +122,25 @@ fn read_exr(path: &Path) -> std::result::Result<LatLong, String> {
     let header = meta.headers.first().ok_or("OpenEXR file has no layers")?;
     let size = header.layer_size;
     if size.0 > MAX_WIDTH || size.1 > MAX_WIDTH / 2 {
-        return Err(format!("is {}×{}, larger than {MAX_WIDTH}×{}", size.0, size.1, MAX_WIDTH / 2));
+        return Err(format!(
+            "is {}×{}, larger than {MAX_WIDTH}×{}",
+            size.0,
+            size.1,
+            MAX_WIDTH / 2
+        ));
     }
-    let names: Vec<String> = header.channels.list.iter().map(|c| c.name.to_string()).collect();
+    let names: Vec<String> = header
+        .channels
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
     let grey = names.len() == 1;
     if !grey && !["R", "G", "B"].iter().all(|c| names.iter().any(|n| n == c)) {
-        return Err(format!("has channels {}; expected R, G, B or one channel", names.join(", ")));
+        return Err(format!(
+            "has channels {}; expected R, G, B or one channel",
+            names.join(", ")
+        ));
     }
     let image = read()
         .no_deep_data()
@@ -152,7 +182,10 @@ fn read_hdr(path: &Path) -> std::result::Result<LatLong, String> {
     let (w, h) = decoder.dimensions();
     let (w, h) = (w as usize, h as usize);
     if w > MAX_WIDTH || h > MAX_WIDTH / 2 {
-        return Err(format!("is {w}×{h}, larger than {MAX_WIDTH}×{}", MAX_WIDTH / 2));
+        return Err(format!(
+            "is {w}×{h}, larger than {MAX_WIDTH}×{}",
+            MAX_WIDTH / 2
+        ));
     }
     let mut bytes = vec![0u8; decoder.total_bytes() as usize];
     decoder
@@ -189,7 +222,8 @@ impl Envmap {
             .rgb
             .par_iter()
             .flat_map_iter(|p| {
-                let s = up.illuminant(DVec3::new(p[0].into(), p[1].into(), p[2].into())) * self.scale;
+                let s =
+                    up.illuminant(DVec3::new(p[0].into(), p[1].into(), p[2].into())) * self.scale;
                 (0..n).map(move |j| s.as_slice()[j])
             })
             .collect();
@@ -203,8 +237,8 @@ impl Envmap {
         let cells: Vec<f64> = (0..h - 1)
             .flat_map(|j| (0..w).map(move |i| (i, j)))
             .map(|(i, j)| {
-                let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)]
-                    .map(|(x, y)| luminance(x, y));
+                let corners =
+                    [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)].map(|(x, y)| luminance(x, y));
                 let theta = PI * (j as f64 + 0.5) / (h - 1) as f64;
                 corners.into_iter().fold(0.0, f64::max) * theta.sin()
             })
@@ -285,7 +319,7 @@ impl EnvmapSpectrum<'_> {
         let tv = cell[1];
         let (theta, phi) = (PI * tv, 2.0 * PI * tu);
         let sin_t = theta.sin();
-        if !(sin_t > 0.0) || !(pdf_uv > 0.0) {
+        if sin_t.is_nan() || sin_t <= 0.0 || pdf_uv.is_nan() || pdf_uv <= 0.0 {
             return None;
         }
         let local = DVec3::new(phi.sin() * sin_t, theta.cos(), -phi.cos() * sin_t);
@@ -309,7 +343,7 @@ impl EnvmapSpectrum<'_> {
         let w = self.map.width as f64;
         let cu = u - 0.5 / w;
         let sin_t = (PI * v).sin();
-        if !(sin_t > 0.0) {
+        if sin_t.is_nan() || sin_t <= 0.0 {
             return 0.0;
         }
         dist.pdf([cu - cu.floor(), v]) / (2.0 * PI * PI * sin_t)

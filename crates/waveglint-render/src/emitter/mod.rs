@@ -114,7 +114,7 @@ impl Emitter {
             Emitter::Directional(d) => Prepared::Directional(d.prepare(up)),
             Emitter::Area(a) => Prepared::Area(a.prepare(up, &shapes[a.shape])?),
             Emitter::Constant(c) => Prepared::Constant(c.prepare(up)),
-            Emitter::Envmap(e) => Prepared::Envmap(e.prepare(up)),
+            Emitter::Envmap(e) => Prepared::Envmap(Box::new(e.prepare(up))),
         })
     }
 }
@@ -126,7 +126,7 @@ pub enum Prepared<'s> {
     Directional(directional::DirectionalSpectrum),
     Area(area::AreaSpectrum<'s>),
     Constant(constant::ConstantSpectrum),
-    Envmap(envmap::EnvmapSpectrum<'s>),
+    Envmap(Box<envmap::EnvmapSpectrum<'s>>),
 }
 
 impl Prepared<'_> {

@@ -66,7 +66,7 @@ impl SpotSpectrum {
     pub fn sample_direction(&self, p: DVec3) -> Option<DirectionSample> {
         let to = self.position - p;
         let d2 = to.length_squared();
-        if !(d2 > 0.0) {
+        if d2.is_nan() || d2 <= 0.0 {
             return None;
         }
         let distance = d2.sqrt();

@@ -41,7 +41,12 @@ impl Default for Direct {
 
 impl Direct {
     /// Component 3 (other_light) along a camera ray.
-    pub(crate) fn trace(&self, ps: &PreparedScene, ray: Ray, s: &mut SampleStream) -> Result<SampledSpectrum> {
+    pub(crate) fn trace(
+        &self,
+        ps: &PreparedScene,
+        ray: Ray,
+        s: &mut SampleStream,
+    ) -> Result<SampledSpectrum> {
         let mut other = SampledSpectrum::zero(ps.wavelengths.len());
         let Some(hit) = ps.intersect(&ray, self.hide_emitters) else {
             if !self.hide_emitters {
@@ -66,16 +71,26 @@ impl Direct {
         }
         let p = sh.hit.p;
         let n_other = ps.other.len() as f64;
-        let (ne, nb) = (f64::from(self.emitter_samples), f64::from(self.bsdf_samples));
+        let (ne, nb) = (
+            f64::from(self.emitter_samples),
+            f64::from(self.bsdf_samples),
+        );
         let (frac_e, frac_b) = (ne / (ne + nb), nb / (ne + nb));
         if sh.bsdf.flags().is_smooth() {
             for _ in 0..self.emitter_samples {
                 let pick = ((s.next_1d() * n_other) as usize).min(ps.other.len() - 1);
                 let u = s.next_2d();
-                let Some(ds) = ps.emitters[ps.other[pick]].sample_direction(p, u) else { continue };
+                let Some(ds) = ps.emitters[ps.other[pick]].sample_direction(p, u) else {
+                    continue;
+                };
                 let wi = sh.frame.to_local(ds.wi);
                 let pdf = ds.pdf / n_other;
-                if ds.wi.dot(sh.ng) <= 0.0 || wi.z <= 0.0 || !(pdf > 0.0) || ds.radiance.is_black() {
+                if ds.wi.dot(sh.ng) <= 0.0
+                    || wi.z <= 0.0
+                    || pdf.is_nan()
+                    || pdf <= 0.0
+                    || ds.radiance.is_black()
+                {
                     continue;
                 }
                 if !ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
@@ -89,7 +104,9 @@ impl Direct {
         }
         for _ in 0..self.bsdf_samples {
             let u = [s.next_1d(), s.next_1d(), s.next_1d(), s.next_1d()];
-            let Some(bs) = sh.bsdf.sample(sh.wo, sh.uv, u) else { continue };
+            let Some(bs) = sh.bsdf.sample(sh.wo, sh.uv, u) else {
+                continue;
+            };
             let wi = sh.frame.to_world(bs.wi);
             if wi.dot(sh.ng) <= 0.0 {
                 continue;

@@ -26,7 +26,7 @@ pub(crate) mod point;
 pub use direct::Direct;
 pub use path::Path;
 
-use crate::spectrum::{SampledSpectrum, Wavelengths};
+use crate::spectrum::Wavelengths;
 
 /// How `wave` surfaces are evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -66,6 +66,19 @@ impl Integrator {
     }
 }
 
+/// Which of the paper's components a render computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Passes {
+    /// All three (the frame).
+    #[default]
+    All,
+    /// Component 1 only, from the direct samples (Table 1's "Direct").
+    Direct,
+    /// Components 2 and 3 only, from the indirect samples (Table 1's
+    /// "Indirect + env.").
+    Indirect,
+}
+
 /// What a render computes besides the scene.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct RenderSettings {
@@ -78,17 +91,11 @@ pub struct RenderSettings {
     pub indirect_sample_count: Option<u32>,
     /// The seed of every random number.
     pub seed: u64,
+    /// The components to compute; the others are black.
+    pub passes: Passes,
 }
 
-/// The three components of one camera sample (or their means over a pixel).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Components {
-    pub point_direct: SampledSpectrum,
-    pub point_indirect: SampledSpectrum,
-    pub other_light: SampledSpectrum,
-}
-
-/// The names of the components' EXR layers, in the order of [`Components`].
+/// The names of the components' EXR layers, in the paper's order.
 pub const COMPONENT_NAMES: [&str; 3] = ["point_direct", "point_indirect", "other_light"];
 
 /// The power heuristic (β = 2) weight of a technique of density `a` against

@@ -74,7 +74,9 @@ impl Path {
                 if !(depth == 0 && self.hide_emitters) {
                     for &i in &ps.infinite {
                         let e = &ps.emitters[i];
-                        let Some(l) = e.eval_infinite(ray.d) else { continue };
+                        let Some(l) = e.eval_infinite(ray.d) else {
+                            continue;
+                        };
                         let pdf = prev.map_or(0.0, |(p, _)| e.pdf_direction(p, ray.d, None));
                         other += beta * l * mis(pdf);
                     }
@@ -84,20 +86,26 @@ impl Path {
             if let Some(i) = ps.emitter_at(&hit) {
                 let e = &ps.emitters[i];
                 if let Some(l) = e.eval_surface(hit.ng, -ray.d) {
-                    let pdf = prev.map_or(0.0, |(p, _)| e.pdf_direction(p, ray.d, Some((hit.p, hit.ng))));
+                    let pdf = prev.map_or(0.0, |(p, _)| {
+                        e.pdf_direction(p, ray.d, Some((hit.p, hit.ng)))
+                    });
                     other += beta * l * mis(pdf);
                 }
             }
             if depth + 1 >= max_depth {
                 break;
             }
-            let Some(sh) = ps.shade(hit, ray.d) else { break };
+            let Some(sh) = ps.shade(hit, ray.d) else {
+                break;
+            };
             let p = sh.hit.p;
             if sh.bsdf.flags().is_smooth() {
                 // Delta emitters, from the second vertex on.
                 if depth >= 1 {
                     for &i in &ps.delta {
-                        let Some(ds) = ps.emitters[i].sample_direction(p, [0.5, 0.5]) else { continue };
+                        let Some(ds) = ps.emitters[i].sample_direction(p, [0.5, 0.5]) else {
+                            continue;
+                        };
                         let wi = sh.frame.to_local(ds.wi);
                         if ds.wi.dot(sh.ng) <= 0.0 || wi.z <= 0.0 {
                             continue;
@@ -130,7 +138,9 @@ impl Path {
             }
             // Go on in a direction drawn from the BSDF.
             let u = [s.next_1d(), s.next_1d(), s.next_1d(), s.next_1d()];
-            let Some(bs) = sh.bsdf.sample(sh.wo, sh.uv, u) else { break };
+            let Some(bs) = sh.bsdf.sample(sh.wo, sh.uv, u) else {
+                break;
+            };
             let wi = sh.frame.to_world(bs.wi);
             if wi.dot(sh.ng) <= 0.0 {
                 break;
@@ -141,7 +151,7 @@ impl Path {
             depth += 1;
             if depth >= u64::from(self.rr_depth) {
                 let q = beta.max().min(0.95);
-                if !(s.next_1d() < q) {
+                if s.next_1d() >= q {
                     break;
                 }
                 beta = beta / q;

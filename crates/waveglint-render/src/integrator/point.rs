@@ -12,7 +12,11 @@ use crate::spectrum::SampledSpectrum;
 
 /// Component 1 along a camera ray; `hide_emitters` looks through area
 /// emitters, as the integrators do for camera rays.
-pub(crate) fn point_direct(ps: &PreparedScene, ray: &Ray, hide_emitters: bool) -> Result<SampledSpectrum> {
+pub(crate) fn point_direct(
+    ps: &PreparedScene,
+    ray: &Ray,
+    hide_emitters: bool,
+) -> Result<SampledSpectrum> {
     let mut sum = SampledSpectrum::zero(ps.wavelengths.len());
     if ps.delta.is_empty() {
         return Ok(sum);

@@ -134,4 +134,3 @@ fn colour(e: &Element, name: &str) -> Result<DVec3> {
     }
     Ok(c)
 }
-

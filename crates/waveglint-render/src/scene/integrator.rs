@@ -18,7 +18,12 @@ pub(super) fn build(e: &Element) -> Result<Integrator> {
     };
     Ok(match e.plugin.as_str() {
         "direct" => {
-            e.check_known(&["shading_samples", "emitter_samples", "bsdf_samples", "hide_emitters"])?;
+            e.check_known(&[
+                "shading_samples",
+                "emitter_samples",
+                "bsdf_samples",
+                "hide_emitters",
+            ])?;
             let shading = i64::from(count("shading_samples", 1)?);
             let d = Direct {
                 emitter_samples: count("emitter_samples", shading)?,

@@ -21,9 +21,9 @@ use crate::error::Result;
 use crate::film::Film;
 use crate::mesh::{obj::load_obj, ply::load_ply};
 use crate::sampler::Sampler;
-use crate::scene::{emitter, heightfield, integrator};
 use crate::scene::xml::{Element, Spectrum};
 use crate::scene::Scene;
+use crate::scene::{emitter, heightfield, integrator};
 use crate::shape::{Cylinder, Disk, Rectangle, Shape, Sphere};
 
 /// Builds the scene under `root`, a `<scene>` element.

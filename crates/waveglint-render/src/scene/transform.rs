@@ -58,17 +58,23 @@ pub fn matrix(row_major: &[f64]) -> Result<DMat4, String> {
 
 /// The camera-to-world matrix of Mitsuba 3's `look_at`: it maps +z to the
 /// direction from `origin` to `target`, +y to `up` made orthogonal to it, +x
-/// to their "left" and the origin to `origin`. Fails when `origin` equals
-/// `target` or `up` is zero or parallel to the viewing direction.
+/// to their "left" and the origin to `origin`. An `up` that is zero (or not
+/// given) is chosen as Mitsuba does, the first vector of the Frisvad/Duff
+/// basis of the viewing direction. Fails when `origin` equals `target` or
+/// `up` is parallel to the viewing direction.
 pub fn look_at(origin: DVec3, target: DVec3, up: DVec3) -> Result<DMat4, String> {
     let forward = target - origin;
     if is_degenerate(forward) {
         return Err("lookat: origin and target coincide".to_owned());
     }
-    if is_degenerate(up) {
-        return Err("lookat: up vector is zero".to_owned());
-    }
     let dir = forward.normalize();
+    let up = if up == DVec3::ZERO {
+        dir.any_orthonormal_pair().0
+    } else if is_degenerate(up) {
+        return Err("lookat: up vector is zero".to_owned());
+    } else {
+        up
+    };
     let left = up.normalize().cross(dir);
     // |left| is the sine of the angle between up and dir, so this rejects
     // only (nearly) exact parallels, not merely steep views.
@@ -111,7 +117,9 @@ mod tests {
     fn look_at_rejects_degenerate_input() {
         assert!(look_at(DVec3::ZERO, DVec3::Y, DVec3::Y).is_err());
         assert!(look_at(DVec3::ZERO, DVec3::ZERO, DVec3::Y).is_err());
-        assert!(look_at(DVec3::ZERO, DVec3::Z, DVec3::ZERO).is_err());
+        // No up: Mitsuba's choice, orthogonal to the view.
+        let m = look_at(DVec3::ZERO, DVec3::Z, DVec3::ZERO).unwrap();
+        assert!(m.y_axis.truncate().dot(DVec3::Z).abs() < 1e-12);
         assert!(rotate(DVec3::ZERO, 10.0).is_err());
     }
 }

@@ -945,10 +945,14 @@ impl FileCtx<'_, '_, '_> {
                 }
                 "lookat" => {
                     self.check_attributes(op, &["origin", "target", "up"])?;
+                    let up = match self.attribute(op, "up")? {
+                        Some(_) => self.vector_attribute(op, "up")?,
+                        None => DVec3::ZERO,
+                    };
                     transform::look_at(
                         self.vector_attribute(op, "origin")?,
                         self.vector_attribute(op, "target")?,
-                        self.vector_attribute(op, "up")?,
+                        up,
                     )
                     .map_err(located)?
                 }

@@ -67,7 +67,9 @@ impl<'s> ShapeSampler<'s> {
         };
         let area = shape.area();
         if !(area > 0.0 && area.is_finite()) {
-            return Err(format!("an area emitter needs a shape of positive area, not {area}"));
+            return Err(format!(
+                "an area emitter needs a shape of positive area, not {area}"
+            ));
         }
         Ok(Self {
             shape,
@@ -129,7 +131,13 @@ impl<'s> ShapeSampler<'s> {
     }
 
     /// Uniform in the cone the sphere subtends from `p`; None from inside it.
-    fn sample_cone(&self, p: DVec3, center: DVec3, radius: f64, u: [f64; 2]) -> Option<ShapeSample> {
+    fn sample_cone(
+        &self,
+        p: DVec3,
+        center: DVec3,
+        radius: f64,
+        u: [f64; 2],
+    ) -> Option<ShapeSample> {
         let cos_max = cone_cos(p, center, radius)?;
         let axis = (center - p).normalize();
         let local = crate::warp::square_to_uniform_cone(u, cos_max);

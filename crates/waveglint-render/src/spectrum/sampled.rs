@@ -38,7 +38,10 @@ impl SampledSpectrum {
     /// If `len` exceeds [`MAX_WAVELENGTHS`].
     #[must_use]
     pub fn from_fn(len: usize, mut f: impl FnMut(usize) -> f64) -> Self {
-        assert!(len <= MAX_WAVELENGTHS, "{len} wavelengths, at most {MAX_WAVELENGTHS}");
+        assert!(
+            len <= MAX_WAVELENGTHS,
+            "{len} wavelengths, at most {MAX_WAVELENGTHS}"
+        );
         let mut values = [0.0; MAX_WAVELENGTHS];
         for (i, v) in values.iter_mut().take(len).enumerate() {
             *v = f(i) as f32;

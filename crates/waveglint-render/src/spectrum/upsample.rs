@@ -50,11 +50,16 @@ impl Upsampler {
         let to_t = |l: &f64| (l - T_CENTRE) / T_HALF;
         let eval_t = wavelengths.values().iter().map(to_t).collect();
         let (weights, fit_t) = match wavelengths {
-            Wavelengths::Spectral(s) => (s.rgb_weights(), s.wavelengths().iter().map(to_t).collect()),
+            Wavelengths::Spectral(s) => {
+                (s.rgb_weights(), s.wavelengths().iter().map(to_t).collect())
+            }
             Wavelengths::Single(_) => {
                 let fine = SpectralSampling::with_spacing(FINE_BINS, BinSpacing::Wavenumber)
                     .expect("64 bins are valid");
-                (fine.rgb_weights(), fine.wavelengths().iter().map(to_t).collect())
+                (
+                    fine.rgb_weights(),
+                    fine.wavelengths().iter().map(to_t).collect(),
+                )
             }
         };
         Self {
@@ -150,8 +155,8 @@ impl Upsampler {
                 }
                 g[p] = -(0..3).map(|j| jac[j][p] * r[j]).sum::<f64>();
             }
-            for p in 0..3 {
-                a[p][p] += damping * a[p][p] + 1e-15;
+            for (p, row) in a.iter_mut().enumerate() {
+                row[p] += damping * row[p] + 1e-15;
             }
             let Some(step) = solve3(a, g) else { break };
             let next = [c[0] + step[0], c[1] + step[1], c[2] + step[2]];
@@ -192,10 +197,11 @@ fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
         }
         a.swap(col, pivot);
         b.swap(col, pivot);
+        let pivot_row = a[col];
         for row in col + 1..3 {
-            let f = a[row][col] / a[col][col];
-            for k in col..3 {
-                a[row][k] -= f * a[col][k];
+            let f = a[row][col] / pivot_row[col];
+            for (x, p) in a[row][col..].iter_mut().zip(&pivot_row[col..]) {
+                *x -= f * p;
             }
             b[row] -= f * b[col];
         }
@@ -233,7 +239,10 @@ mod tests {
                 let s = up.reflectance(rgb);
                 let back = wl.rgb(&s);
                 assert!((back - rgb).abs().max_element() < 1e-6, "{rgb} → {back}");
-                assert!(s.as_slice().iter().all(|&v| (0.0..=1.0).contains(&v)), "{s:?}");
+                assert!(
+                    s.as_slice().iter().all(|&v| (0.0..=1.0).contains(&v)),
+                    "{s:?}"
+                );
             }
             // An illuminant brighter than 1 keeps its colour and scale.
             let light = DVec3::new(3.0, 2.0, 0.5);
@@ -248,8 +257,17 @@ mod tests {
         let up = Upsampler::new(&spectral(8));
         assert_eq!(up.reflectance(DVec3::splat(0.3)).as_slice(), &[0.3f32; 8]);
         let red = DVec3::new(0.8, 0.2, 0.1);
-        let at = |l: f64| Upsampler::new(&Wavelengths::Single(l)).reflectance(red).get(0);
-        assert!(at(0.65) > 0.7 && at(0.45) < 0.2, "{} {}", at(0.65), at(0.45));
+        let at = |l: f64| {
+            Upsampler::new(&Wavelengths::Single(l))
+                .reflectance(red)
+                .get(0)
+        };
+        assert!(
+            at(0.65) > 0.7 && at(0.45) < 0.2,
+            "{} {}",
+            at(0.65),
+            at(0.45)
+        );
         // The fine fit's colour is the target too.
         let fine = SpectralSampling::with_spacing(FINE_BINS, BinSpacing::Wavenumber).unwrap();
         let c = Upsampler::new(&Wavelengths::Single(0.5)).fit(red);
@@ -258,6 +276,11 @@ mod tests {
             .iter()
             .map(|l| sigmoid(poly(c, (l - T_CENTRE) / T_HALF)))
             .collect();
-        assert!((DVec3::from(fine.to_rgb(&values)) - red).abs().max_element() < 1e-8);
+        assert!(
+            (DVec3::from(fine.to_rgb(&values)) - red)
+                .abs()
+                .max_element()
+                < 1e-8
+        );
     }
 }

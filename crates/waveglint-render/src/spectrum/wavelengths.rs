@@ -44,9 +44,9 @@ impl Wavelengths {
                     s.bin_count()
                 )))
             }
-            Wavelengths::Single(l) if !(l.is_finite() && *l > 0.0) => Err(Error::Invalid(
-                format!("wavelength {l} µm is not a positive number"),
-            )),
+            Wavelengths::Single(l) if !(l.is_finite() && *l > 0.0) => Err(Error::Invalid(format!(
+                "wavelength {l} µm is not a positive number"
+            ))),
             _ => Ok(()),
         }
     }

@@ -20,7 +20,12 @@ pub enum Domain {
     /// A square of the projected upper hemisphere's (x, y), centred at `c`
     /// with half-width `h`, in `n × n` bins integrated on `sub × sub` grids.
     /// For narrow lobes.
-    Disc { c: [f64; 2], h: f64, n: usize, sub: usize },
+    Disc {
+        c: [f64; 2],
+        h: f64,
+        n: usize,
+        sub: usize,
+    },
 }
 
 /// The outcome: Pearson's statistic, degrees of freedom, p-value, and the
@@ -179,7 +184,7 @@ fn integrate_bin(domain: Domain, b: usize, pdf: &impl Fn(DVec3) -> f64) -> f64 {
 /// The regularised lower incomplete gamma function P(a, x) (Numerical
 /// Recipes' series and continued fraction), for χ² p-values.
 pub fn gamma_p(a: f64, x: f64) -> f64 {
-    if !(x > 0.0) {
+    if x.is_nan() || x <= 0.0 {
         return 0.0;
     }
     if x.is_infinite() {

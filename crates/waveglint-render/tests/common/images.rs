@@ -11,7 +11,8 @@ pub fn blocks(rgb: &[[f32; 3]], width: usize, b: usize) -> Vec<f64> {
     for y in 0..bh * b {
         for x in 0..bw * b {
             let p = rgb[y * width + x];
-            out[(y / b) * bw + x / b] += (f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2])) / 3.0;
+            out[(y / b) * bw + x / b] +=
+                (f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2])) / 3.0;
         }
     }
     for v in &mut out {
