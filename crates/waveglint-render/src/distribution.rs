@@ -15,11 +15,13 @@ pub struct Distribution1D {
     total: f64,
 }
 
+/// 12 bytes, so that an environment map's table of cells stays small in
+/// cache; f32 keeps probabilities to 1e-7 relative.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Slot {
-    keep: f64,
+    keep: f32,
     alias: u32,
-    pmf: f64,
+    pmf: f32,
 }
 
 impl Distribution1D {
@@ -38,30 +40,30 @@ impl Distribution1D {
         if !(total > 0.0 && total.is_finite()) {
             return None;
         }
-        let mut slots: Vec<Slot> = weights
-            .iter()
-            .enumerate()
-            .map(|(i, &w)| Slot {
-                keep: w / total * n as f64,
-                alias: i as u32,
-                pmf: w / total,
-            })
-            .collect();
-        let (mut small, mut large): (Vec<usize>, Vec<usize>) =
-            (0..n).partition(|&i| slots[i].keep < 1.0);
+        // Vose's construction in f64, stored in f32.
+        let mut keep: Vec<f64> = weights.iter().map(|&w| w / total * n as f64).collect();
+        let mut alias: Vec<u32> = (0..n as u32).collect();
+        let (mut small, mut large): (Vec<usize>, Vec<usize>) = (0..n).partition(|&i| keep[i] < 1.0);
         while let (Some(&s), Some(&l)) = (small.last(), large.last()) {
             small.pop();
-            slots[s].alias = l as u32;
-            slots[l].keep -= 1.0 - slots[s].keep;
-            if slots[l].keep < 1.0 {
+            alias[s] = l as u32;
+            keep[l] -= 1.0 - keep[s];
+            if keep[l] < 1.0 {
                 large.pop();
                 small.push(l);
             }
         }
         // What rounding leaves in either list is kept with certainty.
         for i in small.into_iter().chain(large) {
-            slots[i].keep = 1.0;
+            keep[i] = 1.0;
         }
+        let slots = (0..n)
+            .map(|i| Slot {
+                keep: keep[i] as f32,
+                alias: alias[i],
+                pmf: (weights[i] / total) as f32,
+            })
+            .collect();
         Some(Self { slots, total })
     }
 
@@ -86,7 +88,7 @@ impl Distribution1D {
     /// The probability of item `i`.
     #[must_use]
     pub fn pmf(&self, i: usize) -> f64 {
-        self.slots[i].pmf
+        f64::from(self.slots[i].pmf)
     }
 
     /// The item that `u` ∈ [0, 1) selects, its probability, and a second
@@ -99,16 +101,13 @@ impl Distribution1D {
         let slot = (x as usize).min(n - 1);
         let f = (x - slot as f64).clamp(0.0, 1.0);
         let s = self.slots[slot];
-        let (i, rest) = if f < s.keep {
-            (slot, f / s.keep)
+        let keep = f64::from(s.keep);
+        let (i, rest) = if f < keep {
+            (slot, f / keep)
         } else {
-            (s.alias as usize, (f - s.keep) / (1.0 - s.keep))
+            (s.alias as usize, (f - keep) / (1.0 - keep))
         };
-        (
-            i,
-            self.slots[i].pmf,
-            rest.clamp(0.0, 1.0 - f64::EPSILON / 2.0),
-        )
+        (i, self.pmf(i), rest.clamp(0.0, 1.0 - f64::EPSILON / 2.0))
     }
 }
 

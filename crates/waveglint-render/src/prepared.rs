@@ -3,6 +3,8 @@
 //! queries the integrators share: the first hit along a ray, the shading
 //! point there, and shadow rays.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use glam::{DVec2, DVec3};
 
 use crate::bsdf::{self, PrepareContext};
@@ -31,7 +33,13 @@ pub struct PreparedScene<'s> {
     pub infinite: Vec<usize>,
     /// Offset of ray origins from surfaces, relative to the scene's size.
     epsilon: f64,
+    /// Rays traced, one counter a thread (each on its own cache line).
+    rays: Vec<RayCounter>,
 }
+
+#[repr(align(64))]
+#[derive(Default)]
+struct RayCounter(AtomicU64);
 
 /// A surface point seen along a ray, ready to shade.
 pub struct Shading<'p, 's> {
@@ -93,7 +101,22 @@ impl<'s> PreparedScene<'s> {
             other,
             infinite,
             epsilon: 1e-7 * extent.max(1e-3),
+            rays: (0..rayon::current_num_threads().max(1))
+                .map(|_| RayCounter::default())
+                .collect(),
         })
+    }
+
+    /// Counts one ray on the calling thread's counter.
+    fn count_ray(&self) {
+        let i = rayon::current_thread_index().unwrap_or(0) % self.rays.len();
+        self.rays[i].0.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// The rays traced so far (camera, continuation and shadow rays).
+    #[must_use]
+    pub fn rays_traced(&self) -> u64 {
+        self.rays.iter().map(|c| c.0.load(Ordering::Relaxed)).sum()
     }
 
     /// The nearest surface along `ray` beyond `t_min`; with `skip_emitters`,
@@ -103,6 +126,7 @@ impl<'s> PreparedScene<'s> {
     pub fn intersect(&self, ray: &Ray, skip_emitters: bool) -> Option<SurfaceHit> {
         let mut ray = *ray;
         loop {
+            self.count_ray();
             let hit = self.scene.accel.intersect(&ray, 0.0, f64::INFINITY)?;
             if !(skip_emitters && self.scene.shape_emitter[hit.shape].is_some()) {
                 return Some(hit);
@@ -159,6 +183,7 @@ impl<'s> PreparedScene<'s> {
     /// earlier there).
     #[must_use]
     pub fn unoccluded(&self, p: DVec3, ng: DVec3, wi: DVec3, distance: f64) -> bool {
+        self.count_ray();
         let ray = self.spawn(p, ng, wi);
         if !distance.is_finite() {
             return !self.scene.accel.occluded(&ray, 0.0, f64::INFINITY);

@@ -31,6 +31,24 @@ pub fn samplers(scene: &Scene, settings: &RenderSettings) -> (Sampler, Sampler) 
     (direct, indirect)
 }
 
+/// What a render did: its camera samples (direct and indirect) and the rays
+/// it traced (camera, continuation and shadow rays).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct RenderStats {
+    pub camera_samples: u64,
+    pub rays: u64,
+}
+
+/// [`render_counted`] without the counts.
+pub fn render(
+    scene: &Scene,
+    settings: RenderSettings,
+    crop: Option<Crop>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Image> {
+    Ok(render_counted(scene, settings, crop, progress)?.0)
+}
+
 /// Renders `crop` of `scene`'s frame (the whole frame when `None`):
 /// linear sRGB, the sum of the three components, each also a layer named
 /// as [`COMPONENT_NAMES`]. `progress` is called from worker threads with the
@@ -38,12 +56,12 @@ pub fn samplers(scene: &Scene, settings: &RenderSettings) -> (Sampler, Sampler) 
 /// the scene, the settings and its own coordinates, so the image is the same
 /// whatever the thread count, and crops of a frame reassemble into it
 /// exactly.
-pub fn render(
+pub fn render_counted(
     scene: &Scene,
     settings: RenderSettings,
     crop: Option<Crop>,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<Image> {
+) -> Result<(Image, RenderStats)> {
     let crop = crop.unwrap_or(scene.film.full());
     scene.film.check(crop)?;
     let ps = PreparedScene::new(scene, &settings)?;
@@ -138,5 +156,16 @@ pub fn render(
             }
         }
     }
-    Ok(image)
+    let pixels = u64::from(crop.width) * u64::from(crop.height);
+    let per_pixel = u64::from(if do_direct { direct.sample_count() } else { 0 })
+        + u64::from(if do_indirect {
+            indirect.sample_count()
+        } else {
+            0
+        });
+    let stats = RenderStats {
+        camera_samples: pixels * per_pixel,
+        rays: ps.rays_traced(),
+    };
+    Ok((image, stats))
 }

@@ -31,6 +31,9 @@ pub struct BenchArgs {
     /// Instead: Table 1 for the Patch scene: render it geometric, single-wavelength and spectral
     #[arg(long)]
     pub scene: bool,
+    /// Instead: path-tracing throughput on a scene of standard plugins, against Mitsuba 3 (python3 with mitsuba) in the same run
+    #[arg(long, conflicts_with = "scene")]
+    pub mitsuba: bool,
     /// Width of the Table 1 renders (height 9/16 of it)
     #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(8..=8192))]
     pub scene_width: u32,
@@ -43,6 +46,9 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     println!("machine: {}", machine());
     if a.scene {
         return table1(&a);
+    }
+    if a.mitsuba {
+        return crate::commands::bench_path::run(a.runs);
     }
     println!(
         "figures: median of {} runs unless noted; ratios against the reference measured in this run\n",

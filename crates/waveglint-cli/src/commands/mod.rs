@@ -1,6 +1,7 @@
 //! One file a command.
 
 pub mod bench;
+pub mod bench_path;
 pub mod demo;
 pub mod envmap;
 pub mod eval;

@@ -217,14 +217,17 @@ impl Envmap {
     pub(super) fn prepare(&self, up: &Upsampler) -> EnvmapSpectrum<'_> {
         let map = &*self.map;
         let n = up.len();
-        // Each texel's spectrum, times the scale.
+        // Each texel's spectrum, times the scale; one value a texel for a
+        // grey map (its spectra are flat), so that it stays small in cache.
+        let grey = map.rgb.iter().all(|p| p[0] == p[1] && p[1] == p[2]);
+        let stride = if grey { 1 } else { n };
         let values: Vec<f32> = map
             .rgb
             .par_iter()
             .flat_map_iter(|p| {
                 let s =
                     up.illuminant(DVec3::new(p[0].into(), p[1].into(), p[2].into())) * self.scale;
-                (0..n).map(move |j| s.as_slice()[j])
+                (0..stride).map(move |j| s.as_slice()[j])
             })
             .collect();
         let (w, h) = (map.width, map.height);
@@ -247,6 +250,7 @@ impl Envmap {
             map,
             values,
             n,
+            stride,
             distribution: Distribution2D::new(&cells, w, h - 1),
             to_world: self.to_world,
             to_local: self.to_world.inverse(),
@@ -258,9 +262,10 @@ impl Envmap {
 #[derive(Clone, Debug)]
 pub struct EnvmapSpectrum<'s> {
     map: &'s LatLong,
-    /// K values a texel, row-major.
+    /// `stride` values a texel, row-major: K, or 1 for a grey map.
     values: Vec<f32>,
     n: usize,
+    stride: usize,
     /// None for an all-black map.
     distribution: Option<Distribution2D>,
     to_world: DMat4,
@@ -278,8 +283,8 @@ impl EnvmapSpectrum<'_> {
         let x0 = (x0 as isize).rem_euclid(w as isize) as usize;
         let x1 = (x0 + 1) % w;
         let y0 = y0 as usize;
-        let n = self.n;
-        let at = |x: usize, y: usize| &self.values[(y * w + x) * n..(y * w + x + 1) * n];
+        let k = self.stride;
+        let at = |x: usize, y: usize| &self.values[(y * w + x) * k..(y * w + x + 1) * k];
         let corners = [
             (at(x0, y0), (1.0 - fx) * (1.0 - fy)),
             (at(x1, y0), fx * (1.0 - fy)),
@@ -292,7 +297,8 @@ impl EnvmapSpectrum<'_> {
                 *s += weight * t;
             }
         }
-        SampledSpectrum::from_fn(n, |j| f64::from(sum[j]))
+        let grey = k == 1;
+        SampledSpectrum::from_fn(self.n, |j| f64::from(sum[if grey { 0 } else { j }]))
     }
 
     /// (u, v) of a world direction.
@@ -307,6 +313,14 @@ impl EnvmapSpectrum<'_> {
     pub fn eval(&self, d: DVec3) -> SampledSpectrum {
         let (u, v) = self.uv_of(d);
         self.at_uv(u, v)
+    }
+
+    /// [`EnvmapSpectrum::eval`] and [`EnvmapSpectrum::pdf_direction`] at
+    /// once, sharing the direction's texture coordinates.
+    #[must_use]
+    pub fn eval_pdf(&self, d: DVec3) -> (SampledSpectrum, f64) {
+        let (u, v) = self.uv_of(d);
+        (self.at_uv(u, v), self.pdf_uv(u, v))
     }
 
     /// A direction drawn by luminance × sin θ.
@@ -336,10 +350,15 @@ impl EnvmapSpectrum<'_> {
     /// The density of [`EnvmapSpectrum::sample_direction`] at world direction `d`.
     #[must_use]
     pub fn pdf_direction(&self, d: DVec3) -> f64 {
+        let (u, v) = self.uv_of(d);
+        self.pdf_uv(u, v)
+    }
+
+    /// The density per solid angle at texture coordinates (u, v).
+    fn pdf_uv(&self, u: f64, v: f64) -> f64 {
         let Some(dist) = &self.distribution else {
             return 0.0;
         };
-        let (u, v) = self.uv_of(d);
         let w = self.map.width as f64;
         let cu = u - 0.5 / w;
         let sin_t = (PI * v).sin();

@@ -185,4 +185,15 @@ impl Prepared<'_> {
             _ => None,
         }
     }
+
+    /// [`Prepared::eval_infinite`] and the density of sampling `d`
+    /// ([`Prepared::pdf_direction`]), for a ray that escaped the scene.
+    #[must_use]
+    pub fn eval_infinite_pdf(&self, d: DVec3) -> Option<(SampledSpectrum, f64)> {
+        match self {
+            Prepared::Constant(e) => Some((e.eval(), constant::ConstantSpectrum::pdf_direction())),
+            Prepared::Envmap(e) => Some(e.eval_pdf(d)),
+            _ => None,
+        }
+    }
 }

@@ -121,7 +121,7 @@ impl Direct {
                     power_heuristic(bs.pdf * frac_b, emitter_pdf / n_other * frac_e)
                 }
             };
-            match ps.scene.accel.intersect(&next, 0.0, f64::INFINITY) {
+            match ps.intersect(&next, false) {
                 Some(h) => {
                     if let Some(i) = ps.emitter_at(&h) {
                         let e = &ps.emitters[i];
@@ -132,9 +132,8 @@ impl Direct {
                 }
                 None => {
                     for &i in &ps.infinite {
-                        let e = &ps.emitters[i];
-                        if let Some(l) = e.eval_infinite(wi) {
-                            other += weight * l * mis(e.pdf_direction(p, wi, None));
+                        if let Some((l, pdf)) = ps.emitters[i].eval_infinite_pdf(wi) {
+                            other += weight * l * mis(pdf);
                         }
                     }
                 }

@@ -73,12 +73,9 @@ impl Path {
             let Some(hit) = hit else {
                 if !(depth == 0 && self.hide_emitters) {
                     for &i in &ps.infinite {
-                        let e = &ps.emitters[i];
-                        let Some(l) = e.eval_infinite(ray.d) else {
-                            continue;
-                        };
-                        let pdf = prev.map_or(0.0, |(p, _)| e.pdf_direction(p, ray.d, None));
-                        other += beta * l * mis(pdf);
+                        if let Some((l, pdf)) = ps.emitters[i].eval_infinite_pdf(ray.d) {
+                            other += beta * l * mis(pdf);
+                        }
                     }
                 }
                 break;
