@@ -368,3 +368,36 @@ impl EnvmapSpectrum<'_> {
         dist.pdf([cu - cu.floor(), v]) / (2.0 * PI * PI * sin_t)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A Radiance `.hdr` (RGBE, 8-bit mantissas) and a float EXR of the same
+    /// map load to the same texels, to RGBE's precision.
+    #[test]
+    fn hdr_and_exr_files_load_alike() {
+        let dir = tempfile::tempdir().unwrap();
+        let map = crate::emitter::studio::studio(16);
+        let exr = dir.path().join("m.exr");
+        map.write_exr(&exr).unwrap();
+        let hdr = dir.path().join("m.hdr");
+        let pixels: Vec<image::Rgb<f32>> = map.rgb.iter().map(|p| image::Rgb(*p)).collect();
+        let file = std::fs::File::create(&hdr).unwrap();
+        image::codecs::hdr::HdrEncoder::new(file)
+            .encode(&pixels, map.width, map.height)
+            .unwrap();
+        let (a, b) = (LatLong::load(&exr).unwrap(), LatLong::load(&hdr).unwrap());
+        assert_eq!(a, map);
+        assert_eq!((b.width, b.height), (16, 8));
+        for (p, q) in a.rgb.iter().zip(&b.rgb) {
+            for c in 0..3 {
+                assert!((p[c] - q[c]).abs() <= 0.01 * p[c], "{p:?} vs {q:?}");
+            }
+        }
+        // Not an image, and an unknown extension.
+        std::fs::write(dir.path().join("x.hdr"), b"not an image").unwrap();
+        assert!(LatLong::load(&dir.path().join("x.hdr")).is_err());
+        assert!(LatLong::load(&dir.path().join("x.png")).is_err());
+    }
+}
