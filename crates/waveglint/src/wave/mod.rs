@@ -13,6 +13,7 @@ mod brute;
 mod fft;
 mod gabor;
 mod hierarchy;
+pub mod kernel_lobe;
 pub(crate) mod lanes;
 mod pruned;
 mod query;
@@ -20,6 +21,7 @@ mod separable;
 
 pub use fft::FFT_SPACING;
 pub use hierarchy::{Hierarchy, BLOCK};
+pub use kernel_lobe::KernelLobe;
 pub use query::{Query, WaveSettings, CUT_SIGMAS};
 
 use std::borrow::Cow;

@@ -1,0 +1,735 @@
+//! The Gaussian-only lobe of the Gabor kernels (paper §5, "Importance
+//! sampling"), the renderer's BSDF for indirect light on wave surfaces.
+//!
+//! Dropping the cross terms of `|Σ_k T_k|²` leaves the incoherent sum
+//! `Σ_k |T_k|²`, a mixture of Gaussians in ψ̄ (docs/kernel-lobe.md derives
+//! it). [`KernelLobe`] is that mixture, normalised, cut at three standard
+//! deviations in position and in direction, defined so that its sampler and
+//! its density agree to rounding:
+//!
+//! - one kernel per texel `k = (r, c)` of the tiled plane, centre
+//!   `m_k = ((c + ½)l, (r + ½)l)`, slope `H'_k` = [`Heightfield::slope`] of
+//!   texel `(r mod H, c mod W)` (held as f32), `σ_k = l/2`;
+//! - position weights `P_k = Px(c) Py(r)`: the Gaussian of standard deviation
+//!   `σ_p = σ_c/√2` about x_c (`P_k ∝ w_k²`) integrated over the texel's part
+//!   of the square `Q = {s : |s − x_c|_∞ ≤ 3σ_p}`, normalised over Q;
+//! - given k, ψ̄ is Gaussian about `−ξ3 H'_k` with standard deviation
+//!   `s_d = λ/(2√2 π σ_k)` in each axis, truncated to the disc
+//!   `|ψ̄ + ξ3 H'_k| ≤ 3 s_d`;
+//! - `ξ3` is the model's at the mirror direction, `c_o = c_i`: 2 for OHS and
+//!   R-OHS, `2c_i` for GHS, R-GHS and Kirchhoff (whose true ξ3 = c_i + c_o
+//!   depends on ω_o; MIS or the weight absorbs the difference);
+//! - `ω_o.xy = ψ̄ − ω_i.xy`; a ψ̄ with `|ω_o.xy| ≥ 1` lies below the horizon
+//!   and its mass is lost, like absorbed light.
+//!
+//! The density `p(ψ̄) = Σ_k P_k T(ψ̄ + ξ3 H'_k)`, with
+//! `T(d) = exp(−|d|²/2s_d²) / (2π s_d² (1 − e^{−9/2}))` for `|d| ≤ 3 s_d`
+//! and 0 beyond, is per unit ψ̄ area, which is per unit projected solid angle
+//! of ω_o (`dψ̄ = cos θ_o dω_o`). The lobe's BRDF is `f(ω_i, ω_o) = p(ψ̄)`
+//! in 1/sr, its pdf per solid angle `p(ψ̄) cos θ_o`, and a sample's weight
+//! `f cos θ_o / pdf` is exactly 1: the paper's "sampling weight of 1".
+//!
+//! [`KernelLobe::density`] skips whole 8×8 blocks of the tile whose slope box,
+//! mapped by `−ξ3` and grown by `3 s_d`, misses ψ̄; its oracle is
+//! [`KernelLobe::density_brute`], every kernel of Q with slopes read afresh
+//! from the heightfield. The pruning is exact: a skipped block's terms would
+//! each have been 0 (the box test rounds as the terms do).
+
+use std::cell::RefCell;
+use std::f64::consts::{PI, SQRT_2, TAU};
+
+use rayon::prelude::*;
+
+use super::hierarchy::BLOCK;
+use super::lanes::{round_f64, Simd};
+use super::query::{WaveSettings, CUT_SIGMAS};
+use crate::error::{Error, Result};
+use crate::heightfield::Heightfield;
+use crate::optics::{Direction, Model};
+
+/// The most kernels [`KernelLobe`] takes along one side of Q (`6σ_p/l + 1`):
+/// a larger σ_c is refused rather than allocated for on every call.
+pub const MAX_KERNELS_PER_SIDE: usize = 4096;
+
+/// The Gaussian-only lobe of one heightfield's Gabor kernels (see the module
+/// documentation and docs/kernel-lobe.md for its definition).
+///
+/// ```
+/// use waveglint::heightfield::Isotropic;
+/// use waveglint::optics::Direction;
+/// use waveglint::wave::{KernelLobe, WaveSettings};
+/// let hf = Isotropic::default().generate(64, 64, 1.0, 1)?;
+/// let lobe = KernelLobe::new(&hf, WaveSettings::default())?;
+/// let wi = Direction::from_xy(0.3, 0.1)?;
+/// let wo = lobe.sample([20.0, 30.0], wi, 0.5, [0.3, 0.6, 0.2, 0.9]).unwrap();
+/// // BRDF f = p(ψ̄) in 1/sr, pdf per solid angle p(ψ̄) cos θ_o: weight 1.
+/// let f = lobe.density([20.0, 30.0], wi, wo, 0.5);
+/// assert!(f > 0.0);
+/// assert!((f - lobe.density_brute([20.0, 30.0], wi, wo, 0.5)).abs() <= 1e-12 * f);
+/// # Ok::<(), waveglint::Error>(())
+/// ```
+pub struct KernelLobe<'a> {
+    hf: &'a Heightfield,
+    settings: WaveSettings,
+    /// `H'_k` of every texel, row-major: [`Heightfield::slope`] as f32.
+    slopes: Vec<[f32; 2]>,
+    /// Per 8×8 block of the tile, row-major, the box
+    /// `[min H'x, max H'x, min H'y, max H'y]` of its slopes.
+    boxes: Vec<[f64; 4]>,
+    /// Blocks per row of the tile.
+    blocks_across: usize,
+    /// `1 − e^{−9/2}`: the mass of a 2-D Gaussian within 3 standard deviations.
+    disc_mass: f64,
+}
+
+impl<'a> KernelLobe<'a> {
+    /// The lobe of `hf`'s kernels with `settings` (model and σ_c): tabulates
+    /// every texel's slope (8 bytes a texel) and every block's slope box.
+    /// Fails unless σ_c is a positive number with at most
+    /// [`MAX_KERNELS_PER_SIDE`] kernels across Q.
+    pub fn new(hf: &'a Heightfield, settings: WaveSettings) -> Result<Self> {
+        settings.validate()?;
+        let side = 2.0 * CUT_SIGMAS * settings.coherence / SQRT_2 / hf.texel() + 1.0;
+        if side > MAX_KERNELS_PER_SIDE as f64 {
+            return Err(Error::invalid(format!(
+                "coherence σ_c = {} µm spans {side:.0} kernels of {} µm across the lobe's square; at most {MAX_KERNELS_PER_SIDE} are supported",
+                settings.coherence,
+                hf.texel()
+            )));
+        }
+        let (w, h) = (hf.width(), hf.height());
+        let slopes: Vec<[f32; 2]> = (0..w * h)
+            .into_par_iter()
+            .map(|k| kernel_slope(hf, k / w, k % w))
+            .collect();
+        let blocks_across = w.div_ceil(BLOCK);
+        let boxes = (0..blocks_across * h.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let (r0, c0) = ((b / blocks_across) * BLOCK, (b % blocks_across) * BLOCK);
+                let mut bx = [
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                ];
+                for r in r0..(r0 + BLOCK).min(h) {
+                    for s in &slopes[r * w + c0..r * w + (c0 + BLOCK).min(w)] {
+                        let (x, y) = (f64::from(s[0]), f64::from(s[1]));
+                        bx = [bx[0].min(x), bx[1].max(x), bx[2].min(y), bx[3].max(y)];
+                    }
+                }
+                bx
+            })
+            .collect();
+        Ok(Self {
+            hf,
+            settings,
+            slopes,
+            boxes,
+            blocks_across,
+            disc_mass: -(-0.5 * CUT_SIGMAS * CUT_SIGMAS).exp_m1(),
+        })
+    }
+
+    /// The surface.
+    #[must_use]
+    pub fn heightfield(&self) -> &Heightfield {
+        self.hf
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &WaveSettings {
+        &self.settings
+    }
+
+    /// ω_o drawn from the lobe at x_c = `center` (µm, anywhere in the plane)
+    /// for ω_i = `incident` and λ = `wavelength` (µm), from four uniform
+    /// numbers in [0, 1): `u[0]` picks the column and `u[1]` the row of the
+    /// kernel by the discrete CDFs of Px and Py; `u[2]` the radius
+    /// `|ψ̄ + ξ3 H'_k| = s_d √(−2 ln(1 − u₂(1 − e^{−9/2})))` (the truncated
+    /// Rayleigh CDF inverted) and `u[3]` its angle `2π u₃`. Its density is
+    /// [`KernelLobe::density`] per unit projected solid angle.
+    ///
+    /// `None` when ω_o falls below the horizon (`|ω_o.xy| ≥ 1`, mass lost),
+    /// and for invalid input: a non-finite centre, λ not a positive number,
+    /// ω_i not above the surface, a `u` outside [0, 1).
+    #[must_use]
+    pub fn sample(
+        &self,
+        center: [f64; 2],
+        incident: Direction,
+        wavelength: f64,
+        u: [f64; 4],
+    ) -> Option<Direction> {
+        if !u.iter().all(|v| (0.0..1.0).contains(v)) {
+            return None;
+        }
+        let q = self.frame(center, incident, wavelength)?;
+        let (row, col) = SCRATCH.with_borrow_mut(|s| {
+            s.fill(self, &q);
+            (pick(&s.rows, u[1]), pick(&s.cols, u[0]))
+        });
+        let (r, c) = q.wrap(self.hf, row, col);
+        let slope = self.slopes[r * self.hf.width() + c];
+        let rho = q.sd * (-2.0 * (-u[2] * self.disc_mass).ln_1p()).sqrt();
+        let (sin, cos) = (TAU * u[3]).sin_cos();
+        let psi = [
+            rho * cos - q.xi3 * f64::from(slope[0]),
+            rho * sin - q.xi3 * f64::from(slope[1]),
+        ];
+        Direction::in_disc(psi[0] - incident.x, psi[1] - incident.y)
+    }
+
+    /// `p(ψ̄) = Σ_k P_k T(ψ̄ + ξ3 H'_k)` for ψ̄ = xy of ω_i + ω_o, per unit ψ̄
+    /// area (per unit projected solid angle of ω_o): the lobe's BRDF
+    /// `f(ω_i, ω_o)` in 1/sr at x_c = `center` (µm) and λ = `wavelength` (µm).
+    /// 8×8 blocks whose slope box, mapped by `−ξ3` and grown by `3 s_d`,
+    /// misses ψ̄ are skipped; equal to [`KernelLobe::density_brute`] to
+    /// rounding. 0 for invalid input (a non-finite centre, λ not a positive
+    /// number, a direction not above the surface).
+    #[must_use]
+    pub fn density(
+        &self,
+        center: [f64; 2],
+        incident: Direction,
+        outgoing: Direction,
+        wavelength: f64,
+    ) -> f64 {
+        let Some(w) = self.window(center, incident, outgoing, wavelength) else {
+            return 0.0;
+        };
+        SCRATCH.with_borrow_mut(|s| {
+            s.fill(self, &w.frame);
+            s.fill_runs(self, &w.frame);
+            let total = match Simd::detect() {
+                // SAFETY: `Simd::detect` reports only what the CPU runs.
+                #[cfg(target_arch = "x86_64")]
+                Simd::Avx512 => unsafe { self.sum_avx512(&w, s) },
+                #[cfg(target_arch = "x86_64")]
+                Simd::Avx2 => unsafe { self.sum_avx2(&w, s) },
+                _ => self.sum::<false>(&w, s),
+            };
+            total * w.norm(self.disc_mass)
+        })
+    }
+
+    /// [`KernelLobe::sum`] compiled for AVX-512 with FMA: a block row is one vector.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq")]
+    unsafe fn sum_avx512(&self, w: &Window, s: &Scratch) -> f64 {
+        self.sum::<true>(w, s)
+    }
+
+    /// [`KernelLobe::sum`] compiled for AVX2 with FMA: a block row is two vectors.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sum_avx2(&self, w: &Window, s: &Scratch) -> f64 {
+        self.sum::<true>(w, s)
+    }
+
+    /// `Σ_k P_k exp(−|ψ̄ + ξ3 H'_k|²/2s_d²)` over the blocks that
+    /// [`Window::misses`] keeps, one block row at a time
+    /// ([`Window::accumulate`]); `FMA` where the caller is compiled with it.
+    #[inline(always)]
+    fn sum<const FMA: bool>(&self, w: &Window, s: &Scratch) -> f64 {
+        let width = self.hf.width();
+        let mut total = 0.0;
+        for (ry, r0, ny) in runs(w.frame.first[1], s.rows.len(), self.hf.height(), BLOCK) {
+            let boxes = &self.boxes[(r0 / BLOCK) * self.blocks_across..];
+            for run in &s.col_runs {
+                if w.misses(&boxes[run.col / BLOCK]) {
+                    continue;
+                }
+                let mut acc = [0.0; BLOCK];
+                for (i, &py) in s.rows[ry..ry + ny].iter().enumerate() {
+                    let line = &self.slopes[(r0 + i) * width + run.col..];
+                    let mut pad = [[0.0; 2]; BLOCK];
+                    let slopes = match line.first_chunk() {
+                        Some(full) if run.len == BLOCK => full,
+                        _ => {
+                            pad[..run.len].copy_from_slice(&line[..run.len]);
+                            &pad
+                        }
+                    };
+                    w.accumulate::<FMA>(&mut acc, py, &run.px, slopes);
+                }
+                total += acc.iter().sum::<f64>();
+            }
+        }
+        total
+    }
+
+    /// [`KernelLobe::density`] by its definition: every kernel of Q, no
+    /// pruning, each slope read from [`Heightfield::slope`] rather than the
+    /// table. The oracle of the pruning.
+    #[must_use]
+    pub fn density_brute(
+        &self,
+        center: [f64; 2],
+        incident: Direction,
+        outgoing: Direction,
+        wavelength: f64,
+    ) -> f64 {
+        let Some(w) = self.window(center, incident, outgoing, wavelength) else {
+            return 0.0;
+        };
+        SCRATCH.with_borrow_mut(|s| {
+            s.fill(self, &w.frame);
+            let mut total = 0.0;
+            for (i, py) in s.rows.iter().enumerate() {
+                for (j, px) in s.cols.iter().enumerate() {
+                    let (r, c) = w.frame.wrap(self.hf, i, j);
+                    total += py * px * w.term::<false>(w.d2(kernel_slope(self.hf, r, c)));
+                }
+            }
+            total * w.norm(self.disc_mass)
+        })
+    }
+
+    /// The per-query quantities of x_c, ω_i and λ; `None` for invalid input.
+    fn frame(&self, center: [f64; 2], incident: Direction, wavelength: f64) -> Option<Frame> {
+        let valid = center.iter().all(|v| v.is_finite())
+            && wavelength.is_finite()
+            && wavelength > 0.0
+            && above(incident);
+        if !valid {
+            return None;
+        }
+        let l = self.hf.texel();
+        let extent = self.hf.extent();
+        // Local coordinates stay small: x_c moved into the base tile.
+        let local = [
+            center[0].rem_euclid(extent[0]),
+            center[1].rem_euclid(extent[1]),
+        ];
+        let sigma_p = self.settings.coherence / SQRT_2;
+        let half = CUT_SIGMAS * sigma_p;
+        Some(Frame {
+            local,
+            sigma_p,
+            first: [
+                ((local[0] - half) / l).floor() as isize,
+                ((local[1] - half) / l).floor() as isize,
+            ],
+            xi3: lobe_xi3(self.settings.model, incident.z),
+            // σ_k = l/2: s_d = λ/(2√2 π σ_k) = λ/(√2 π l).
+            sd: wavelength / (SQRT_2 * PI * l),
+        })
+    }
+
+    /// [`KernelLobe::frame`] with ψ̄; `None` for invalid input.
+    fn window(
+        &self,
+        center: [f64; 2],
+        incident: Direction,
+        outgoing: Direction,
+        wavelength: f64,
+    ) -> Option<Window> {
+        if !above(outgoing) {
+            return None;
+        }
+        let frame = self.frame(center, incident, wavelength)?;
+        let sd = frame.sd;
+        Some(Window {
+            psi: [incident.x + outgoing.x, incident.y + outgoing.y],
+            cut2: (CUT_SIGMAS * sd) * (CUT_SIGMAS * sd),
+            inv_2s2: 0.5 / (sd * sd),
+            frame,
+        })
+    }
+}
+
+/// ξ3 of the lobe: the model's at the mirror direction (c_o = c_i), so 2 for
+/// OHS and R-OHS and `2c_i` for GHS, R-GHS and Kirchhoff.
+#[must_use]
+fn lobe_xi3(model: Model, ci: f64) -> f64 {
+    model.xi3(ci, ci)
+}
+
+/// `H'_k` of texel (r, c) of the tile: [`Heightfield::slope`], as f32.
+fn kernel_slope(hf: &Heightfield, r: usize, c: usize) -> [f32; 2] {
+    let s = hf.slope(r as isize, c as isize);
+    [s[0] as f32, s[1] as f32]
+}
+
+/// Whether `d` is a finite direction above the surface.
+fn above(d: Direction) -> bool {
+    d.x.is_finite() && d.y.is_finite() && d.z.is_finite() && d.z > 0.0
+}
+
+/// What a query's x_c, ω_i and λ fix.
+struct Frame {
+    /// x_c moved into the base tile, µm.
+    local: [f64; 2],
+    /// σ_p = σ_c/√2, µm.
+    sigma_p: f64,
+    /// Unwrapped column and row of the first texel that meets Q.
+    first: [isize; 2],
+    xi3: f64,
+    /// s_d, the directional standard deviation in ψ̄.
+    sd: f64,
+}
+
+impl Frame {
+    /// Texel (r, c) of the tile of the `i`-th row and `j`-th column of Q.
+    fn wrap(&self, hf: &Heightfield, i: usize, j: usize) -> (usize, usize) {
+        (
+            (self.first[1] + i as isize).rem_euclid(hf.height() as isize) as usize,
+            (self.first[0] + j as isize).rem_euclid(hf.width() as isize) as usize,
+        )
+    }
+}
+
+/// A [`Frame`] with ψ̄: what the density's terms need.
+struct Window {
+    frame: Frame,
+    psi: [f64; 2],
+    /// (3 s_d)²: the directional cut.
+    cut2: f64,
+    /// 1/(2 s_d²).
+    inv_2s2: f64,
+}
+
+impl Window {
+    /// `|d|²` for `d = ψ̄ + ξ3 H'_k`.
+    #[inline(always)]
+    fn d2(&self, slope: [f32; 2]) -> f64 {
+        let dx = offset(self.psi[0], self.frame.xi3, f64::from(slope[0]));
+        let dy = offset(self.psi[1], self.frame.xi3, f64::from(slope[1]));
+        dx * dx + dy * dy
+    }
+
+    /// `exp(−|d|²/2s_d²)`, 0 beyond `|d| = 3 s_d` (branch-free: the
+    /// exponential is computed and then dropped).
+    #[inline(always)]
+    fn term<const FMA: bool>(&self, d2: f64) -> f64 {
+        let t = exp_neg::<FMA>(-d2 * self.inv_2s2);
+        if d2 <= self.cut2 {
+            t
+        } else {
+            0.0
+        }
+    }
+
+    /// `acc[j] += py px[j] term(d2(slopes[j]))` for one row of a block, lane
+    /// by lane so that the compiler keeps the row in one vector (two with
+    /// AVX2); the rows of a block are independent, so their exponentials overlap.
+    #[inline(always)]
+    fn accumulate<const FMA: bool>(
+        &self,
+        acc: &mut [f64; BLOCK],
+        py: f64,
+        px: &[f64; BLOCK],
+        slopes: &[[f32; 2]; BLOCK],
+    ) {
+        for j in 0..BLOCK {
+            acc[j] += py * px[j] * self.term::<FMA>(self.d2(slopes[j]));
+        }
+    }
+
+    /// Whether every term of a block with slope box `b` is 0. ψ̄ + ξ3 H' is
+    /// computed by [`offset`] as in [`Window::d2`]; rounding is monotone,
+    /// so each term's |d|² is at least the box's least |d|² as computed here.
+    #[inline]
+    fn misses(&self, b: &[f64; 4]) -> bool {
+        let gap = |psi: f64, lo: f64, hi: f64| {
+            let (lo, hi) = (
+                offset(psi, self.frame.xi3, lo),
+                offset(psi, self.frame.xi3, hi),
+            );
+            if lo > 0.0 {
+                lo
+            } else if hi < 0.0 {
+                -hi
+            } else {
+                0.0
+            }
+        };
+        let gx = gap(self.psi[0], b[0], b[1]);
+        let gy = gap(self.psi[1], b[2], b[3]);
+        gx * gx + gy * gy > self.cut2
+    }
+
+    /// `1/(2π s_d² (1 − e^{−9/2}))`, the normalisation of T.
+    fn norm(&self, disc_mass: f64) -> f64 {
+        1.0 / (TAU * self.frame.sd * self.frame.sd * disc_mass)
+    }
+}
+
+/// `ψ + ξ3 h`: one coordinate of `d = ψ̄ + ξ3 H'_k`, monotone in h for ξ3 > 0.
+#[inline(always)]
+fn offset(psi: f64, xi3: f64, h: f64) -> f64 {
+    psi + xi3 * h
+}
+
+/// e^x for x ∈ [−5, 0] (the terms' exponents lie in [−9/2, 0]), branch-free
+/// so that it vectorises: `x = n ln 2 + r` with n an integer and
+/// |r| ≤ ½ ln 2 (Cody–Waite, ln 2 in two parts), the Taylor series of e^r to
+/// degree 13 (truncation below 1e-17) by Estrin's scheme, whose products
+/// overlap, and 2^n set in the exponent bits: within 5e-16 relative of
+/// `f64::exp` (tested). With `FMA` each a·b + c is
+/// one fused operation (callers compiled for AVX2 or AVX-512; elsewhere
+/// `mul_add` is a slow library call): results differ by an ulp or so.
+#[inline(always)]
+fn exp_neg<const FMA: bool>(x: f64) -> f64 {
+    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let x = x.max(-5.0).min(0.0);
+    let n = round_f64(x * std::f64::consts::LOG2_E);
+    let r = madd(n, -LN2_LO, madd(n, -LN2_HI, x));
+    let c = &INV_FACTORIAL;
+    let pair = |k: usize| madd(c[k + 1], r, c[k]);
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let low = madd(madd(pair(6), r2, pair(4)), r4, madd(pair(2), r2, pair(0)));
+    let high = madd(pair(12), r4, madd(pair(10), r2, pair(8)));
+    let p = madd(high, r4 * r4, low);
+    let two_n = f64::from_bits((n + TWO_52_PLUS_BIAS).to_bits() << 52);
+    p * two_n
+}
+
+/// 1/k! for k = 0..=13.
+const INV_FACTORIAL: [f64; 14] = [
+    1.0,
+    1.0,
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40_320.0,
+    1.0 / 362_880.0,
+    1.0 / 3_628_800.0,
+    1.0 / 39_916_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 6_227_020_800.0,
+];
+
+/// 2⁵² + 1023: adding it to an integer n ∈ [−1022, 0] leaves n + 1023 in the
+/// low mantissa bits, which a shift by 52 moves into the exponent: 2^n.
+const TWO_52_PLUS_BIAS: f64 = 4_503_599_627_371_519.0;
+
+/// Per-thread buffers of the position weights, reused from call to call.
+#[derive(Default)]
+struct Scratch {
+    cols: Vec<f64>,
+    rows: Vec<f64>,
+    /// Q's columns in runs within blocks of the tile, for [`KernelLobe::sum`].
+    col_runs: Vec<ColumnRun>,
+}
+
+/// Consecutive columns of Q in one block of the tile.
+struct ColumnRun {
+    /// The tile's column of the first.
+    col: usize,
+    len: usize,
+    /// Their weights Px, then zeros up to a block's width.
+    px: [f64; BLOCK],
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+impl Scratch {
+    /// Px and Py of the query (see [`axis_weights`]).
+    fn fill(&mut self, lobe: &KernelLobe, q: &Frame) {
+        let l = lobe.hf.texel();
+        axis_weights(&mut self.cols, q.local[0], q.first[0], q.sigma_p, l);
+        axis_weights(&mut self.rows, q.local[1], q.first[1], q.sigma_p, l);
+    }
+
+    /// The column runs of Q, after [`Scratch::fill`].
+    fn fill_runs(&mut self, lobe: &KernelLobe, q: &Frame) {
+        self.col_runs.clear();
+        for (j, col, len) in runs(q.first[0], self.cols.len(), lobe.hf.width(), BLOCK) {
+            let mut px = [0.0; BLOCK];
+            px[..len].copy_from_slice(&self.cols[j..j + len]);
+            self.col_runs.push(ColumnRun { col, len, px });
+        }
+    }
+}
+
+/// Px(c) for c = `first`, `first` + 1, … into `out`: the normal density of
+/// standard deviation σ_p about x integrated over `[c l, (c + 1) l] ∩
+/// [x − 3σ_p, x + 3σ_p]`, a difference of [`erf_within_cut`] at the two
+/// ends, normalised to sum to 1.
+fn axis_weights(out: &mut Vec<f64>, x: f64, first: isize, sigma_p: f64, l: f64) {
+    let half = CUT_SIGMAS * sigma_p;
+    let (lo, hi) = (x - half, x + half);
+    let scale = 1.0 / (SQRT_2 * sigma_p);
+    // Texels c = first … first + n − 1 start below hi; n + 1 boundaries.
+    let mut n = 0;
+    while ((first + n as isize) as f64) * l < hi {
+        n += 1;
+    }
+    out.clear();
+    out.extend((0..=n).map(|j| (((first + j as isize) as f64 * l).clamp(lo, hi) - x) * scale));
+    for t in out.iter_mut() {
+        *t = erf_within_cut(*t);
+    }
+    for j in 0..n {
+        out[j] = out[j + 1] - out[j];
+    }
+    out.truncate(n);
+    let sum: f64 = out.iter().sum();
+    for w in out.iter_mut() {
+        *w /= sum;
+    }
+}
+
+/// erf(x) for |x| ≤ 3/√2, the cut at 3σ (within 1e-15 there, tested against
+/// libm): x·P(x²) with P of degree 18 interpolating erf(√y)/√y at the
+/// Chebyshev nodes of y ∈ [0, 9/2]. A polynomial, so the boundaries of a
+/// query's texels are evaluated in vectors.
+#[inline(always)]
+fn erf_within_cut(x: f64) -> f64 {
+    let y = x * x;
+    let mut p = ERF_COEFFICIENTS[18];
+    for c in ERF_COEFFICIENTS[..18].iter().rev() {
+        p = p * y + c;
+    }
+    x * p
+}
+
+/// The coefficients of [`erf_within_cut`]'s P, ascending.
+#[allow(clippy::excessive_precision)]
+const ERF_COEFFICIENTS: [f64; 19] = [
+    1.1283791670955126,
+    -0.3761263890318374,
+    0.1128379167095486,
+    -0.026866170645103018,
+    0.005223977625283747,
+    -0.0008548327018019763,
+    0.00012055332857944764,
+    -1.4925648373064199e-05,
+    1.6462091136526183e-06,
+    -1.636564111853983e-07,
+    1.4805832854738872e-08,
+    -1.2283551581225095e-09,
+    9.394790524765668e-11,
+    -6.624676407738055e-12,
+    4.25545939693629e-13,
+    -2.401855206703438e-14,
+    1.1040958323888752e-15,
+    -3.586154238619412e-17,
+    5.99965634540391e-19,
+];
+
+/// The index j at which the running sum of `w` first exceeds u ∈ [0, 1)
+/// (the last index if rounding leaves the total below u).
+fn pick(w: &[f64], u: f64) -> usize {
+    let mut acc = 0.0;
+    for (j, p) in w.iter().enumerate() {
+        acc += p;
+        if u < acc {
+            return j;
+        }
+    }
+    w.len() - 1
+}
+
+/// Runs of consecutive texels of one axis of Q that stay in one block of the
+/// tile: (index into the weights, texel of the tile where the run starts,
+/// length), for the `n` texels from unwrapped index `first` on an axis of
+/// `period` texels.
+fn runs(
+    first: isize,
+    n: usize,
+    period: usize,
+    block: usize,
+) -> impl Iterator<Item = (usize, usize, usize)> {
+    let mut j = 0;
+    std::iter::from_fn(move || {
+        (j < n).then(|| {
+            let t = (first + j as isize).rem_euclid(period as isize) as usize;
+            let len = (block - t % block).min(period - t).min(n - j);
+            let run = (j, t, len);
+            j += len;
+            run
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_cover_the_axis_within_blocks() {
+        for (first, n, period) in [(-5, 44, 1024), (1020, 44, 1024), (-30, 44, 13), (3, 2, 8)] {
+            let mut next = 0;
+            for (j, t, len) in runs(first, n, period, BLOCK) {
+                assert_eq!(j, next);
+                assert!(len > 0);
+                assert_eq!(t, (first + j as isize).rem_euclid(period as isize) as usize);
+                assert_eq!(t / BLOCK, (t + len - 1) / BLOCK, "run crosses a block");
+                assert!(t + len <= period, "run crosses the tile's edge");
+                next += len;
+            }
+            assert_eq!(next, n);
+        }
+    }
+
+    /// The weights are the normal CDF's differences over the texels: for a
+    /// texel wholly inside Q, `(Φ(b) − Φ(a)) / (Φ(3) − Φ(−3))` from erfc.
+    #[test]
+    fn axis_weights_are_normal_cdf_differences() {
+        let (x, sp, l) = (3.3f64, 7.0, 1.0);
+        let first = ((x - 3.0 * sp) / l).floor() as isize;
+        let mut w = Vec::new();
+        axis_weights(&mut w, x, first, sp, l);
+        assert_eq!(w.len(), 43);
+        let phi = |t: f64| 0.5 * libm::erfc(-t / SQRT_2);
+        let total = phi(3.0) - phi(-3.0);
+        for (j, p) in w.iter().enumerate().skip(1).take(41) {
+            let a = ((first + j as isize) as f64 * l - x) / sp;
+            let want = (phi(a + l / sp) - phi(a)) / total;
+            assert!((p - want).abs() < 1e-14, "texel {j}: {p} vs {want}");
+        }
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        assert!(w.iter().all(|&p| p > 0.0));
+    }
+
+    #[test]
+    fn erf_within_cut_matches_libm() {
+        let top = 3.0 / SQRT_2 * (1.0 + 1e-9);
+        let mut worst = 0.0f64;
+        for k in -200_000..=200_000 {
+            let x = top * k as f64 / 200_000.0;
+            worst = worst.max((erf_within_cut(x) - libm::erf(x)).abs());
+        }
+        assert!(worst < 1.5e-15, "worst absolute error {worst:e}");
+    }
+
+    #[test]
+    fn exp_neg_matches_std() {
+        let mut worst = [0.0f64; 2];
+        for k in 0..=500_000 {
+            let x = -5.0 * k as f64 / 500_000.0;
+            let e = x.exp();
+            worst[0] = worst[0].max((exp_neg::<false>(x) - e).abs() / e);
+            worst[1] = worst[1].max((exp_neg::<true>(x) - e).abs() / e);
+        }
+        assert!(
+            worst[0] < 5e-16 && worst[1] < 5e-16,
+            "worst relative errors {worst:?}"
+        );
+        assert_eq!(exp_neg::<false>(0.0), 1.0);
+        assert_eq!(exp_neg::<true>(0.0), 1.0);
+    }
+
+    #[test]
+    fn pick_inverts_the_cdf() {
+        let w = [0.25, 0.5, 0.25];
+        assert_eq!(pick(&w, 0.0), 0);
+        assert_eq!(pick(&w, 0.2499), 0);
+        assert_eq!(pick(&w, 0.25), 1);
+        assert_eq!(pick(&w, 0.7499), 1);
+        assert_eq!(pick(&w, 0.9999), 2);
+    }
+}
