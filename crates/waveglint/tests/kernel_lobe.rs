@@ -350,7 +350,7 @@ fn density_and_rejections_account_for_all_mass() {
             wi,
             lambda,
         };
-        let (mass, _, _) = moments(&lobe, &at, at.support(&hf, model, 10.0), 200);
+        let (mass, _, _) = moments(&lobe, &at, at.support(&hf, model, 10.0), 160);
         let n = 200_000;
         let mut rng = Pcg64::seed_from_u64(k as u64);
         let rejected = (0..n)
@@ -429,7 +429,7 @@ fn flat_surface_is_the_closed_form() {
             wi,
             lambda,
         };
-        let (mass, mean, _) = moments(&lobe, &at, at.support(&hf, model, 7.0), 300);
+        let (mass, mean, _) = moments(&lobe, &at, at.support(&hf, model, 7.0), 200);
         eprintln!("{model}: closed-form mass above the horizon {inside:.5}, quadrature {mass:.5}");
         assert!((mass - inside).abs() < 1e-3, "{model}: {mass} vs {inside}");
         if inside > 0.999_999 {
@@ -552,7 +552,7 @@ fn lobe_moments_match_the_incoherent_sum() {
         // The lobe, by quadrature.
         let at = At { center, wi, lambda };
         let rect = at.support(&hf, Model::Rohs, sigma_c);
-        let (mass, lmean, lcov) = moments(&lobe, &at, rect, 300);
+        let (mass, lmean, lcov) = moments(&lobe, &at, rect, 160);
         let cut_cov = [
             sum_cov[0] - (1.0 - kappa) * var,
             sum_cov[1],
@@ -600,7 +600,7 @@ fn mean_follows_a_tilted_plane() {
         };
         let xi3 = mirror_xi3(model, wi.z);
         let rect = [-wi.x - 0.5, -wi.x + 0.5, -wi.y - 0.5, -wi.y + 0.5];
-        let (mass, mean, _) = moments(&lobe, &at, rect, 250);
+        let (mass, mean, _) = moments(&lobe, &at, rect, 160);
         eprintln!("{model}: mean ψ̄ {mean:?}, want {:?}", [-xi3 * a, -xi3 * b]);
         assert!((mass - 1.0).abs() < 1e-3, "{model}: mass {mass}");
         assert!((mean[0] + xi3 * a).abs() < 1e-4, "{model}: {mean:?}");

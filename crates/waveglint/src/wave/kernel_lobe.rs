@@ -45,7 +45,7 @@ use super::lanes::{round_f64, Simd};
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
 use crate::heightfield::Heightfield;
-use crate::optics::{Direction, Model};
+use crate::optics::Direction;
 
 /// The most kernels [`KernelLobe`] takes along one side of Q (`6σ_p/l + 1`):
 /// a larger σ_c is refused rather than allocated for on every call.
@@ -71,10 +71,11 @@ pub const MAX_KERNELS_PER_SIDE: usize = 4096;
 pub struct KernelLobe<'a> {
     hf: &'a Heightfield,
     settings: WaveSettings,
-    /// `H'_k` of every texel, row-major: [`Heightfield::slope`] as f32.
-    slopes: Vec<[f32; 2]>,
-    /// Per 8×8 block of the tile, row-major, the box
-    /// `[min H'x, max H'x, min H'y, max H'y]` of its slopes.
+    /// `H'_k` of every texel ([`Heightfield::slope`] as f32) by 8×8 blocks
+    /// of the tile, blocks row by row: a block row of Q is one stretch of
+    /// memory, and a block is prefetched whole.
+    blocks: Vec<SlopeBlock>,
+    /// Per block, the box `[min H'x, max H'x, min H'y, max H'y]` of its slopes.
     boxes: Vec<[f64; 4]>,
     /// Blocks per row of the tile.
     blocks_across: usize,
@@ -98,14 +99,12 @@ impl<'a> KernelLobe<'a> {
             )));
         }
         let (w, h) = (hf.width(), hf.height());
-        let slopes: Vec<[f32; 2]> = (0..w * h)
-            .into_par_iter()
-            .map(|k| kernel_slope(hf, k / w, k % w))
-            .collect();
         let blocks_across = w.div_ceil(BLOCK);
-        let boxes = (0..blocks_across * h.div_ceil(BLOCK))
-            .into_par_iter()
-            .map(|b| {
+        let mut blocks = vec![SlopeBlock::default(); blocks_across * h.div_ceil(BLOCK)];
+        let boxes = blocks
+            .par_iter_mut()
+            .enumerate()
+            .map(|(b, block)| {
                 let (r0, c0) = ((b / blocks_across) * BLOCK, (b % blocks_across) * BLOCK);
                 let mut bx = [
                     f64::INFINITY,
@@ -114,8 +113,10 @@ impl<'a> KernelLobe<'a> {
                     f64::NEG_INFINITY,
                 ];
                 for r in r0..(r0 + BLOCK).min(h) {
-                    for s in &slopes[r * w + c0..r * w + (c0 + BLOCK).min(w)] {
-                        let (x, y) = (f64::from(s[0]), f64::from(s[1]));
+                    for c in c0..(c0 + BLOCK).min(w) {
+                        let [x, y] = kernel_slope(hf, r, c);
+                        (block.x[r - r0][c - c0], block.y[r - r0][c - c0]) = (x, y);
+                        let (x, y) = (f64::from(x), f64::from(y));
                         bx = [bx[0].min(x), bx[1].max(x), bx[2].min(y), bx[3].max(y)];
                     }
                 }
@@ -125,7 +126,7 @@ impl<'a> KernelLobe<'a> {
         Ok(Self {
             hf,
             settings,
-            slopes,
+            blocks,
             boxes,
             blocks_across,
             disc_mass: -(-0.5 * CUT_SIGMAS * CUT_SIGMAS).exp_m1(),
@@ -172,7 +173,8 @@ impl<'a> KernelLobe<'a> {
             (pick(&s.rows, u[1]), pick(&s.cols, u[0]))
         });
         let (r, c) = q.wrap(self.hf, row, col);
-        let slope = self.slopes[r * self.hf.width() + c];
+        let block = &self.blocks[(r / BLOCK) * self.blocks_across + c / BLOCK];
+        let slope = [block.x[r % BLOCK][c % BLOCK], block.y[r % BLOCK][c % BLOCK]];
         let rho = q.sd * (-2.0 * (-u[2] * self.disc_mass).ln_1p()).sqrt();
         let (sin, cos) = (TAU * u[3]).sin_cos();
         let psi = [
@@ -218,14 +220,14 @@ impl<'a> KernelLobe<'a> {
     /// [`KernelLobe::sum`] compiled for AVX-512 with FMA: a block row is one vector.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq")]
-    unsafe fn sum_avx512(&self, w: &Window, s: &Scratch) -> f64 {
+    unsafe fn sum_avx512(&self, w: &Window, s: &mut Scratch) -> f64 {
         self.sum::<true>(w, s)
     }
 
     /// [`KernelLobe::sum`] compiled for AVX2 with FMA: a block row is two vectors.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn sum_avx2(&self, w: &Window, s: &Scratch) -> f64 {
+    unsafe fn sum_avx2(&self, w: &Window, s: &mut Scratch) -> f64 {
         self.sum::<true>(w, s)
     }
 
@@ -233,30 +235,37 @@ impl<'a> KernelLobe<'a> {
     /// [`Window::misses`] keeps, one block row at a time
     /// ([`Window::accumulate`]); `FMA` where the caller is compiled with it.
     #[inline(always)]
-    fn sum<const FMA: bool>(&self, w: &Window, s: &Scratch) -> f64 {
-        let width = self.hf.width();
-        let mut total = 0.0;
+    fn sum<const FMA: bool>(&self, w: &Window, s: &mut Scratch) -> f64 {
+        // The blocks that survive, with their rows of Q (first, count).
+        s.todo.clear();
         for (ry, r0, ny) in runs(w.frame.first[1], s.rows.len(), self.hf.height(), BLOCK) {
-            let boxes = &self.boxes[(r0 / BLOCK) * self.blocks_across..];
-            for run in &s.col_runs {
-                if w.misses(&boxes[run.col / BLOCK]) {
-                    continue;
+            let first_block = (r0 / BLOCK) * self.blocks_across;
+            for (k, run) in s.col_runs.iter().enumerate() {
+                let b = first_block + run.block;
+                if !w.misses(&self.boxes[b]) {
+                    s.todo.push(Visit {
+                        block: b,
+                        run: k,
+                        rows: [ry, ny],
+                        line: r0 % BLOCK,
+                    });
                 }
-                let mut acc = [0.0; BLOCK];
-                for (i, &py) in s.rows[ry..ry + ny].iter().enumerate() {
-                    let line = &self.slopes[(r0 + i) * width + run.col..];
-                    let mut pad = [[0.0; 2]; BLOCK];
-                    let slopes = match line.first_chunk() {
-                        Some(full) if run.len == BLOCK => full,
-                        _ => {
-                            pad[..run.len].copy_from_slice(&line[..run.len]);
-                            &pad
-                        }
-                    };
-                    w.accumulate::<FMA>(&mut acc, py, &run.px, slopes);
-                }
-                total += acc.iter().sum::<f64>();
             }
+        }
+        let mut total = 0.0;
+        for (k, v) in s.todo.iter().enumerate() {
+            if let Some(next) = s.todo.get(k + 1) {
+                prefetch(&self.blocks[next.block]);
+            }
+            let block = &self.blocks[v.block];
+            let px = &s.col_runs[v.run].px;
+            let mut acc = [0.0; BLOCK];
+            let [ry, ny] = v.rows;
+            for (i, &py) in s.rows[ry..ry + ny].iter().enumerate() {
+                let line = v.line + i;
+                w.accumulate::<FMA>(&mut acc, py, px, &block.x[line], &block.y[line]);
+            }
+            total += acc.iter().sum::<f64>();
         }
         total
     }
@@ -313,7 +322,9 @@ impl<'a> KernelLobe<'a> {
                 ((local[0] - half) / l).floor() as isize,
                 ((local[1] - half) / l).floor() as isize,
             ],
-            xi3: lobe_xi3(self.settings.model, incident.z),
+            // The model's ξ3 at the mirror direction, c_o = c_i: 2 for OHS
+            // and R-OHS, 2c_i for GHS, R-GHS and Kirchhoff.
+            xi3: self.settings.model.xi3(incident.z, incident.z),
             // σ_k = l/2: s_d = λ/(2√2 π σ_k) = λ/(√2 π l).
             sd: wavelength / (SQRT_2 * PI * l),
         })
@@ -339,13 +350,6 @@ impl<'a> KernelLobe<'a> {
             frame,
         })
     }
-}
-
-/// ξ3 of the lobe: the model's at the mirror direction (c_o = c_i), so 2 for
-/// OHS and R-OHS and `2c_i` for GHS, R-GHS and Kirchhoff.
-#[must_use]
-fn lobe_xi3(model: Model, ci: f64) -> f64 {
-    model.xi3(ci, ci)
 }
 
 /// `H'_k` of texel (r, c) of the tile: [`Heightfield::slope`], as f32.
@@ -413,7 +417,7 @@ impl Window {
         }
     }
 
-    /// `acc[j] += py px[j] term(d2(slopes[j]))` for one row of a block, lane
+    /// `acc[j] += py px[j] term(d2(H'_j))` for one row of a block, lane
     /// by lane so that the compiler keeps the row in one vector (two with
     /// AVX2); the rows of a block are independent, so their exponentials overlap.
     #[inline(always)]
@@ -422,10 +426,11 @@ impl Window {
         acc: &mut [f64; BLOCK],
         py: f64,
         px: &[f64; BLOCK],
-        slopes: &[[f32; 2]; BLOCK],
+        hx: &[f32; BLOCK],
+        hy: &[f32; BLOCK],
     ) {
         for j in 0..BLOCK {
-            acc[j] += py * px[j] * self.term::<FMA>(self.d2(slopes[j]));
+            acc[j] += py * px[j] * self.term::<FMA>(self.d2([hx[j], hy[j]]));
         }
     }
 
@@ -474,10 +479,10 @@ fn offset(psi: f64, xi3: f64, h: f64) -> f64 {
 /// `mul_add` is a slow library call): results differ by an ulp or so.
 #[inline(always)]
 fn exp_neg<const FMA: bool>(x: f64) -> f64 {
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
-    let x = x.max(-5.0).min(0.0);
+    let x = x.clamp(-5.0, 0.0);
     let n = round_f64(x * std::f64::consts::LOG2_E);
     let r = madd(n, -LN2_LO, madd(n, -LN2_HI, x));
     let c = &INV_FACTORIAL;
@@ -520,14 +525,54 @@ struct Scratch {
     rows: Vec<f64>,
     /// Q's columns in runs within blocks of the tile, for [`KernelLobe::sum`].
     col_runs: Vec<ColumnRun>,
+    /// The blocks [`KernelLobe::sum`] evaluates.
+    todo: Vec<Visit>,
 }
 
-/// Consecutive columns of Q in one block of the tile.
+/// A block of Q that survives pruning.
+struct Visit {
+    /// Index into [`KernelLobe::blocks`].
+    block: usize,
+    /// Index into [`Scratch::col_runs`].
+    run: usize,
+    /// The first of its rows in [`Scratch::rows`], and how many.
+    rows: [usize; 2],
+    /// The block's line of the first of those rows.
+    line: usize,
+}
+
+/// The slopes of an 8×8 block of the tile, `x[i][j]` = H'x of its row i,
+/// column j (0 past the tile's edges).
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct SlopeBlock {
+    x: [[f32; BLOCK]; BLOCK],
+    y: [[f32; BLOCK]; BLOCK],
+}
+
+/// Asks the cache for a block ahead of its use: a query's blocks lie a block
+/// row of the tile apart, so they miss wherever x_c falls.
+#[inline(always)]
+fn prefetch(block: &SlopeBlock) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let base: *const SlopeBlock = block;
+        for line in 0..std::mem::size_of::<SlopeBlock>() / 64 {
+            // SAFETY: SSE is part of every x86_64 target; the address lies
+            // in the block, and a prefetch never faults.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(base.cast::<i8>().wrapping_add(64 * line)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = block;
+}
+
+/// Consecutive columns of Q in one block column of the tile.
 struct ColumnRun {
-    /// The tile's column of the first.
-    col: usize,
-    len: usize,
-    /// Their weights Px, then zeros up to a block's width.
+    /// The block column.
+    block: usize,
+    /// Px of the block's columns: those of the run, 0 for the others.
     px: [f64; BLOCK],
 }
 
@@ -547,9 +592,10 @@ impl Scratch {
     fn fill_runs(&mut self, lobe: &KernelLobe, q: &Frame) {
         self.col_runs.clear();
         for (j, col, len) in runs(q.first[0], self.cols.len(), lobe.hf.width(), BLOCK) {
+            let (block, lane) = (col / BLOCK, col % BLOCK);
             let mut px = [0.0; BLOCK];
-            px[..len].copy_from_slice(&self.cols[j..j + len]);
-            self.col_runs.push(ColumnRun { col, len, px });
+            px[lane..lane + len].copy_from_slice(&self.cols[j..j + len]);
+            self.col_runs.push(ColumnRun { block, px });
         }
     }
 }
@@ -599,7 +645,7 @@ fn erf_within_cut(x: f64) -> f64 {
 /// The coefficients of [`erf_within_cut`]'s P, ascending.
 #[allow(clippy::excessive_precision)]
 const ERF_COEFFICIENTS: [f64; 19] = [
-    1.1283791670955126,
+    std::f64::consts::FRAC_2_SQRT_PI,
     -0.3761263890318374,
     0.1128379167095486,
     -0.026866170645103018,
