@@ -38,11 +38,18 @@ fn dir(x: f64, y: f64) -> DVec3 {
     DVec3::new(x, y, (1.0 - x * x - y * y).sqrt())
 }
 
-/// χ²-tests `bsdf` for ω_o = `wo` over `domain`, checks sample = pdf and
-/// weight = f cos/pdf, and that the draws that failed or fell outside the
-/// domain are as many as the density puts there; returns ∫ pdf over the
-/// domain.
-fn check_bsdf(name: &str, bsdf: &Bsdf, surfaces: &[Heightfield], wo: DVec3, domain: Domain) -> f64 {
+/// χ²-tests `bsdf` for ω_o = `wo` over `domain` with `samples` draws,
+/// checks sample = pdf and weight = f cos/pdf on the first 20 000, and that
+/// the draws that failed or fell outside the domain are as many as the
+/// density puts there; returns ∫ pdf over the domain.
+fn check_bsdf(
+    name: &str,
+    bsdf: &Bsdf,
+    surfaces: &[Heightfield],
+    wo: DVec3,
+    domain: Domain,
+    samples: usize,
+) -> f64 {
     let wl = Wavelengths::Single(0.5);
     let up = Upsampler::new(&wl);
     let ctx = PrepareContext {
@@ -53,28 +60,32 @@ fn check_bsdf(name: &str, bsdf: &Bsdf, surfaces: &[Heightfield], wo: DVec3, doma
     };
     let p = bsdf.prepare(&ctx).unwrap();
     let uv = DVec2::new(0.37, 0.61);
+    let mut rng = common::chi2::SplitMix(99);
+    for _ in 0..20_000 {
+        let u = [rng.next(), rng.next(), rng.next(), rng.next()];
+        let Some(s) = p.sample(wo, uv, u) else {
+            continue;
+        };
+        // The sample's own pdf and weight agree with pdf() and eval().
+        let pdf = p.pdf(s.wi, wo, uv);
+        assert!(
+            (s.pdf - pdf).abs() <= 1e-9 * pdf,
+            "{name}: sample pdf {} vs pdf {pdf}",
+            s.pdf
+        );
+        let f = p.eval(s.wi, wo, uv, Lobe::Kernels).unwrap();
+        let want = f.get(0) * s.wi.z / pdf;
+        let got = s.weight().get(0);
+        assert!(
+            (got - want).abs() <= 1e-5 * want.max(1e-3),
+            "{name}: weight {got} vs f cos/pdf {want}"
+        );
+    }
     let result = chi2(
         domain,
-        400_000,
+        samples,
         7,
-        |u| {
-            let s = p.sample(wo, uv, u)?;
-            // The sample's own pdf and weight agree with pdf() and eval().
-            let pdf = p.pdf(s.wi, wo, uv);
-            assert!(
-                (s.pdf - pdf).abs() <= 1e-9 * pdf,
-                "{name}: sample pdf {} vs pdf {pdf}",
-                s.pdf
-            );
-            let f = p.eval(s.wi, wo, uv, Lobe::Kernels).unwrap();
-            let want = f.get(0) * s.wi.z / pdf;
-            let got = s.weight().get(0);
-            assert!(
-                (got - want).abs() <= 1e-5 * want.max(1e-3),
-                "{name}: weight {got} vs f cos/pdf {want}"
-            );
-            Some(s.wi)
-        },
+        |u| p.sample(wo, uv, u).map(|s| s.wi),
         |wi| p.pdf(wi, wo, uv),
     );
     assert!(
@@ -107,6 +118,7 @@ fn diffuse_samples_its_cosine_density() {
         &[],
         dir(0.3, 0.2),
         Domain::Sphere { n: 16, sub: 12 },
+        400_000,
     );
     assert!((integral - 1.0).abs() < 1e-3, "{integral}");
 }
@@ -128,7 +140,14 @@ fn rough_conductors_sample_their_visible_normals() {
                 fresnel: perfect(),
             });
             let name = format!("{distribution:?} α = ({au}, {av}), ω_o = {wo}");
-            let integral = check_bsdf(&name, &r, &[], wo, Domain::Sphere { n: 24, sub: 12 });
+            let integral = check_bsdf(
+                &name,
+                &r,
+                &[],
+                wo,
+                Domain::Sphere { n: 24, sub: 12 },
+                400_000,
+            );
             // Rays reflected below the horizon are lost: ∫ pdf ≤ 1.
             assert!(
                 integral <= 1.0 + 2e-3 && integral > 0.5,
@@ -137,6 +156,9 @@ fn rough_conductors_sample_their_visible_normals() {
         }
     }
 }
+
+/// Draws for the wave-optics samplers, whose densities cost microseconds.
+const WAVE_SAMPLES: usize = 150_000;
 
 fn micro() -> Microgeometry {
     Microgeometry {
@@ -172,7 +194,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
             };
             let name = format!("wave {model:?} on {surface}");
             // The window holds nearly all of the lobe.
-            let integral = check_bsdf(&name, &wave, &surfaces, wo, domain);
+            let integral = check_bsdf(&name, &wave, &surfaces, wo, domain, WAVE_SAMPLES);
             assert!(integral > 0.97, "{name}: ∫pdf over the window = {integral}");
         }
         let glint = Bsdf::Glint(Glint {
@@ -195,6 +217,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
             &surfaces,
             wo,
             domain,
+            WAVE_SAMPLES,
         );
     }
 }

@@ -10,6 +10,7 @@
 //! midpoint rule only knows to about 1e-3.
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 /// Where the bins lie.
 #[derive(Clone, Copy, Debug)]
@@ -53,21 +54,39 @@ pub fn chi2(
     pdf: impl Fn(DVec3) -> f64 + Sync,
 ) -> Chi2 {
     let bins = bin_count(domain);
-    // Observed counts; the last bin is "outside the domain or failed".
-    let mut observed = vec![0.0; bins + 1];
-    let mut rng = SplitMix(seed);
-    for _ in 0..samples {
-        let u = [rng.next(), rng.next(), rng.next(), rng.next()];
-        match sample(u).and_then(|w| bin_of(domain, w)) {
-            Some(b) => observed[b] += 1.0,
-            None => observed[bins] += 1.0,
-        }
-    }
+    // Observed counts; the last bin is "outside the domain or failed". The
+    // draws run in fixed chunks, each with its own stream, so the counts do
+    // not depend on the thread count.
+    const CHUNK: usize = 4096;
+    let mut observed = (0..samples.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|chunk| {
+            let mut counts = vec![0.0; bins + 1];
+            let mut rng = SplitMix(seed ^ (chunk as u64).wrapping_mul(0xa076_1d64_78bd_642f));
+            for _ in chunk * CHUNK..((chunk + 1) * CHUNK).min(samples) {
+                let u = [rng.next(), rng.next(), rng.next(), rng.next()];
+                match sample(u).and_then(|w| bin_of(domain, w)) {
+                    Some(b) => counts[b] += 1.0,
+                    None => counts[bins] += 1.0,
+                }
+            }
+            counts
+        })
+        .reduce(
+            || vec![0.0; bins + 1],
+            |mut a, b| {
+                a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+                a
+            },
+        );
     // Expected counts of the samples inside: the density integrated over
     // each bin (midpoint rule on a fine sub-grid), normalised over the domain.
     let outside = observed.pop().expect("the outside bin") / samples as f64;
     let inside: f64 = observed.iter().sum();
-    let mut expected: Vec<f64> = (0..bins).map(|b| integrate_bin(domain, b, &pdf)).collect();
+    let mut expected: Vec<f64> = (0..bins)
+        .into_par_iter()
+        .map(|b| integrate_bin(domain, b, &pdf))
+        .collect();
     let integral: f64 = expected.iter().sum();
     for e in &mut expected {
         *e *= inside / integral;
@@ -142,7 +161,7 @@ fn bin_of(domain: Domain, w: DVec3) -> Option<usize> {
     }
 }
 
-fn integrate_bin(domain: Domain, b: usize, pdf: &impl Fn(DVec3) -> f64) -> f64 {
+fn integrate_bin(domain: Domain, b: usize, pdf: &(impl Fn(DVec3) -> f64 + Sync)) -> f64 {
     match domain {
         Domain::Sphere { n, sub } => {
             let (ti, pi) = (b / (2 * n), b % (2 * n));
