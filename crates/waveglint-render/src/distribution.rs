@@ -194,7 +194,8 @@ mod tests {
             .flat_map(|r| (0..3).map(move |c| [(c as f64 + 0.5) / 3.0, (r as f64 + 0.5) / 3.0]))
             .map(|p| d.pdf(p) / 9.0)
             .sum();
-        assert!((integral - 1.0).abs() < 1e-12);
+        // Probabilities are stored in f32.
+        assert!((integral - 1.0).abs() < 1e-6, "{integral}");
         for i in 0..50 {
             for j in 0..50 {
                 let (p, pdf) = d.sample([(i as f64 + 0.5) / 50.0, (j as f64 + 0.5) / 50.0]);
