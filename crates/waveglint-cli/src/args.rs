@@ -166,7 +166,7 @@ pub fn optics(s: &str) -> Result<Evaluator, String> {
             .map(Evaluator::Wave)
             .map_err(|_: waveglint::Error| {
                 format!(
-                    "unknown optics '{s}'; expected one of wave, brute, fft, geometric, binning"
+                    "unknown optics '{s}'; expected one of wave, grid, brute, fft, geometric, binning"
                 )
             }),
     }
@@ -210,9 +210,9 @@ pub struct BrdfArgs {
     /// Diffraction model: ohs, ghs, rohs, rghs, kirchhoff
     #[arg(long, default_value = "rohs", value_parser = model)]
     pub model: Model,
-    /// Evaluator: wave (Gabor kernels, pruned), brute (no directional pruning), fft (ground truth), geometric (patch-NDF of position-normal elements), binning (patch-NDF from sampled normals, slow reference)
-    #[arg(long, default_value = "wave", value_parser = optics)]
-    pub optics: Evaluator,
+    /// Evaluator: wave (Gabor kernels, pruned), grid (a lobe's Gabor kernels unpruned, all pixels as one matrix product; ohs and rohs), brute (no directional pruning), fft (ground truth), geometric (patch-NDF of position-normal elements), binning (patch-NDF from sampled normals, slow reference) [default: wave; for `lobe`, grid where the model allows it]
+    #[arg(long, value_parser = optics)]
+    pub optics: Option<Evaluator>,
     /// Geometric optics: the elements' intrinsic roughness σ_r [default: λ/(4√2 π σ_c), the wave lobe's own angular blur]
     #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     pub roughness: Option<f64>,
@@ -246,9 +246,26 @@ impl BrdfArgs {
         g
     }
 
+    /// The evaluator asked for, else the pruned Gabor evaluator.
+    pub fn evaluator(&self) -> Evaluator {
+        self.optics.unwrap_or(Evaluator::Wave(Optics::Wave))
+    }
+
+    /// The evaluator of a whole lobe: the one asked for, else the grid
+    /// product where the model allows it (the same terms as brute force,
+    /// every pixel at once), else the pruned Gabor evaluator.
+    pub fn lobe_evaluator(&self) -> Evaluator {
+        let default = if self.model.depends_on_directions() {
+            Optics::Wave
+        } else {
+            Optics::Grid
+        };
+        self.optics.unwrap_or(Evaluator::Wave(default))
+    }
+
     /// The wave-optics evaluator, or an error for the geometric ones.
     pub fn wave_optics(&self) -> waveglint::Result<Optics> {
-        match self.optics {
+        match self.evaluator() {
             Evaluator::Wave(o) => Ok(o),
             other => Err(waveglint::Error::Invalid(format!(
                 "--optics {other} is not available here"

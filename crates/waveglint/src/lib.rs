@@ -7,9 +7,14 @@
 //! - [`heightfield`]: periodic grids of heights in µm: load, generate, preview.
 //! - [`optics`]: the five diffraction models and directions.
 //! - [`wave`]: the BRDF of one coherence area, by Gabor kernels with pruning,
-//!   by brute force, and by FFT (the ground truth).
+//!   by brute force, for whole lobes as one matrix product, and by FFT (the
+//!   ground truth).
 //! - [`lobe`]: images of the BRDF over the projected hemisphere.
 //! - [`geometric`]: the geometric-optics comparison (Yan et al. 2016).
+//! - [`simd`]: the vector instruction set the hot loops run with.
+//!
+//! The conventions and formulas are in `docs/physics.md`, the layout and
+//! each fast path's oracle in `docs/architecture.md`.
 //!
 //! # Example
 //!
@@ -37,11 +42,13 @@
 //!
 //! Many point queries at once go faster through
 //! [`WaveBrdf::eval_batch`](wave::WaveBrdf::eval_batch), which evaluates them
-//! in an order that shares cache; whole lobes through [`lobe`]; a fixed
+//! in an order that shares cache; whole lobes through [`lobe`] (fastest by
+//! [`Optics::Grid`](wave::Optics::Grid) where the model allows); a fixed
 //! wavelength's queries faster with the phase tables of
 //! [`WaveBrdf::with_wavelengths`](wave::WaveBrdf::with_wavelengths).
 
 pub mod atomic;
+mod disc;
 pub mod error;
 pub mod geometric;
 pub mod heightfield;
@@ -50,6 +57,7 @@ pub mod lobe;
 mod memory;
 pub mod optics;
 mod quadtree;
+pub mod simd;
 pub mod wave;
 
 pub use error::{Error, Result};

@@ -3,8 +3,8 @@
 //! Column j of an N-pixel lobe is `ω_o.x = cx + ((j + 0.5)·2/N − 1)·h` and row
 //! i is `ω_o.y = cy + ((i + 0.5)·2/N − 1)·h`, with window centre (cx, cy) and
 //! half-width h; the default window, centre 0 and half-width 1, is the whole
-//! unit disc (DESIGN.md, "Lobe EXR"). Values are f_r in 1/sr, not multiplied
-//! by cos θ_o, and 0 outside the unit disc.
+//! unit disc (docs/physics.md, "Lobe images"). Values are f_r in 1/sr, not
+//! multiplied by cos θ_o, and 0 outside the unit disc.
 
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -196,9 +196,10 @@ impl Lobe {
     }
 
     /// f_r of a wave-optics evaluator over `grid` at one wavelength, for fixed
-    /// x_c and ω_i. The FFT evaluator transforms the surface once for all
-    /// pixels; the Gabor evaluator sums all pixels at once by
-    /// [`WaveBrdf::eval_grid`] where the model allows, unpruned.
+    /// x_c and ω_i. [`Optics::Grid`] sums all pixels at once
+    /// ([`WaveBrdf::eval_grid`]; OHS and R-OHS only), the FFT evaluator
+    /// transforms the surface once for all pixels, the Gabor evaluators
+    /// ([`Optics::Wave`], pruned, and [`Optics::Brute`]) query pixel by pixel.
     pub fn compute(
         brdf: &WaveBrdf,
         optics: Optics,
@@ -208,26 +209,28 @@ impl Lobe {
         grid: LobeGrid,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Self> {
-        if optics == Optics::Fft {
-            grid.validate()?;
-            let (pixels, dirs) = grid.disc_pixels();
-            let v = brdf.eval_many(optics, center, incident, wavelength, &dirs)?;
-            progress((grid.resolution * grid.resolution) as u64);
-            return Ok(Self::scatter(grid, vec![wavelength], &pixels, |i, _| v[i]));
+        match optics {
+            Optics::Fft => {
+                grid.validate()?;
+                let (pixels, dirs) = grid.disc_pixels();
+                let v = brdf.eval_many(optics, center, incident, wavelength, &dirs)?;
+                progress((grid.resolution * grid.resolution) as u64);
+                Ok(Self::scatter(grid, vec![wavelength], &pixels, |i, _| v[i]))
+            }
+            Optics::Grid => Self::from_grids(brdf, center, incident, &[wavelength], grid, progress),
+            Optics::Wave | Optics::Brute => {
+                Self::from_evaluator(grid, vec![wavelength], progress, |wo| {
+                    brdf.eval_many(optics, center, incident, wavelength, &[wo])
+                })
+            }
         }
-        if optics == Optics::Wave && brdf.evaluates_grids() {
-            return Self::from_grids(brdf, center, incident, &[wavelength], grid, progress);
-        }
-        Self::from_evaluator(grid, vec![wavelength], progress, |wo| {
-            brdf.eval_many(optics, center, incident, wavelength, &[wo])
-        })
     }
 
     /// A spectral lobe: f_r at each wavelength of `sampling` and the pixels'
-    /// linear sRGB (paper §5). The Gabor evaluator sums one grid per
-    /// wavelength where the model allows ([`WaveBrdf::eval_grid`]), else
-    /// prunes once per pixel for all wavelengths; the FFT evaluator
-    /// transforms once per wavelength.
+    /// linear sRGB (paper §5). [`Optics::Grid`] sums one grid per wavelength,
+    /// the FFT evaluator transforms once per wavelength, the Gabor
+    /// evaluators query pixel by pixel, [`Optics::Wave`] pruning once for
+    /// all wavelengths.
     pub fn compute_spectral(
         brdf: &WaveBrdf,
         optics: Optics,
@@ -238,21 +241,23 @@ impl Lobe {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Self> {
         let lambdas = sampling.wavelengths().to_vec();
-        let lobe = if optics == Optics::Fft {
-            grid.validate()?;
-            let (pixels, dirs) = grid.disc_pixels();
-            let per_lambda: Vec<Vec<f64>> = lambdas
-                .iter()
-                .map(|&l| brdf.eval_many(optics, center, incident, l, &dirs))
-                .collect::<Result<_>>()?;
-            progress((grid.resolution * grid.resolution) as u64);
-            Self::scatter(grid, lambdas, &pixels, |i, k| per_lambda[k][i])
-        } else if optics == Optics::Wave && brdf.evaluates_grids() {
-            Self::from_grids(brdf, center, incident, &lambdas, grid, progress)?
-        } else {
-            Self::from_evaluator(grid, lambdas.clone(), progress, |wo| {
-                brdf.eval_spectral(optics, center, incident, wo, &lambdas)
-            })?
+        let lobe = match optics {
+            Optics::Fft => {
+                grid.validate()?;
+                let (pixels, dirs) = grid.disc_pixels();
+                let per_lambda: Vec<Vec<f64>> = lambdas
+                    .iter()
+                    .map(|&l| brdf.eval_many(optics, center, incident, l, &dirs))
+                    .collect::<Result<_>>()?;
+                progress((grid.resolution * grid.resolution) as u64);
+                Self::scatter(grid, lambdas, &pixels, |i, k| per_lambda[k][i])
+            }
+            Optics::Grid => Self::from_grids(brdf, center, incident, &lambdas, grid, progress)?,
+            Optics::Wave | Optics::Brute => {
+                Self::from_evaluator(grid, lambdas.clone(), progress, |wo| {
+                    brdf.eval_spectral(optics, center, incident, wo, &lambdas)
+                })?
+            }
         };
         Ok(lobe.with_rgb(sampling))
     }

@@ -6,7 +6,8 @@
 use crate::heightfield::Heightfield;
 
 /// Side of the leaf blocks, in texels: leaves are evaluated in one tight loop
-/// rather than recursing to single texels (DESIGN.md, "The hot path").
+/// rather than recursing to single texels (docs/architecture.md, "The
+/// query's path").
 pub const LEAF: usize = 8;
 
 /// A box `[min x, max x, min y, max y]`.
@@ -151,43 +152,6 @@ impl Quadtree {
     pub fn level_size(&self, level: usize) -> (usize, usize) {
         (self.levels[level].cols, self.levels[level].rows)
     }
-}
-
-/// Whether any texel centre of `[c0, c1, r0, r1]` (texel side `l`) can lie
-/// within `r` of `p`.
-#[inline]
-#[must_use]
-pub(crate) fn range_meets_disc(l: f64, [c0, c1, r0, r1]: [usize; 4], p: [f64; 2], r: f64) -> bool {
-    let lo = [(c0 as f64 + 0.5) * l, (r0 as f64 + 0.5) * l];
-    let hi = [(c1 as f64 - 0.5) * l, (r1 as f64 - 0.5) * l];
-    let dx = (lo[0] - p[0]).max(p[0] - hi[0]).max(0.0);
-    let dy = (lo[1] - p[1]).max(p[1] - hi[1]).max(0.0);
-    dx * dx + dy * dy <= r * r
-}
-
-/// The periodic copies of a tile of size `extent` µm that the disc of radius
-/// `r` around `center` meets: for each, its index (px, py) and the centre
-/// moved into the base tile, `center − (px, py)·extent`. Each copy holds
-/// distinct kernels at their own positions.
-pub(crate) fn periodic_copies(
-    extent: [f64; 2],
-    center: [f64; 2],
-    r: f64,
-) -> impl Iterator<Item = ([i64; 2], [f64; 2])> {
-    let span = move |a: usize| {
-        ((center[a] - r) / extent[a]).floor() as i64..=((center[a] + r) / extent[a]).floor() as i64
-    };
-    span(1).flat_map(move |py| {
-        span(0).map(move |px| {
-            (
-                [px, py],
-                [
-                    center[0] - px as f64 * extent[0],
-                    center[1] - py as f64 * extent[1],
-                ],
-            )
-        })
-    })
 }
 
 /// The parent level of `child`.

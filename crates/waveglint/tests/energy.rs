@@ -1,4 +1,4 @@
-//! Energy of a flat surface (PHYSICS.md): the lobe is a Gaussian around the
+//! Energy of a flat surface (docs/physics.md, "Energy"): the lobe is a Gaussian around the
 //! mirror direction and ∫ f_r cosθ_o dω_o = ξ1 ξ2² λ² = 1 for every model;
 //! the Gabor kernels keep σ_c²/(σ_c² + σ_k²) = 0.9975 of it at σ_c = 10 µm.
 
@@ -26,11 +26,12 @@ fn flat_surface_albedo_is_one_for_every_model() {
             // The lobe's std in ω_o is λ/(2√2 π σ_c) ≈ 0.0056: a window of ±8 std.
             let grid = window(64, [-inc[0], -inc[1]], 0.045);
             // The FFT oracle sums directly for GHS-type models (R changes with
-            // ω_o), too slow for a whole lobe here; it is checked on OHS and R-OHS.
+            // ω_o), too slow for a whole lobe here; it is checked on OHS and
+            // R-OHS, as is the grid product, which only they allow.
             let oracles: &[Optics] = if model.depends_on_directions() {
                 &[Optics::Wave]
             } else {
-                &[Optics::Wave, Optics::Fft]
+                &[Optics::Wave, Optics::Grid, Optics::Fft]
             };
             for &optics in oracles {
                 let a = lobe(&brdf, optics, [13.0, 57.0], wi, 0.5, grid).albedo();

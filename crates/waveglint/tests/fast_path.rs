@@ -199,9 +199,14 @@ fn grids_equal_the_brute_force_evaluator() {
 #[test]
 fn phase_tables_equal_the_untabled_and_brute_evaluators() {
     let hf = wrapped_surface();
-    let wavelengths = [0.4, 0.5, 0.6, 0.7];
     let mut compared_brute = 0;
-    for model in [Model::Rohs, Model::Ohs, Model::Ghs, Model::Kirchhoff] {
+    for (model, tabled_wavelength) in [
+        (Model::Rohs, 0.4),
+        (Model::Rohs, 0.6),
+        (Model::Ohs, 0.4),
+        (Model::Ghs, 0.4),
+        (Model::Kirchhoff, 0.6),
+    ] {
         let settings = WaveSettings {
             model,
             coherence: 10.0,
@@ -209,7 +214,7 @@ fn phase_tables_equal_the_untabled_and_brute_evaluators() {
         let plain = WaveBrdf::new(&hf, settings).unwrap();
         let tabled = WaveBrdf::new(&hf, settings)
             .unwrap()
-            .with_phase_tables(&wavelengths);
+            .with_wavelengths(&[tabled_wavelength]);
         let tables = matches!(model, Model::Rohs | Model::Ohs);
         assert_eq!(tabled.phase_table_bytes() > 0, tables, "{model}");
         for center in [[50.0, 38.0], [2.0, 3.5], [99.5, 75.0], [-30.0, 120.25]] {
@@ -219,7 +224,7 @@ fn phase_tables_equal_the_untabled_and_brute_evaluators() {
                 ([-0.6, 0.2], [0.55, -0.1]),
                 ([0.2, 0.1], [0.5, 0.4]),
             ] {
-                for wavelength in [0.4, 0.6, 0.55] {
+                for wavelength in [tabled_wavelength, 0.55] {
                     let q = Query {
                         center,
                         incident: dir(wi[0], wi[1]),
@@ -247,16 +252,16 @@ fn phase_tables_equal_the_untabled_and_brute_evaluators() {
         }
     }
     assert!(
-        compared_brute >= 60,
+        compared_brute >= 50,
         "only {compared_brute} queries kept every kernel"
     );
 }
 
-/// Spectral queries (8 wavelengths, per-wavelength pruning of leaves) with
-/// tables equal separate untabled queries, on a subdivided surface too; a
-/// spectral query with one wavelength untabled falls back and still agrees.
+/// A single wavelength's tables on a surface subdivided 2×2 (kernels on
+/// the bicubic interpolant) equal untabled queries; spectral queries with
+/// those tables, which they do not serve, equal untabled ones bit for bit.
 #[test]
-fn phase_tables_spectral_and_subdivided() {
+fn phase_tables_on_subdivided_surfaces() {
     let hf = Isotropic {
         rms_height: 0.25,
         correlation: 5.0,
@@ -266,6 +271,7 @@ fn phase_tables_spectral_and_subdivided() {
     let wavelengths: Vec<f64> = (0..8)
         .map(|k| 0.36 + 0.47 * (k as f64 + 0.5) / 8.0)
         .collect();
+    let mut compared = 0;
     for (model, n) in [(Model::Rohs, 1), (Model::Ohs, 1), (Model::Rohs, 2)] {
         let settings = WaveSettings {
             model,
@@ -274,10 +280,8 @@ fn phase_tables_spectral_and_subdivided() {
         let plain = WaveBrdf::subdivided(&hf, settings, n).unwrap();
         let tabled = WaveBrdf::subdivided(&hf, settings, n)
             .unwrap()
-            .with_phase_tables(&wavelengths);
-        assert_eq!(tabled.tabled_wavelengths(), &wavelengths[..]);
-        let mut other = wavelengths.clone();
-        other[3] = 0.5;
+            .with_wavelengths(&[wavelengths[2]]);
+        assert!(tabled.phase_table_bytes() > 0);
         for center in [[32.0, 24.0], [1.0, 47.0], [63.7, 0.2]] {
             for (wi, wo) in [
                 ([0.2, 0.1], [-0.22, -0.05]),
@@ -285,40 +289,29 @@ fn phase_tables_spectral_and_subdivided() {
                 ([-0.5, 0.3], [0.9, -0.2]),
             ] {
                 let (wi, wo) = (dir(wi[0], wi[1]), dir(wo[0], wo[1]));
-                for wl in [&wavelengths, &other] {
-                    let a = tabled
-                        .eval_spectral(Optics::Wave, center, wi, wo, wl)
-                        .unwrap();
-                    let b = plain
-                        .eval_spectral(Optics::Wave, center, wi, wo, wl)
-                        .unwrap();
-                    for (k, (a, b)) in a.iter().zip(&b).enumerate() {
-                        let q = Query {
-                            center,
-                            incident: wi,
-                            outgoing: wo,
-                            wavelength: wl[k],
-                        };
-                        let single = tabled.eval(Optics::Wave, &q).unwrap();
-                        let p = tabled
-                            .eval(
-                                Optics::Wave,
-                                &Query {
-                                    outgoing: dir(-wi.x, -wi.y),
-                                    ..q
-                                },
-                            )
-                            .unwrap();
-                        assert!(
-                            fields_agree(*a, *b, p) && fields_agree(single, *b, p),
-                            "{model} n {n} x_c {center:?} λ {}: spectral tabled {a:.7e}, untabled {b:.7e}, single tabled {single:.7e}",
-                            wl[k]
-                        );
-                    }
-                }
+                let q = Query {
+                    center,
+                    incident: wi,
+                    outgoing: wo,
+                    wavelength: wavelengths[2],
+                };
+                let (a, b) = (tabled.eval(Optics::Wave, &q), plain.eval(Optics::Wave, &q));
+                let p = peak(&plain, center, [wi.x, wi.y], q.wavelength);
+                let (a, b) = (a.unwrap(), b.unwrap());
+                assert!(
+                    fields_agree(a, b, p),
+                    "{model} n {n} x_c {center:?}: tabled {a:.7e}, untabled {b:.7e}"
+                );
+                let spectral = |brdf: &WaveBrdf| {
+                    let f = brdf.eval_spectral(Optics::Wave, center, wi, wo, &wavelengths);
+                    f.unwrap().iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+                };
+                assert_eq!(spectral(&tabled), spectral(&plain));
+                compared += 1;
             }
         }
     }
+    assert_eq!(compared, 27);
 }
 
 /// Wavenumbers in arithmetic progression (equal wavenumber bins) take the
@@ -439,132 +432,22 @@ fn batch_equals_one_by_one() {
     assert!(err.to_string().contains("wavelength -1"), "{err}");
 }
 
-/// No tables past the memory budget or for invalid wavelengths only;
-/// `with_wavelengths` tables only as many wavelengths as pay.
+/// No tables past the memory budget, for invalid wavelengths or for
+/// several wavelengths; 16 bytes a kernel for one.
 #[test]
 fn phase_tables_respect_the_budget() {
     let hf = waveglint::Heightfield::flat(64, 64, 1.0).unwrap();
     let brdf = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
-    let brdf = brdf.with_phase_tables(&[f64::NAN, -1.0]);
+    let brdf = brdf.with_wavelengths(&[f64::NAN]);
+    assert_eq!(brdf.phase_table_bytes(), 0);
+    let brdf = brdf.with_wavelengths(&[-1.0]);
     assert_eq!(brdf.phase_table_bytes(), 0);
     let brdf = brdf.with_wavelengths(&[0.5]);
     assert_eq!(brdf.phase_table_bytes(), 64 * 64 * 16);
     let brdf = brdf.with_wavelengths(&[0.5, 0.6, 0.7]);
     assert_eq!(brdf.phase_table_bytes(), 0);
-    let many: Vec<f64> = (0..9000).map(|k| 0.4 + k as f64 * 1e-5).collect();
-    assert_eq!(brdf.with_phase_tables(&many).phase_table_bytes(), 0);
-}
-
-/// Timing probe, not a test (`cargo test --release -p waveglint --test
-/// fast_path probe -- --ignored --nocapture`): single-thread point queries near
-/// the mirror direction on a 1024² isotropic surface, with and without phase
-/// tables, at scattered x_c (as a renderer's) and at one x_c (cache-hot),
-/// interleaved so that the machine's drift hits both alike.
-#[test]
-#[ignore]
-fn probe_phase_table_timing() {
-    use std::time::Instant;
-    let hf = Isotropic {
-        rms_height: 0.25,
-        correlation: 10.0,
-    }
-    .generate(1024, 1024, 1.0, 1)
-    .unwrap();
-    // WAVEGLINT_PROBE_SPACING=wavenumber: equal wavenumber bins (recurrences).
-    let spectral: Vec<f64> =
-        if std::env::var("WAVEGLINT_PROBE_SPACING").as_deref() == Ok("wavenumber") {
-            let (k_lo, k_hi) = (1.0 / 0.83, 1.0 / 0.36);
-            (0..8)
-                .map(|j| 1.0 / (k_lo + (k_hi - k_lo) * (j as f64 + 0.5) / 8.0))
-                .collect()
-        } else {
-            (0..8)
-                .map(|k| 0.36 + 0.47 * (k as f64 + 0.5) / 8.0)
-                .collect()
-        };
-    let plain = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
-    let tabled1 = WaveBrdf::new(&hf, WaveSettings::default())
-        .unwrap()
-        .with_wavelengths(&[0.4]);
-    let tabled8 = WaveBrdf::new(&hf, WaveSettings::default())
-        .unwrap()
-        .with_phase_tables(&spectral);
-    let n = 4000;
-    let mut seed = 12345u64;
-    let mut rnd = move || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let queries: Vec<([f64; 2], [f64; 2], [f64; 2])> = (0..n)
-        .map(|_| {
-            let c = [1024.0 * rnd(), 1024.0 * rnd()];
-            let wi = [0.4 * rnd() - 0.2, 0.4 * rnd() - 0.2];
-            let wo = [-wi[0] + 0.2 * rnd() - 0.1, -wi[1] + 0.2 * rnd() - 0.1];
-            (c, wi, wo)
-        })
-        .collect();
-    for spectral_run in [false, true] {
-        for scattered in [true, false] {
-            // WAVEGLINT_PROBE_CASE=single-hot etc. runs one case only.
-            let case = format!(
-                "{}-{}",
-                if spectral_run { "spectral" } else { "single" },
-                if scattered { "scattered" } else { "hot" }
-            );
-            if std::env::var("WAVEGLINT_PROBE_CASE").is_ok_and(|c| c != case) {
-                continue;
-            }
-            let mut times = [vec![], vec![]];
-            for _ in 0..5 {
-                let tabled = if spectral_run { &tabled8 } else { &tabled1 };
-                for (k, brdf) in [&plain, tabled].into_iter().enumerate() {
-                    // WAVEGLINT_PROBE=tabled|untabled times one of the two only (for a profiler).
-                    match std::env::var("WAVEGLINT_PROBE").as_deref() {
-                        Ok("tabled") if k == 0 => continue,
-                        Ok("untabled") if k == 1 => continue,
-                        _ => {}
-                    }
-                    let start = Instant::now();
-                    let mut sink = 0.0;
-                    for (i, &(c, wi, wo)) in queries.iter().enumerate() {
-                        let c = if scattered { c } else { [512.3, 498.7] };
-                        let (wi, wo) = (dir(wi[0], wi[1]), dir(wo[0], wo[1]));
-                        if spectral_run {
-                            sink += brdf
-                                .eval_spectral(Optics::Wave, c, wi, wo, &spectral)
-                                .unwrap()[i % 8];
-                        } else {
-                            let q = Query {
-                                center: c,
-                                incident: wi,
-                                outgoing: wo,
-                                wavelength: 0.4,
-                            };
-                            sink += brdf.eval(Optics::Wave, &q).unwrap();
-                        }
-                    }
-                    times[k].push(start.elapsed().as_secs_f64() / n as f64 * 1e6);
-                    assert!(sink.is_finite());
-                }
-            }
-            for t in &mut times {
-                t.sort_by(f64::total_cmp);
-                t.resize(5, f64::NAN);
-            }
-            println!(
-                "{} {}: untabled {:.2} µs/query, tabled {:.2} µs/query (medians of 5), ratio {:.2}",
-                if spectral_run { "8 λ" } else { "λ 0.4" },
-                if scattered {
-                    "scattered x_c"
-                } else {
-                    "one x_c"
-                },
-                times[0][2],
-                times[1][2],
-                times[0][2] / times[1][2]
-            );
-        }
-    }
+    // 513 × 512 leaf blocks of 64 kernels, 16 bytes each: past 256 MiB.
+    let big = waveglint::Heightfield::flat(4104, 4096, 1.0).unwrap();
+    let brdf = WaveBrdf::new(&big, WaveSettings::default()).unwrap();
+    assert_eq!(brdf.with_wavelengths(&[0.5]).phase_table_bytes(), 0);
 }

@@ -1,4 +1,4 @@
-//! The geometric-optics comparison BRDF (PHYSICS.md, "Facts"; Yan et al.
+//! The geometric-optics comparison BRDF (docs/physics.md, "Geometric optics"; Yan et al.
 //! 2016): the patch-NDF of Gaussian position-normal elements against closed
 //! forms, its own brute force, binning of sampled normals, and the wave lobe
 //! in the geometric limit.
@@ -295,7 +295,7 @@ fn elements_agree_with_binning() {
     );
 }
 
-/// The geometric limit (PHYSICS.md, "Facts"): bumps of ℓ = 40 µm with rms
+/// The geometric limit (docs/physics.md, "Geometric optics"): bumps of ℓ = 40 µm with rms
 /// slope 0.03 per axis (heights 0.85 µm: phases of tens of radians) at
 /// λ = 0.5 µm, σ_c = 20 µm, normal incidence, three footprints.
 ///

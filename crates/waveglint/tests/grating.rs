@@ -7,10 +7,10 @@
 //! `R(s) = Σ_n J_n(z) e^{−i2π n x/d}`. The transform of `w R` is then
 //! `Σ_n J_n(z) F[w](v + (n/d, 0))`: copies of the coherence kernel's transform
 //! centred at `v = ψ̄/λ = −(n/d, 0)`, i.e. at `ψ̄_x = −nλ/d` (the grating
-//! equation, PHYSICS.md). For `d ≫ σ_c⁻¹` they do not overlap, and since
+//! equation, docs/physics.md). For `d ≫ σ_c⁻¹` they do not overlap, and since
 //! `∫ |F[w](ψ̄/λ)|² dψ̄ = λ² ∫ |w|² = λ²`, order n carries
 //! `∫ f_r cosθ_o dω_o = ξ1 λ² J_n(z)²`, ξ1 taken at the order's direction.
-//! The Gabor kernels keep σ_c²/(σ_c² + σ_k²) of it (PHYSICS.md, "Accuracy").
+//! The Gabor kernels keep σ_c²/(σ_c² + σ_k²) of it (docs/physics.md, "Accuracy").
 
 mod common;
 

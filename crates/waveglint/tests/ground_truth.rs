@@ -48,18 +48,21 @@ fn gabor_matches_fft_on_a_smooth_surface() {
         let wi = dir(inc[0], inc[1]);
         // The lobe lives within ~0.2 of the mirror direction; image that window finely.
         let grid = window(64, [-inc[0], -inc[1]], 0.25);
-        let g = lobe(&brdf, Optics::Wave, center, wi, 0.5, grid);
         let f = lobe(&brdf, Optics::Fft, center, wi, 0.5, grid);
-        let e = relative_l2(&g.values, &f.values);
-        eprintln!(
-            "incident {inc:?}: Gabor vs FFT relative L2 {:.2}%",
-            100.0 * e
-        );
-        assert!(
-            e <= 0.03,
-            "incident {inc:?}: Gabor vs FFT relative L2 {:.2}% > 3%",
-            100.0 * e
-        );
+        // Pruned, and unpruned as the grid product.
+        for optics in [Optics::Wave, Optics::Grid] {
+            let g = lobe(&brdf, optics, center, wi, 0.5, grid);
+            let e = relative_l2(&g.values, &f.values);
+            eprintln!(
+                "incident {inc:?}: Gabor ({optics}) vs FFT relative L2 {:.2}%",
+                100.0 * e
+            );
+            assert!(
+                e <= 0.03,
+                "incident {inc:?}: Gabor ({optics}) vs FFT relative L2 {:.2}% > 3%",
+                100.0 * e
+            );
+        }
         // And the comparison is not vacuous: the lobe carries the energy.
         assert!(
             f.albedo() > 0.9,

@@ -1,6 +1,6 @@
 //! Finer Gabor kernels (paper Fig. 7): n×n kernels per texel on the bicubic
 //! interpolant approach the FFT ground truth on a rough surface, where one
-//! kernel per texel does not (PHYSICS.md, "Accuracy"; issue 4).
+//! kernel per texel does not (docs/physics.md, "Accuracy"; issue 4).
 
 mod common;
 

@@ -59,24 +59,31 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let none = |_| {};
 
     let single = median(a.runs, || {
-        Lobe::compute(&brdf, Optics::Wave, center, wi, 0.5, grid, &none).map(drop)
+        Lobe::compute(&brdf, Optics::Grid, center, wi, 0.5, grid, &none).map(drop)
     })?;
     let brute = median(a.runs.min(3), || {
         Lobe::compute(&brdf, Optics::Brute, center, wi, 0.5, grid, &none).map(drop)
     })?;
     println!(
-        "128² lobe, λ = 0.5 µm     wave {single:8.4} s   brute {brute:8.4} s   brute/wave {:6.1}×",
+        "128² lobe, λ = 0.5 µm     grid {single:8.4} s   brute {brute:8.4} s   brute/grid {:6.1}×",
         brute / single
+    );
+    let pruned = median(a.runs, || {
+        Lobe::compute(&brdf, Optics::Wave, center, wi, 0.5, grid, &none).map(drop)
+    })?;
+    println!(
+        "  the same lobe pixel by pixel, pruned   wave {pruned:8.4} s   brute/wave {:6.1}×",
+        brute / pruned
     );
 
     // The CLI's default spectral sampling: 8 bins equal in wavenumber.
     let sampling =
         SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())?;
     let spectral = median(a.runs, || {
-        Lobe::compute_spectral(&brdf, Optics::Wave, center, wi, &sampling, grid, &none).map(drop)
+        Lobe::compute_spectral(&brdf, Optics::Grid, center, wi, &sampling, grid, &none).map(drop)
     })?;
     println!(
-        "128² lobe, 8 λ ({} bins)   wave {spectral:8.4} s   spectral/single {:6.2}×",
+        "128² lobe, 8 λ ({} bins)   grid {spectral:8.4} s   spectral/single {:6.2}×",
         sampling.spacing(),
         spectral / single
     );
@@ -264,7 +271,7 @@ fn subdivision() -> waveglint::Result<()> {
     for n in [1, 2] {
         let brdf = WaveBrdf::subdivided(&hf, settings, n)?;
         let start = Instant::now();
-        let l = Lobe::compute(&brdf, Optics::Wave, center, wi, 0.5, grid, &none)?;
+        let l = Lobe::compute(&brdf, Optics::Grid, center, wi, 0.5, grid, &none)?;
         let t = start.elapsed().as_secs_f64();
         print!(
             ";  {n}×{n}/texel {t:.3} s, {:.1}% rel. L2",
@@ -396,6 +403,6 @@ fn machine() -> String {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     format!(
         "{model}, {cores} threads, SIMD: {}",
-        waveglint::wave::simd_level()
+        waveglint::simd::Simd::detect().describe()
     )
 }

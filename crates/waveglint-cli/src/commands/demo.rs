@@ -88,7 +88,7 @@ pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
         } else {
             [0.5 * hf.extent()[0], 0.5 * hf.extent()[1]]
         };
-        let lobe = compute(&brdf, Optics::Wave, center, incident, grid, name)?;
+        let lobe = compute(&brdf, Optics::Grid, center, incident, grid, name)?;
         let lobe_png = a.out.join(format!("{name}-lobe.png"));
         lobe.write_png(&lobe_png, None)?;
         lobe.write_exr(&a.out.join(format!("{name}-lobe.exr")))?;

@@ -21,7 +21,7 @@ pub struct EvalArgs {
 pub fn run(a: EvalArgs) -> waveglint::Result<()> {
     let hf = a.surface.load()?;
     let (center, incident) = (a.brdf.center_on(&hf), a.brdf.incident);
-    if a.brdf.optics == Evaluator::Geometric {
+    if a.brdf.evaluator() == Evaluator::Geometric {
         // Wavelength-independent: one value a direction, spectral or not.
         let geo = GeometricBrdf::new(&hf, a.brdf.geometric())?;
         for v in geo.eval_many(center, incident, &a.outgoing) {

@@ -108,11 +108,11 @@ pub fn run(a: FiguresArgs) -> waveglint::Result<()> {
             GeometricSettings::matching_wave(settings.coherence, WAVELENGTH),
         )?;
         let single = timed(&format!("{} λ = {WAVELENGTH} µm", s.name), || {
-            Lobe::compute(&brdf, Optics::Wave, s.center, wi, WAVELENGTH, grid, &|_| {})
+            Lobe::compute(&brdf, Optics::Grid, s.center, wi, WAVELENGTH, grid, &|_| {})
         })?;
         let g = geo.lobe(s.center, wi, grid)?;
         let spectral = timed(&format!("{} spectral", s.name), || {
-            Lobe::compute_spectral(&brdf, Optics::Wave, s.center, wi, &sampling, grid, &|_| {})
+            Lobe::compute_spectral(&brdf, Optics::Grid, s.center, wi, &sampling, grid, &|_| {})
         })?;
         let e = single.write_png(&dir.join(format!("{}-wave.png", s.name)), None)?;
         g.write_png(&dir.join(format!("{}-geometric.png", s.name)), Some(e))?;
@@ -198,7 +198,7 @@ pub fn run(a: FiguresArgs) -> waveglint::Result<()> {
     let mut row = Vec::new();
     let mut exposure = None;
     for lambda in [0.4, 0.5, 0.6, 0.7] {
-        let l = Lobe::compute(&brdf, Optics::Wave, s.center, wi, lambda, grid, &|_| {})?;
+        let l = Lobe::compute(&brdf, Optics::Grid, s.center, wi, lambda, grid, &|_| {})?;
         let f = format!("sweep-{lambda:.1}.png");
         let e = l.write_png(&dir.join(&f), exposure)?;
         exposure.get_or_insert(e);

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use waveglint::lobe::{Lobe, LobeGrid};
+use waveglint::wave::Optics;
 
 use waveglint::geometric::{binned_lobe, GeometricBrdf};
 
@@ -40,6 +41,16 @@ pub struct LobeArgs {
     pub window: Option<([f64; 2], f64)>,
 }
 
+/// The evaluator's name, with what the grid product is.
+fn describe(e: Evaluator) -> String {
+    match e {
+        Evaluator::Wave(Optics::Grid) => {
+            "grid (unpruned Gabor kernels, all pixels as one matrix product)".into()
+        }
+        other => other.to_string(),
+    }
+}
+
 fn window(s: &str) -> Result<([f64; 2], f64), String> {
     let parts: Vec<&str> = s.split(',').collect();
     let num = |t: &str| t.trim().parse::<f64>().ok().filter(|v| v.is_finite());
@@ -57,7 +68,8 @@ pub fn run(a: LobeArgs) -> waveglint::Result<()> {
     let hf = a.surface.load()?;
     let t_load = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let wave = match a.brdf.optics {
+    let evaluator = a.brdf.lobe_evaluator();
+    let wave = match evaluator {
         Evaluator::Wave(_) => Some(a.brdf.brdf(&hf)?),
         _ => None,
     };
@@ -72,7 +84,7 @@ pub fn run(a: LobeArgs) -> waveglint::Result<()> {
     let bar = progress::bar((a.resolution * a.resolution) as u64, "lobe");
     let (center, incident) = (a.brdf.center_on(&hf), a.brdf.incident);
     let progress = |k| bar.inc(k);
-    let lobe = match (a.brdf.optics, a.brdf.sampling()) {
+    let lobe = match (evaluator, a.brdf.sampling()) {
         (Evaluator::Geometric, _) => {
             GeometricBrdf::new(&hf, a.brdf.geometric())?.lobe(center, incident, grid)?
         }
@@ -108,9 +120,9 @@ pub fn run(a: LobeArgs) -> waveglint::Result<()> {
         "{}x{} lobe by {} ({}, {}) in {secs:.3} s (load {t_load:.3} s, hierarchy {t_tree:.3} s): peak f_r {peak:.4e} /sr, ∫ f_r cosθ_o dω_o over the window = {energy}",
         a.resolution,
         a.resolution,
-        a.brdf.optics,
+        describe(evaluator),
         a.brdf.model,
-        match (a.brdf.optics, a.brdf.sampling()) {
+        match (evaluator, a.brdf.sampling()) {
             (Evaluator::Wave(_), Some(s)) => format!("{} wavelengths", s.bin_count()),
             (Evaluator::Wave(_), None) => format!("λ = {} µm", a.brdf.wavelength),
             _ => "wavelength-independent".to_string(),

@@ -5,6 +5,7 @@
 
 use std::f64::consts::PI;
 
+use crate::heightfield::slopes::central_f64;
 use crate::heightfield::Heightfield;
 
 /// σ_h / l: the positional standard deviation of an element in texels.
@@ -51,7 +52,10 @@ impl Element {
     pub fn from_neighbourhood(n: &[[f32; 3]; 3], l: f64) -> Self {
         let h = |r: usize, c: usize| n[r][c] as f64;
         let inv = 0.5 / l;
-        let g = [(h(1, 2) - h(1, 0)) * inv, (h(2, 1) - h(0, 1)) * inv];
+        let g = [
+            central_f64(h(1, 0), h(1, 2), inv),
+            central_f64(h(0, 1), h(2, 1), inv),
+        ];
         let inv_l2 = 1.0 / (l * l);
         let h0 = h(1, 1);
         let hxx = (h(1, 2) - 2.0 * h0 + h(1, 0)) * inv_l2;

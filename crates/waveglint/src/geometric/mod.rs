@@ -1,5 +1,5 @@
-//! Geometric optics, the paper's comparison (Fig. 1 left, Fig. 10; PHYSICS.md,
-//! "Facts"): the BRDF of one footprint from the patch-NDF of its normals,
+//! Geometric optics, the paper's comparison (Fig. 1 left, Fig. 10; docs/physics.md,
+//! "Geometric optics"): the BRDF of one footprint from the patch-NDF of its normals,
 //! Yan et al. 2016, "Position-normal distributions for efficient rendering of
 //! specular microstructure".
 //!

@@ -10,24 +10,10 @@
 use super::element::{Element, FootprintConstants};
 use super::hierarchy::{NormalHierarchy, LEAF};
 use super::terms::{exp, Pending, TermConstants};
+use crate::disc::{for_each_in_disc, in_disc, index_range, periodic_copies, range_meets_disc};
+use crate::heightfield::slopes::{central_f32, inv_2l_f32, wrap_next, wrap_prev};
 use crate::heightfield::Heightfield;
-use crate::quadtree::{periodic_copies, range_meets_disc};
-#[cfg(target_arch = "x86_64")]
-use crate::wave::lanes::Simd;
-
-/// The unwrapped texel indices whose centres `(i + 0.5) l` may lie within `r` of `x`.
-fn index_range(x: f64, r: f64, l: f64) -> (i64, i64) {
-    (
-        ((x - r) / l - 0.5).ceil() as i64,
-        ((x + r) / l - 0.5).floor() as i64,
-    )
-}
-
-/// Whether offset (dx, dy) lies in the disc of squared radius r2.
-#[inline]
-fn in_disc(dx: f64, dy: f64, r2: f64) -> bool {
-    dx * dx + dy * dy <= r2
-}
+use crate::simd::{self, Kernel, Level, Simd};
 
 /// `Σ_k A_k` over the disc, `A_k = exp(−|d_k|²/2(σ_c² + σ_h²))`, in O(R/l):
 /// A_k factors into `a(dx) a(dy)`, and the columns of one row inside the disc
@@ -73,24 +59,13 @@ pub(crate) fn brute(
     center: [f64; 2],
     s: [f64; 2],
 ) -> (f64, f64, u64) {
-    let l = hf.texel();
-    let r2 = k.radius * k.radius;
-    let (c_lo, c_hi) = index_range(center[0], k.radius, l);
-    let (r_lo, r_hi) = index_range(center[1], k.radius, l);
     let (mut num, mut den, mut count) = (0.0, 0.0, 0);
-    for j in r_lo..=r_hi {
-        let dy = (j as f64 + 0.5) * l - center[1];
-        for i in c_lo..=c_hi {
-            let dx = (i as f64 + 0.5) * l - center[0];
-            if !in_disc(dx, dy, r2) {
-                continue;
-            }
-            let e = Element::fit(hf, j as isize, i as isize);
-            num += k.term(&e, [dx, dy], s);
-            den += k.weight([dx, dy]);
-            count += 1;
-        }
-    }
+    for_each_in_disc(hf, center, k.radius, |d, row, col| {
+        let e = Element::fit(hf, row, col);
+        num += k.term(&e, d, s);
+        den += k.weight(d);
+        count += 1;
+    });
     (num, den, count)
 }
 
@@ -100,10 +75,11 @@ pub(crate) fn brute(
 /// that meets it) or when s lies outside its normal box; in a leaf, an element
 /// is skipped when it misses the disc or fails [`element_cut`].
 ///
-/// The traversal and the leaves are compiled twice, for AVX2 + FMA (detected
-/// at run time by [`Simd::detect`], which `WAVEGLINT_SIMD` caps) and the baseline, so that the element test runs on 8-wide
-/// vectors where it can. Both give the same results: the test uses no fused
-/// operations, and the terms kept are evaluated in the same f64 code.
+/// The traversal and the leaves run compiled for AVX2 + FMA where the CPU
+/// has them ([`simd::dispatch`]), so that the element test runs on 8-wide
+/// vectors; else for the baseline. Both give the same results: the test
+/// uses no fused operations, and the terms kept are evaluated in the same
+/// f64 code.
 #[must_use]
 pub(crate) fn pruned(
     hf: &Heightfield,
@@ -112,25 +88,38 @@ pub(crate) fn pruned(
     center: [f64; 2],
     s: [f64; 2],
 ) -> (f64, u64) {
-    #[cfg(target_arch = "x86_64")]
-    if Simd::detect() >= Simd::Avx2 {
-        // SAFETY: `Simd::detect` reports only what the CPU runs.
-        return unsafe { pruned_avx2(hf, tree, k, center, s) };
-    }
-    pruned_impl(hf, tree, k, center, s, ELEMENT_CUT_SIGMAS)
+    let query = Pruned {
+        hf,
+        tree,
+        k,
+        center,
+        s,
+    };
+    simd::dispatch(Simd::Avx2, query)
 }
 
-/// [`pruned`] compiled with AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn pruned_avx2(
-    hf: &Heightfield,
-    tree: &NormalHierarchy,
-    k: &FootprintConstants,
+/// One query of [`pruned`], as it goes to the SIMD dispatch.
+struct Pruned<'a> {
+    hf: &'a Heightfield,
+    tree: &'a NormalHierarchy,
+    k: &'a FootprintConstants,
     center: [f64; 2],
     s: [f64; 2],
-) -> (f64, u64) {
-    pruned_impl(hf, tree, k, center, s, ELEMENT_CUT_SIGMAS)
+}
+
+impl Kernel for Pruned<'_> {
+    type Output = (f64, u64);
+    #[inline(always)]
+    fn run(self, _: Level) -> (f64, u64) {
+        let Pruned {
+            hf,
+            tree,
+            k,
+            center,
+            s,
+        } = self;
+        pruned_impl(hf, tree, k, center, s, ELEMENT_CUT_SIGMAS)
+    }
 }
 
 /// [`pruned`] with the element test at `cut_sigmas` (infinite: no element test).
@@ -207,7 +196,7 @@ impl ElementCut {
             tau2: k.tau2 as f32,
             rough2: k.rough2 as f32,
             cut2: (cut_sigmas * cut_sigmas) as f32,
-            inv_2l: (0.5 / l) as f32,
+            inv_2l: inv_2l_f32(l),
             inv_l2: (1.0 / (l * l)) as f32,
             inv_4l2: (0.25 / (l * l)) as f32,
         }
@@ -264,8 +253,8 @@ fn element_cut(
         let (h00, h01, h02) = (line[0][j], line[0][j + 1], line[0][j + 2]);
         let (h10, h11, h12) = (line[1][j], line[1][j + 1], line[1][j + 2]);
         let (h20, h21, h22) = (line[2][j], line[2][j + 1], line[2][j + 2]);
-        let gx = (h12 - h10) * c.inv_2l;
-        let gy = (h21 - h01) * c.inv_2l;
+        let gx = central_f32(h10, h12, c.inv_2l);
+        let gy = central_f32(h01, h21, c.inv_2l);
         let hxx = ((h12 - h11) - (h11 - h10)) * c.inv_l2;
         let hyy = ((h21 - h11) - (h11 - h01)) * c.inv_l2;
         let hxy = ((h22 - h20) - (h02 - h00)) * c.inv_4l2;
@@ -320,12 +309,6 @@ fn leaf<'a>(
     let r2 = k.radius * k.radius;
     let (w, h) = (hf.width(), hf.height());
     let data = hf.data();
-    // Periodic neighbours without a division per read.
-    let wrap = |i: usize, n: usize, d: isize| match d {
-        -1 if i == 0 => n - 1,
-        1 if i + 1 == n => 0,
-        _ => (i as isize + d) as usize,
-    };
     // Columns c0 − 1 ..= c0 + LEAF, wrapped; lanes past c1 read valid columns
     // and are masked out by an infinite offset.
     let cols: [usize; LEAF + 2] = std::array::from_fn(|j| (c0 + j + w - 1) % w);
@@ -346,9 +329,9 @@ fn leaf<'a>(
             continue;
         }
         let rows = [
-            &data[wrap(r, h, -1) * w..][..w],
+            &data[wrap_prev(r, h) * w..][..w],
             &data[r * w..][..w],
-            &data[wrap(r, h, 1) * w..][..w],
+            &data[wrap_next(r, h) * w..][..w],
         ];
         // Interior blocks read the heightfield's rows in place; the others
         // (and blocks at a seam) gather their wrapped columns first. Fixed-

@@ -16,6 +16,7 @@
 use std::f64::consts::{LOG2_E, PI};
 
 use super::element::FootprintConstants;
+use crate::heightfield::slopes::central_f64;
 
 /// e^x in f64 for any x ≤ 0 (and a little above): `2^n · e^r`, n = round(x log₂e),
 /// r = x − n ln 2 (Cody–Waite, ln 2 split in two so that r is exact to an
@@ -160,7 +161,10 @@ impl Pending {
 #[inline(always)]
 fn term(t: &TermConstants, h: [f64; 9], d: [f64; 2]) -> f64 {
     let k = &t.k;
-    let g = [(h[5] - h[3]) * t.inv_2l, (h[7] - h[1]) * t.inv_2l];
+    let g = [
+        central_f64(h[3], h[5], t.inv_2l),
+        central_f64(h[1], h[7], t.inv_2l),
+    ];
     let h0 = h[4];
     let hxx = (h[5] - 2.0 * h0 + h[3]) * t.inv_l2;
     let hyy = (h[7] - 2.0 * h0 + h[1]) * t.inv_l2;

@@ -1,8 +1,10 @@
-//! Heightfields: periodic grids of heights in µm (PHYSICS.md, "Units and frames").
+//! Heightfields: periodic grids of heights in µm (docs/physics.md, "Units
+//! and axes").
 
 mod generate;
 mod io;
 mod preview;
+pub(crate) mod slopes;
 mod stats;
 
 pub use generate::{Brushed, Isotropic, Scratched};
@@ -155,16 +157,6 @@ impl Heightfield {
         let r = r.rem_euclid(self.height as isize) as usize;
         let c = c.rem_euclid(self.width as isize) as usize;
         self.data[r * self.width + c]
-    }
-    /// Slope (H'x, H'y) of texel (r, c) by periodic central differences.
-    #[inline]
-    #[must_use]
-    pub fn slope(&self, r: isize, c: isize) -> [f64; 2] {
-        let inv = 0.5 / self.texel;
-        [
-            (self.at(r, c + 1) as f64 - self.at(r, c - 1) as f64) * inv,
-            (self.at(r + 1, c) as f64 - self.at(r - 1, c) as f64) * inv,
-        ]
     }
     /// Height at an arbitrary point (x, y) µm by periodic Catmull-Rom bicubic
     /// interpolation between texel centres. It passes through every texel's

@@ -1,4 +1,4 @@
-//! The five scalar diffraction models (PHYSICS.md, the table of paper Fig. 6).
+//! The five scalar diffraction models (docs/physics.md, "The five models"; paper Fig. 6).
 
 use std::fmt;
 use std::str::FromStr;
@@ -119,7 +119,7 @@ mod tests {
     use super::*;
 
     /// At the mirror configuration of a flat surface, ∫ f_r cosθ_o dω_o = ξ1 ξ2² λ²
-    /// (PHYSICS.md, "Energy"), which is 1 for every model.
+    /// (docs/physics.md, "Energy"), which is 1 for every model.
     #[test]
     fn flat_energy_factor_is_one_at_mirror() {
         for m in Model::ALL {

@@ -1,4 +1,4 @@
-//! Spectral sampling and colour (PHYSICS.md, "Spectral rendering"; paper §5).
+//! Spectral sampling and colour (docs/physics.md, "Spectral queries"; paper §5).
 //!
 //! The BRDF is evaluated at K wavelengths, one a bin of [0.36, 0.83] µm, and
 //! treated as constant over each bin. The spectrum is turned into CIE 1931 XYZ

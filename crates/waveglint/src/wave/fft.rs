@@ -1,4 +1,4 @@
-//! The ground truth (paper §3.2, §6.1; PHYSICS.md "Ground truth by FFT"):
+//! The ground truth (paper §3.2, §6.1; docs/physics.md, "Ground truth by FFT"):
 //! the Fourier transform of `w(s − x_c) R(s)` sampled finely on the bicubic
 //! surface, independent of the Gabor approximation.
 
@@ -12,7 +12,7 @@ use crate::heightfield::{catmull_rom_weights, Heightfield};
 use crate::optics::{Direction, Model};
 
 /// Sample spacing of the ground truth in µm (at most; finer for small texels).
-pub const FFT_SPACING: f64 = 0.125;
+const FFT_SPACING: f64 = 0.125;
 /// Half-width of the sampled window in units of σ_c.
 const WINDOW_SIGMAS: f64 = 4.0;
 /// Zero padding: the FFT is this many times longer than the window, so that

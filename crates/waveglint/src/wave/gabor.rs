@@ -6,8 +6,8 @@ use std::f64::consts::TAU;
 
 use super::query::TermConstants;
 
-/// The term of one kernel, without the factor `l²/(√π σ_c)` (PHYSICS.md,
-/// "Gabor kernels", from paper eqs. 7–17):
+/// The term of one kernel, without the factor `l²/(√π σ_c)` (docs/physics.md,
+/// "The Gabor term", from paper eqs. 7–17):
 /// `exp(−|d|²/2σ_c²) ξ2 exp(−2π²σ_k²|ψ̄ + ξ3 H'|²/λ²) exp(−i2π(ξ3 H + ψ̄·d)/λ)`,
 /// with `d = m_k − x_c` the kernel's centre relative to the query.
 #[inline]

@@ -4,6 +4,7 @@
 
 use rayon::prelude::*;
 
+use crate::heightfield::slopes::RowStencil;
 use crate::heightfield::Heightfield;
 use crate::quadtree::{union, Box4, Node, Quadtree, EMPTY, LEAF};
 
@@ -51,35 +52,22 @@ impl Hierarchy {
         self.tree.node_box(Node { level: 0, col, row })
     }
 
-    /// Bytes used by the slope boxes.
-    #[must_use]
-    pub fn memory_bytes(&self) -> usize {
-        self.tree.memory_bytes()
-    }
-
     /// Number of levels, leaves included.
-    #[must_use]
-    pub fn depth(&self) -> usize {
+    #[cfg(test)]
+    fn depth(&self) -> usize {
         self.tree.depth()
     }
 }
 
-/// The slope boxes of the leaf blocks in block row `br`, from the same f32
-/// central differences the leaf loops evaluate (periodic at the edges).
+/// The slope boxes of the leaf blocks in block row `br`, from the f32
+/// slopes the leaf loops evaluate (`heightfield/slopes.rs`).
 fn leaf_boxes(hf: &Heightfield, br: usize, out: &mut [SlopeBox]) {
     let (w, h) = (hf.width(), hf.height());
-    let data = hf.data();
-    let inv_2l = (0.5 / hf.texel()) as f32;
     for r in br * BLOCK..((br + 1) * BLOCK).min(h) {
-        let up = &data[(if r + 1 == h { 0 } else { r + 1 }) * w..][..w];
-        let down = &data[(if r == 0 { h - 1 } else { r - 1 }) * w..][..w];
-        let cur = &data[r * w..][..w];
+        let stencil = RowStencil::new(hf, r);
         for (bc, b) in out.iter_mut().enumerate() {
             for c in bc * BLOCK..((bc + 1) * BLOCK).min(w) {
-                let right = if c + 1 == w { 0 } else { c + 1 };
-                let left = if c == 0 { w - 1 } else { c - 1 };
-                let sx = (cur[right] - cur[left]) * inv_2l;
-                let sy = (up[c] - down[c]) * inv_2l;
+                let [sx, sy] = stencil.slope(c);
                 *b = union(*b, [sx, sx, sy, sy]);
             }
         }
@@ -100,7 +88,8 @@ mod tests {
         assert_eq!(h.tree.level_size(0), (5, 3));
         for r in 0..21 {
             for c in 0..37 {
-                // The slopes the leaf loops evaluate: f32 central differences.
+                // The f32 central differences, written out here, not read
+                // from the stencil the boxes are built with.
                 let inv_2l = (0.5 / hf.texel()) as f32;
                 let sx = (hf.at(r, c + 1) - hf.at(r, c - 1)) * inv_2l;
                 let sy = (hf.at(r + 1, c) - hf.at(r - 1, c)) * inv_2l;

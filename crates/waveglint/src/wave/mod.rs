@@ -1,24 +1,30 @@
-//! The BRDF of one coherence area (paper eqs. 1–4, 6) by three evaluators.
+//! The BRDF of one coherence area (paper eqs. 1–4, 6) by four evaluators
+//! (docs/architecture.md, "The query's path").
 //!
-//! - [`Optics::Wave`]: Gabor kernels, one per texel, with hierarchical pruning;
+//! - [`Optics::Wave`]: Gabor kernels, one per texel, with hierarchical
+//!   pruning (`pruned/`): the fast path, for point queries and lobes;
+//! - [`Optics::Grid`]: the brute-force terms of a whole lobe of OHS or R-OHS
+//!   summed for every pixel at once as one matrix product (`grid.rs`,
+//!   [`WaveBrdf::eval_grid`]);
 //! - [`Optics::Brute`]: the same terms over the whole 3σ_c disc, no
-//!   directional pruning, in plain f64;
-//! - [`Optics::Fft`]: the ground truth by FFT of the finely sampled surface.
+//!   directional pruning, in plain f64: the oracle of both (`brute.rs`);
+//! - [`Optics::Fft`]: the ground truth by FFT of the finely sampled surface
+//!   (`fft.rs`).
 //!
-//! Whole lobes of OHS and R-OHS also have [`WaveBrdf::eval_grid`], the
-//! brute-force terms summed for every pixel at once as a matrix product.
+//! The query's constants are in `query.rs`, the directional test of the
+//! pruning in `slope_box.rs`, the hierarchy in `hierarchy.rs`, one kernel's
+//! f64 term in `gabor.rs` and the order of a batch in `batch.rs`.
 
 mod batch;
 mod brute;
 mod fft;
 mod gabor;
-mod hierarchy;
-pub(crate) mod lanes;
+mod grid;
+pub(crate) mod hierarchy;
 mod pruned;
-mod query;
-mod separable;
+pub(crate) mod query;
+mod slope_box;
 
-pub use fft::FFT_SPACING;
 pub use hierarchy::{Hierarchy, BLOCK};
 pub use query::{Query, WaveSettings, CUT_SIGMAS};
 
@@ -34,18 +40,18 @@ use crate::optics::Direction;
 use pruned::PhaseTables;
 use query::TermConstants;
 
-/// The vector instructions the Gabor leaf loops run with on this CPU.
-#[must_use]
-pub fn simd_level() -> &'static str {
-    lanes::Simd::detect().describe()
-}
-
 /// Which wave-optics evaluator answers a query.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Optics {
-    /// Gabor kernels with pruning: the fast path.
+    /// Gabor kernels with pruning: the fast path, for point queries and
+    /// lobes alike.
     Wave,
-    /// Gabor kernels without directional pruning: the oracle of the pruning.
+    /// The Gabor terms of every kernel of the disc, unpruned, for a whole
+    /// lobe at once as one matrix product ([`WaveBrdf::eval_grid`]; OHS and
+    /// R-OHS only); a point query is a lobe of one pixel.
+    Grid,
+    /// Gabor kernels without directional pruning, in f64: the oracle of
+    /// `Wave` and `Grid`.
     Brute,
     /// FFT of the sampled bicubic surface: the ground truth.
     Fft,
@@ -53,13 +59,14 @@ pub enum Optics {
 
 impl Optics {
     /// Every evaluator.
-    pub const ALL: [Optics; 3] = [Optics::Wave, Optics::Brute, Optics::Fft];
+    pub const ALL: [Optics; 4] = [Optics::Wave, Optics::Grid, Optics::Brute, Optics::Fft];
 
     /// The name used on the command line.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Optics::Wave => "wave",
+            Optics::Grid => "grid",
             Optics::Brute => "brute",
             Optics::Fft => "fft",
         }
@@ -80,7 +87,7 @@ impl FromStr for Optics {
             .find(|o| o.name().eq_ignore_ascii_case(s))
             .ok_or_else(|| {
                 Error::invalid(format!(
-                    "unknown optics '{s}'; expected one of wave, brute, fft"
+                    "unknown optics '{s}'; expected one of wave, grid, brute, fft"
                 ))
             })
     }
@@ -95,16 +102,12 @@ pub struct WaveBrdf<'a> {
     hf: Cow<'a, Heightfield>,
     tree: Hierarchy,
     settings: WaveSettings,
-    /// Per-texel phase tables for the wavelengths of [`WaveBrdf::with_phase_tables`].
+    /// Per-texel phase tables for the wavelengths of [`WaveBrdf::with_wavelengths`].
     phases: Option<PhaseTables>,
 }
 
-/// The most memory [`WaveBrdf::with_phase_tables`] spends on its tables.
-pub const PHASE_TABLE_BUDGET: usize = 256 << 20;
-
-/// [`WaveBrdf::with_wavelengths`] tables at most this many wavelengths: a
-/// single one was measured faster with tables, eight slower.
-pub const MAX_TABLED_WAVELENGTHS: usize = 1;
+/// The most memory [`WaveBrdf::with_wavelengths`] spends on its tables.
+const PHASE_TABLE_BUDGET: usize = 256 << 20;
 
 impl<'a> WaveBrdf<'a> {
     /// Builds the hierarchy of `hf` for queries with `settings`: one Gabor
@@ -133,62 +136,38 @@ impl<'a> WaveBrdf<'a> {
     }
 
     /// Prepares for queries at `wavelengths` (µm), e.g. the fixed samples of
-    /// a renderer: [`WaveBrdf::with_phase_tables`] where the tables pay, that
-    /// is for at most [`MAX_TABLED_WAVELENGTHS`] wavelengths; otherwise none
-    /// (earlier tables dropped). Each wavelength adds 8 bytes a kernel that a query
-    /// reads from wherever its x_c falls: with 8 wavelengths (72 MB for a
-    /// 1024² surface) the memory traffic of a renderer's scattered queries
-    /// cost more than the sine/cosine pairs saved (BENCHMARKS.md, "Phase
-    /// tables / spans").
+    /// a renderer. For a single wavelength and a model whose ξ3 does not
+    /// depend on the directions (OHS and R-OHS, ξ3 = 2) this tables every
+    /// kernel's slope and `e^{−i2πξ3H_k/λ}` (16 bytes a kernel), so that the
+    /// Gabor evaluator factors each term's phase into that table times row
+    /// and column phasors of the query (docs/physics.md, "Phase tables") and
+    /// spends one exponential a kernel instead of an exponential and a
+    /// sine/cosine pair. Results equal the untabled evaluator's to float
+    /// rounding; queries at other wavelengths take the untabled path.
+    /// Nothing is tabled for other models, for several wavelengths (8 bytes
+    /// a kernel each, read from wherever x_c falls, cost a renderer's
+    /// scattered queries more than the sine/cosine pairs saved: BENCHMARKS.md,
+    /// "Phase tables / spans"), for an invalid wavelength, or past 256 MiB.
+    /// Replaces earlier tables.
     #[must_use]
-    pub fn with_wavelengths(self, wavelengths: &[f64]) -> Self {
-        if wavelengths.len() <= MAX_TABLED_WAVELENGTHS {
-            self.with_phase_tables(wavelengths)
-        } else {
-            self.with_phase_tables(&[])
-        }
-    }
-
-    /// Tables, for models whose ξ3 does not depend on the directions (OHS
-    /// and R-OHS, ξ3 = 2), every kernel's `e^{−i2πξ3H_k/λ}` at each of
-    /// `wavelengths` (µm) and its slope, so that the Gabor evaluator factors
-    /// each term's phase (PHYSICS.md, "Gabor kernels"; paper eqs. 7–17) into
-    /// that table times row and column phasors of the query,
-    /// `e^{−i2πψ̄·(m_k − x_c)/λ}`, and spends one exponential a kernel instead
-    /// of an exponential and a sine/cosine pair. Results equal the untabled
-    /// evaluator's to float rounding. Queries whose wavelengths are not all
-    /// among these (compared exactly), and other models, take the untabled
-    /// path. Nothing is tabled when the tables would exceed
-    /// [`PHASE_TABLE_BUDGET`] (8 bytes a kernel, plus 8 a kernel and
-    /// wavelength), or for invalid wavelengths, which no query accepts
-    /// anyway. Replaces earlier tables.
-    #[must_use]
-    pub fn with_phase_tables(mut self, wavelengths: &[f64]) -> Self {
+    pub fn with_wavelengths(mut self, wavelengths: &[f64]) -> Self {
         self.phases = None;
-        let valid: Vec<f64> = wavelengths
-            .iter()
-            .copied()
-            .filter(|l| l.is_finite() && *l > 0.0)
-            .collect();
         let constant_xi3 = !self.settings.model.depends_on_directions();
-        if constant_xi3
-            && !valid.is_empty()
-            && PhaseTables::bytes_for(&self.hf, valid.len()) <= PHASE_TABLE_BUDGET
-        {
-            // ξ3 does not depend on the directions: any pair gives the constant.
-            let xi3 = self.settings.model.xi3(1.0, 1.0);
-            self.phases = Some(PhaseTables::build(&self.hf, xi3, &valid));
+        if let &[lambda] = wavelengths {
+            if constant_xi3
+                && lambda.is_finite()
+                && lambda > 0.0
+                && PhaseTables::bytes_for(&self.hf) <= PHASE_TABLE_BUDGET
+            {
+                // ξ3 does not depend on the directions: any pair gives the constant.
+                let xi3 = self.settings.model.xi3(1.0, 1.0);
+                self.phases = Some(PhaseTables::build(&self.hf, xi3, lambda));
+            }
         }
         self
     }
 
-    /// The wavelengths tabled (empty if none).
-    #[must_use]
-    pub fn tabled_wavelengths(&self) -> &[f64] {
-        self.phases.as_ref().map_or(&[], |p| p.wavelengths())
-    }
-
-    /// Bytes held by the phase tables.
+    /// Bytes held by the phase tables of [`WaveBrdf::with_wavelengths`].
     #[must_use]
     pub fn phase_table_bytes(&self) -> usize {
         self.phases.as_ref().map_or(0, PhaseTables::memory_bytes)
@@ -204,37 +183,36 @@ impl<'a> WaveBrdf<'a> {
     pub fn settings(&self) -> &WaveSettings {
         &self.settings
     }
-    /// The pruning hierarchy.
-    #[must_use]
-    pub fn hierarchy(&self) -> &Hierarchy {
-        &self.tree
-    }
 
-    /// f_r(ω_i, ω_o) in 1/sr for one query by the Gabor evaluator, pruned
-    /// ([`Optics::Wave`]) or not ([`Optics::Brute`]), with the number of
-    /// kernels evaluated. For [`Optics::Fft`] use [`WaveBrdf::eval_many`].
+    /// f_r(ω_i, ω_o) in 1/sr for one query with the number of kernels
+    /// evaluated (0 for [`Optics::Grid`] and [`Optics::Fft`], which do not
+    /// count them).
     pub fn eval_counted(&self, optics: Optics, q: &Query) -> Result<(f64, u64)> {
         q.validate()?;
         let t = TermConstants::new(q, &self.settings, self.hf.texel());
         Ok(match optics {
             Optics::Wave => {
                 let mut f = [0.0];
-                let n = pruned::eval(
-                    &self.hf,
-                    &self.tree,
-                    q.center,
-                    &[t],
-                    &mut f,
-                    self.phases.as_ref(),
-                );
+                let n = self.pruned(q.center, &[t], &mut f);
                 (f[0], n)
             }
             Optics::Brute => brute::eval(&self.hf, q.center, &t),
+            Optics::Grid => {
+                let (x, y) = (q.outgoing.x, q.outgoing.y);
+                let f = self.eval_grid(q.center, q.incident, q.wavelength, &[x], &[y])?;
+                (f[0], 0)
+            }
             Optics::Fft => (
                 self.eval_many(optics, q.center, q.incident, q.wavelength, &[q.outgoing])?[0],
                 0,
             ),
         })
+    }
+
+    /// The pruned Gabor evaluator for the terms `t` (one a wavelength, one
+    /// x_c and pair of directions), into `out`; the kernels evaluated.
+    fn pruned(&self, center: [f64; 2], t: &[TermConstants], out: &mut [f64]) -> u64 {
+        pruned::eval(&self.hf, &self.tree, center, t, out, self.phases.as_ref())
     }
 
     /// f_r(ω_i, ω_o) in 1/sr for one query.
@@ -308,22 +286,18 @@ impl<'a> WaveBrdf<'a> {
                 wavelength,
                 outgoing,
             ),
-            _ => outgoing
+            Optics::Grid => outgoing
+                .iter()
+                .map(|&wo| self.eval(optics, &query(wo)))
+                .collect::<Result<_>>()?,
+            Optics::Wave | Optics::Brute => outgoing
                 .par_iter()
                 .map(|&wo| {
-                    let q = query(wo);
-                    let t = TermConstants::new(&q, &self.settings, self.hf.texel());
+                    let t = TermConstants::new(&query(wo), &self.settings, self.hf.texel());
                     match optics {
                         Optics::Wave => {
                             let mut f = [0.0];
-                            pruned::eval(
-                                &self.hf,
-                                &self.tree,
-                                center,
-                                &[t],
-                                &mut f,
-                                self.phases.as_ref(),
-                            );
+                            self.pruned(center, &[t], &mut f);
                             f[0]
                         }
                         _ => brute::eval(&self.hf, center, &t).0,
@@ -345,7 +319,7 @@ impl<'a> WaveBrdf<'a> {
     /// terms are the brute-force evaluator's (every kernel of the 3σ_c disc,
     /// no pruning), and each factors into a part of the column and a part of
     /// the row, so all pixels are summed at once as one complex matrix
-    /// product (`separable.rs`). An error for models where
+    /// product (`grid.rs`): [`Optics::Grid`]. An error for models where
     /// [`WaveBrdf::evaluates_grids`] is false.
     pub fn eval_grid(
         &self,
@@ -374,14 +348,14 @@ impl<'a> WaveBrdf<'a> {
         if xs.is_empty() || ys.is_empty() {
             return Ok(Vec::new());
         }
-        let q = separable::GridQuery {
+        let q = grid::GridQuery {
             center,
             incident,
             wavelength,
             xs,
             ys,
         };
-        Ok(separable::eval(&self.hf, &self.settings, &q))
+        Ok(grid::eval(&self.hf, &self.settings, &q))
     }
 
     /// f_r(ω_i, ω_o) at each of `wavelengths` for one x_c and pair of
@@ -417,24 +391,14 @@ impl<'a> WaveBrdf<'a> {
                     .collect();
                 let mut f = vec![0.0; t.len()];
                 if !t.is_empty() {
-                    pruned::eval(
-                        &self.hf,
-                        &self.tree,
-                        center,
-                        &t,
-                        &mut f,
-                        self.phases.as_ref(),
-                    );
+                    self.pruned(center, &t, &mut f);
                 }
                 f
             }
-            _ => {
-                let mut f = Vec::with_capacity(queries.len());
-                for q in &queries {
-                    f.push(self.eval(optics, q)?);
-                }
-                f
-            }
+            _ => queries
+                .iter()
+                .map(|q| self.eval(optics, q))
+                .collect::<Result<_>>()?,
         })
     }
 }

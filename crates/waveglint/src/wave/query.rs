@@ -78,7 +78,16 @@ impl Query {
     }
 }
 
-/// The per-query constants of the Gabor term of PHYSICS.md,
+/// σ_k, the standard deviation of a Gabor kernel on texels of side `texel`
+/// µm: l/2 (docs/physics.md, "The Gabor term").
+#[inline]
+#[must_use]
+pub(crate) fn kernel_sigma(texel: f64) -> f64 {
+    0.5 * texel
+}
+
+/// The per-query constants of the Gabor term (docs/physics.md, "The Gabor
+/// term"),
 /// `T_k = w_k l² ξ2 exp(−2π²σ_k²|ψ̄ + ξ3 H'_k|²/λ²) exp(−i2π(ξ3 H_k + ψ̄·(m_k − x_c))/λ)`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct TermConstants {
@@ -97,14 +106,19 @@ pub(crate) struct TermConstants {
     pub norm2: f64,
     /// The radius of the position cut, CUT_SIGMAS·σ_c.
     pub radius: f64,
+    /// `CUT_SIGMAS·λ/(2πσ_k)`: how far the directional cut reaches beyond a
+    /// slope box (docs/physics.md, "Pruning").
+    pub grow: f64,
 }
 
 impl TermConstants {
+    /// The constants of query `q` on texels of side `texel` µm.
     pub fn new(q: &Query, settings: &WaveSettings, texel: f64) -> Self {
         let (ci, co) = (q.incident.z, q.outgoing.z);
-        let sigma_k = 0.5 * texel;
+        let sigma_k = kernel_sigma(texel);
         let sc = settings.coherence;
         let lambda = q.wavelength;
+        let inv_lambda = 1.0 / lambda;
         let norm = texel * texel / (PI.sqrt() * sc);
         Self {
             model: settings.model,
@@ -112,11 +126,12 @@ impl TermConstants {
             xi1: settings.model.xi1(ci, co, lambda),
             xi3: settings.model.xi3(ci, co),
             wavelength: lambda,
-            inv_lambda: 1.0 / lambda,
+            inv_lambda,
             inv_two_sigma_c2: 0.5 / (sc * sc),
             dir_factor: 2.0 * PI * PI * sigma_k * sigma_k / (lambda * lambda),
             norm2: norm * norm,
             radius: CUT_SIGMAS * sc,
+            grow: CUT_SIGMAS / (2.0 * PI * sigma_k * inv_lambda),
         }
     }
 }

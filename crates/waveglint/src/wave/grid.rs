@@ -2,7 +2,7 @@
 //! models whose reflection function is the same for every pair of directions
 //! (OHS, R-OHS: ξ2 = 1, ξ3 = 2).
 //!
-//! Each term of PHYSICS.md ("Gabor kernels", paper eqs. 7–17), with
+//! Each term (docs/physics.md, "The Gabor term"; paper eqs. 7–17), with
 //! `d = m_k − x_c` and `D = 2π²σ_k²/λ²`,
 //!
 //! `T_k = w_k e^{−i2πξ3H_k/λ} · e^{−D(ψ̄x + ξ3H'x)²} e^{−i2πψ̄x dx/λ} · e^{−D(ψ̄y + ξ3H'y)²} e^{−i2πψ̄y dy/λ}`,
@@ -14,18 +14,19 @@
 //! pixel costs N² K exponentials and sine/cosine pairs (fewer after
 //! pruning). The terms are those of the brute-force evaluator, every kernel
 //! of the disc and no pruning; factors in f32, sums in f32 over blocks of
-//! [`SUM_BLOCK`] kernels and in f64 across blocks.
+//! [`SUM_BLOCK`] kernels and in f64 across blocks. Oracle: brute force pixel
+//! by pixel (`tests/fast_path.rs`, `grids_equal_the_brute_force_evaluator`).
 
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::f64::consts::TAU;
 use std::ops::Range;
 
-use super::brute::for_each_in_disc;
-use super::lanes::{self, Simd};
 use super::query::{Query, TermConstants, WaveSettings};
+use crate::disc::for_each_in_disc;
 use crate::heightfield::Heightfield;
 use crate::optics::Direction;
+use crate::simd::{self, lanes, Avx512, Kernel, Level, Simd};
 
 /// Kernels summed in f32 before the partial sums join the f64 totals.
 const SUM_BLOCK: usize = 256;
@@ -69,12 +70,10 @@ pub(crate) fn eval(hf: &Heightfield, settings: &WaveSettings, q: &GridQuery) -> 
     };
     let wanted =
         |rows: Range<usize>, cols: Range<usize>| nearest(q.ys, rows) + nearest(q.xs, cols) < 1.0;
+    // Tiles of 16 rows by 8 columns in AVX-512, else 8 by 4.
     let fields = match Simd::detect() {
-        #[cfg(target_arch = "x86_64")]
-        Simd::Avx512 => fields(&disc, &psi_x, &psi_y, &AVX512, &wanted),
-        #[cfg(target_arch = "x86_64")]
-        Simd::Avx2 => fields(&disc, &psi_x, &psi_y, &AVX2, &wanted),
-        _ => fields(&disc, &psi_x, &psi_y, &PORTABLE, &wanted),
+        Simd::Avx512 => fields::<16, 8>(&disc, &psi_x, &psi_y, &wanted),
+        Simd::Avx2 | Simd::Baseline => fields::<8, 4>(&disc, &psi_x, &psi_y, &wanted),
     };
     let n = q.xs.len();
     fields
@@ -191,38 +190,70 @@ fn tile<const L: usize>(psi: &[f32], start: usize) -> ([f32; L], [f32; L]) {
     (p, live)
 }
 
-/// A level's compiled pieces: the factors of two tiles of C columns and of
-/// one of R rows, and the sum of one block of kernels for an R×C tile.
-struct Kernels<const R: usize, const C: usize> {
-    columns: unsafe fn(&Disc, &[f32], usize) -> [Factor<C>; 2],
-    rows: unsafe fn(&Disc, &[f32], usize) -> Factor<R>,
-    block_sum: BlockSum<R, C>,
+/// The widest level an R-row tile runs: 16 rows fill an AVX-512 register,
+/// 8 an AVX2 one.
+fn level_for<const R: usize>() -> Simd {
+    if R == 16 {
+        Simd::Avx512
+    } else {
+        Simd::Avx2
+    }
 }
 
-/// One block's `Σ_k y[k][r] x[k][c]` in f32, from the real and imaginary
-/// parts of the rows' (y) and columns' (x) factors; real and imaginary sums.
-type BlockSum<const R: usize, const C: usize> =
-    unsafe fn(&[[f32; R]], &[[f32; R]], &[[f32; C]], &[[f32; C]]) -> ([[f32; R]; C], [[f32; R]; C]);
+/// [`columns`] through the SIMD dispatch.
+struct Columns<'a, const R: usize, const C: usize> {
+    disc: &'a Disc,
+    psi_x: &'a [f32],
+    tile: usize,
+}
 
-#[cfg(target_arch = "x86_64")]
-const AVX512: Kernels<16, 8> = Kernels {
-    columns: columns_avx512,
-    rows: rows_avx512,
-    block_sum: block_sum_avx512,
-};
+impl<const R: usize, const C: usize> Kernel for Columns<'_, R, C> {
+    type Output = [Factor<C>; 2];
+    #[inline(always)]
+    fn run(self, _: Level) -> [Factor<C>; 2] {
+        columns::<R, C>(self.disc, self.psi_x, self.tile)
+    }
+}
 
-#[cfg(target_arch = "x86_64")]
-const AVX2: Kernels<8, 4> = Kernels {
-    columns: columns_avx2,
-    rows: rows_avx2,
-    block_sum: block_sum_avx2,
-};
+/// [`rows`] through the SIMD dispatch.
+struct Rows<'a, const R: usize> {
+    disc: &'a Disc,
+    psi_y: &'a [f32],
+    tile: usize,
+}
 
-const PORTABLE: Kernels<8, 4> = Kernels {
-    columns: columns::<8, 4>,
-    rows: rows::<8>,
-    block_sum: block_sum::<8, 4>,
-};
+impl<const R: usize> Kernel for Rows<'_, R> {
+    type Output = Factor<R>;
+    #[inline(always)]
+    fn run(self, _: Level) -> Factor<R> {
+        rows::<R>(self.disc, self.psi_y, self.tile)
+    }
+}
+
+/// [`product`] through the SIMD dispatch, the block sums in AVX-512
+/// intrinsics for 16×8 tiles.
+struct Product<'a, const R: usize, const C: usize> {
+    rows: &'a Factor<R>,
+    columns: &'a Factor<C>,
+}
+
+impl<const R: usize, const C: usize> Kernel for Product<'_, R, C> {
+    type Output = ([[f64; R]; C], [[f64; R]; C]);
+    #[inline(always)]
+    fn run(self, level: Level) -> Self::Output {
+        match level {
+            #[cfg(target_arch = "x86_64")]
+            Level::Avx512(token) if R == 16 && C == 8 => {
+                product(self.rows, self.columns, |yr, yi, xr, xi| {
+                    // SAFETY: the token proves this CPU runs AVX-512 (only
+                    // `simd::dispatch` makes one, after detecting it).
+                    unsafe { block_sum_avx512(token, yr, yi, xr, xi) }
+                })
+            }
+            _ => product(self.rows, self.columns, block_sum::<R, C>),
+        }
+    }
+}
 
 /// `|S|²` for every pixel, `[row · columns + col]`, in tiles of R rows by
 /// C columns: for each chunk of [`COLUMN_CHUNK`] columns their factors
@@ -232,34 +263,38 @@ fn fields<const R: usize, const C: usize>(
     disc: &Disc,
     psi_x: &[f32],
     psi_y: &[f32],
-    k: &Kernels<R, C>,
     wanted: &(dyn Fn(Range<usize>, Range<usize>) -> bool + Sync),
 ) -> Vec<f64> {
     let n = psi_x.len();
+    let level = level_for::<R>();
     let mut out = vec![0.0; n * psi_y.len()];
     for (j, psi_x) in psi_x.chunks(COLUMN_CHUNK).enumerate() {
-        // SAFETY (all calls through `k`): `eval` picks the level
-        // `Simd::detect` reports, which this CPU runs.
         let mut columns: Vec<Factor<C>> = (0..psi_x.len().div_ceil(2 * C))
             .into_par_iter()
-            .flat_map_iter(|t| unsafe { (k.columns)(disc, psi_x, t) })
+            .flat_map_iter(|tile| simd::dispatch(level, Columns::<R, C> { disc, psi_x, tile }))
             .collect();
         columns.truncate(psi_x.len().div_ceil(C));
-        out.par_chunks_mut(R * n).enumerate().for_each(|(t, band)| {
-            let rows = unsafe { (k.rows)(disc, psi_y, t) };
-            for (t_col, col) in columns.iter().enumerate() {
-                let first = j * COLUMN_CHUNK + t_col * C;
-                if !wanted(t * R..(t + 1) * R, first..first + C) {
-                    continue;
-                }
-                let (re, im) = product(&rows, col, k.block_sum);
-                for (r, line) in band.chunks_mut(n).enumerate() {
-                    for (c, v) in line.iter_mut().skip(first).take(C).enumerate() {
-                        *v = re[c][r] * re[c][r] + im[c][r] * im[c][r];
+        out.par_chunks_mut(R * n)
+            .enumerate()
+            .for_each(|(tile, band)| {
+                let rows = simd::dispatch(level, Rows::<R> { disc, psi_y, tile });
+                for (t_col, col) in columns.iter().enumerate() {
+                    let first = j * COLUMN_CHUNK + t_col * C;
+                    if !wanted(tile * R..(tile + 1) * R, first..first + C) {
+                        continue;
+                    }
+                    let tiles = Product {
+                        rows: &rows,
+                        columns: col,
+                    };
+                    let (re, im) = simd::dispatch(level, tiles);
+                    for (r, line) in band.chunks_mut(n).enumerate() {
+                        for (c, v) in line.iter_mut().skip(first).take(C).enumerate() {
+                            *v = re[c][r] * re[c][r] + im[c][r] * im[c][r];
+                        }
                     }
                 }
-            }
-        });
+            });
     }
     out
 }
@@ -301,10 +336,11 @@ fn rows<const R: usize>(disc: &Disc, psi_y: &[f32], t: usize) -> Factor<R> {
 
 /// `S[c][r] = Σ_k rows[k][r] · columns[k][c]`, complex, in f32 over blocks of
 /// [`SUM_BLOCK`] kernels and in f64 across them.
+#[inline(always)]
 fn product<const R: usize, const C: usize>(
     rows: &Factor<R>,
     columns: &Factor<C>,
-    block_sum: BlockSum<R, C>,
+    block_sum: impl Fn(&[[f32; R]], &[[f32; R]], &[[f32; C]], &[[f32; C]]) -> BlockSums<R, C>,
 ) -> ([[f64; R]; C], [[f64; R]; C]) {
     let mut tot_re = [[0.0; R]; C];
     let mut tot_im = [[0.0; R]; C];
@@ -319,8 +355,7 @@ fn product<const R: usize, const C: usize>(
                 .zip(columns.im.chunks(SUM_BLOCK)),
         );
     for ((yr, yi), (xr, xi)) in blocks {
-        // SAFETY: as in `fields`.
-        let (sr, si) = unsafe { block_sum(yr, yi, xr, xi) };
+        let (sr, si) = block_sum(yr, yi, xr, xi);
         for c in 0..C {
             for l in 0..R {
                 tot_re[c][l] += sr[c][l] as f64;
@@ -331,14 +366,18 @@ fn product<const R: usize, const C: usize>(
     (tot_re, tot_im)
 }
 
-/// [`BlockSum`] in plain Rust, for the compiler to vectorise.
+/// One block's `Σ_k y[k][r] x[k][c]` in f32, real and imaginary sums.
+type BlockSums<const R: usize, const C: usize> = ([[f32; R]; C], [[f32; R]; C]);
+
+/// One block's sums from the real and imaginary parts of the rows' (y) and
+/// columns' (x) factors, in plain Rust for the compiler to vectorise.
 #[inline(always)]
 fn block_sum<const R: usize, const C: usize>(
     yr: &[[f32; R]],
     yi: &[[f32; R]],
     xr: &[[f32; C]],
     xi: &[[f32; C]],
-) -> ([[f32; R]; C], [[f32; R]; C]) {
+) -> BlockSums<R, C> {
     let mut sr = [[0.0f32; R]; C];
     let mut si = [[0.0f32; R]; C];
     for (((yr, yi), xr), xi) in yr.iter().zip(yi).zip(xr).zip(xi) {
@@ -354,22 +393,25 @@ fn block_sum<const R: usize, const C: usize>(
     (sr, si)
 }
 
-/// [`BlockSum`] for a 16×8 tile in AVX-512 intrinsics: the compiler kept the
-/// plain version's accumulators in memory. (A product by three real
-/// multiplications instead of four gained 2–3%: not kept.)
+/// [`block_sum`] for a 16×8 tile (`R = 16`, `C = 8`) in AVX-512
+/// intrinsics: the compiler kept the plain version's accumulators in memory.
+/// (A product by three real multiplications instead of four gained 2–3%:
+/// not kept.)
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-unsafe fn block_sum_avx512(
-    yr: &[[f32; 16]],
-    yi: &[[f32; 16]],
-    xr: &[[f32; 8]],
-    xi: &[[f32; 8]],
-) -> ([[f32; 16]; 8], [[f32; 16]; 8]) {
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,popcnt")]
+fn block_sum_avx512<const R: usize, const C: usize>(
+    _: Avx512,
+    yr: &[[f32; R]],
+    yi: &[[f32; R]],
+    xr: &[[f32; C]],
+    xi: &[[f32; C]],
+) -> BlockSums<R, C> {
     use std::arch::x86_64::*;
+    assert!(R == 16 && C == 8);
     let mut sr = [_mm512_setzero_ps(); 8];
     let mut si = [_mm512_setzero_ps(); 8];
     for (((yr, yi), xr), xi) in yr.iter().zip(yi).zip(xr).zip(xi) {
-        // SAFETY: each array holds the 16 floats a load reads.
+        // SAFETY: each array holds the 16 floats a load reads (R = 16).
         let (a, b) = unsafe { (_mm512_loadu_ps(yr.as_ptr()), _mm512_loadu_ps(yi.as_ptr())) };
         for c in 0..8 {
             let (u, v) = (_mm512_set1_ps(xr[c]), _mm512_set1_ps(xi[c]));
@@ -379,48 +421,13 @@ unsafe fn block_sum_avx512(
             si[c] = _mm512_fmadd_ps(v, a, si[c]);
         }
     }
-    let mut out = ([[0.0; 16]; 8], [[0.0; 16]; 8]);
+    let mut out = ([[0.0; R]; C], [[0.0; R]; C]);
     for c in 0..8 {
-        // SAFETY: as above.
+        // SAFETY: as above: each row of `out` holds 16 floats.
         unsafe {
             _mm512_storeu_ps(out.0[c].as_mut_ptr(), sr[c]);
             _mm512_storeu_ps(out.1[c].as_mut_ptr(), si[c]);
         }
     }
     out
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn block_sum_avx2(
-    yr: &[[f32; 8]],
-    yi: &[[f32; 8]],
-    xr: &[[f32; 4]],
-    xi: &[[f32; 4]],
-) -> ([[f32; 8]; 4], [[f32; 8]; 4]) {
-    block_sum(yr, yi, xr, xi)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-unsafe fn columns_avx512(disc: &Disc, psi_x: &[f32], t: usize) -> [Factor<8>; 2] {
-    columns::<16, 8>(disc, psi_x, t)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-unsafe fn rows_avx512(disc: &Disc, psi_y: &[f32], t: usize) -> Factor<16> {
-    rows(disc, psi_y, t)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn columns_avx2(disc: &Disc, psi_x: &[f32], t: usize) -> [Factor<4>; 2] {
-    columns::<8, 4>(disc, psi_x, t)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn rows_avx2(disc: &Disc, psi_y: &[f32], t: usize) -> Factor<8> {
-    rows(disc, psi_y, t)
 }

@@ -1,68 +1,11 @@
 //! Branch-free f32 math over fixed-width lanes, written so the compiler
-//! vectorises the loops that call it (DESIGN.md, "Vectorise").
+//! vectorises the loops that call it (docs/architecture.md, "SIMD dispatch").
 //!
 //! Accuracy against `f32::exp` and `f32::sin_cos` is tested below: a few
 //! units in the last place, far below what the Gabor approximation needs.
 //! Polynomials use `mul_add`, one fused instruction where the caller is
-//! compiled with FMA (the AVX2 path); elsewhere it stays exact but slower.
-
-use std::sync::OnceLock;
-
-/// The vector instruction sets the leaf loops are compiled for, one of
-/// which is picked at run time; narrowest first, so that `min` caps a level.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Simd {
-    /// The compiler's default vectors for the target.
-    Baseline,
-    /// AVX2 with FMA: 8 f32 lanes, one row of a leaf block.
-    Avx2,
-    /// AVX-512 (F, VL, DQ) with FMA: 16 f32 lanes, two rows of a leaf block.
-    Avx512,
-}
-
-impl Simd {
-    /// The widest level this CPU runs, or the one the environment variable
-    /// `WAVEGLINT_SIMD` (`avx512`, `avx2`, `baseline`) caps it at, so that a
-    /// benchmark can compare levels on one machine. Detected once.
-    pub fn detect() -> Simd {
-        static LEVEL: OnceLock<Simd> = OnceLock::new();
-        *LEVEL.get_or_init(|| {
-            let cap = match std::env::var("WAVEGLINT_SIMD").as_deref() {
-                Ok("avx2") => Simd::Avx2,
-                Ok("baseline") => Simd::Baseline,
-                _ => Simd::Avx512,
-            };
-            Self::widest().min(cap)
-        })
-    }
-
-    /// The widest level this CPU runs.
-    fn widest() -> Simd {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::is_x86_feature_detected as has;
-            if has!("avx2") && has!("fma") {
-                let avx512 = has!("avx512f") && has!("avx512vl") && has!("avx512dq");
-                return if avx512 && has!("popcnt") {
-                    Simd::Avx512
-                } else {
-                    Simd::Avx2
-                };
-            }
-        }
-        Simd::Baseline
-    }
-
-    /// A line for reports: the instruction set and lanes.
-    #[must_use]
-    pub fn describe(self) -> &'static str {
-        match self {
-            Simd::Avx512 => "AVX-512+FMA (16 f32 lanes; AVX2 for one untabled wavelength)",
-            Simd::Avx2 => "AVX2+FMA (8 f32 lanes)",
-            Simd::Baseline => "baseline (compiler's default vectors)",
-        }
-    }
-}
+//! compiled with FMA (the AVX2 and AVX-512 levels); elsewhere it stays exact
+//! but slower.
 
 /// `c[0] + x (c[1] + x (c[2] + …))` by Horner's rule with fused multiply-adds.
 #[inline(always)]
@@ -101,16 +44,20 @@ pub fn exp(x: f32) -> f32 {
     p * pow2(n)
 }
 
-/// 2^x for x ≤ 0 (inputs below −126 give ~0), for callers that fold
+/// 2^x for x ≤ 0 (inputs below [`EXP2_FLOOR`] give ~0), for callers that fold
 /// log₂ e into their own constants: an integer power, set in the exponent
 /// bits, times [`EXP2_FRACTION`] of the fraction in [−½, ½].
 #[inline(always)]
 #[must_use]
 pub fn exp2(x: f32) -> f32 {
-    let x = x.max(-126.0);
+    let x = x.max(EXP2_FLOOR);
     let n = round(x);
     horner(x - n, EXP2_FRACTION) * pow2(n)
 }
+
+/// The least exponent of [`exp2`]: 2^−126 is the smallest normal f32, and
+/// [`pow2`] needs the power in −126..=127.
+pub(crate) const EXP2_FLOOR: f32 = -126.0;
 
 /// 2^f on |f| ≤ ½, ascending coefficients: the degree-5 polynomial of least
 /// maximum relative error (Remez: 7.5e-8; 2.1e-7 once evaluated in f32, as
@@ -195,6 +142,31 @@ pub fn round(x: f32) -> f32 {
 /// 1.5·2²³: adding it rounds to an integer held in the low mantissa bits.
 const MAGIC: f32 = 12_582_912.0;
 
+/// `acc += a · b` for complex `a`, `b` as four fused multiply-adds, real
+/// part first: the one complex multiply-accumulate of the lane loops.
+#[inline(always)]
+pub(crate) fn complex_mul_add([re, im]: [&mut f32; 2], [ar, ai]: [f32; 2], [br, bi]: [f32; 2]) {
+    *re = ar.mul_add(br, *re);
+    *re = (-ai).mul_add(bi, *re);
+    *im = ar.mul_add(bi, *im);
+    *im = ai.mul_add(br, *im);
+}
+
+/// The sum of `v`'s lanes by halving, which vectorises (an ordered sum is
+/// a serial chain of adds).
+#[inline(always)]
+pub(crate) fn lane_sum<const N: usize>(v: &[f32; N]) -> f32 {
+    let mut v = *v;
+    let mut n = N;
+    while n > 1 {
+        n /= 2;
+        for i in 0..n {
+            v[i] += v[i + n];
+        }
+    }
+    v[0]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,31 +209,36 @@ mod tests {
         assert_eq!(round_f64(-1e15 - 0.5), (-1e15f64 - 0.5).round_ties_even());
     }
 
-    #[test]
-    fn sin_cos_matches_std() {
+    /// The worst absolute error of [`sin_cos_turns`] against f64 over `n`
+    /// points of [lo, hi] turns.
+    fn worst_sin_cos_error(lo: f32, hi: f32, n: usize) -> f64 {
         let mut worst = 0.0f64;
-        for k in 0..400_000 {
-            let t = -1000.0 + 2000.0 * k as f32 / 400_000.0;
+        for k in 0..n {
+            let t = lo + (hi - lo) * k as f32 / n as f32;
             let (s, c) = sin_cos_turns(t);
             let a = std::f64::consts::TAU * t as f64;
             worst = worst
                 .max((s as f64 - a.sin()).abs())
                 .max((c as f64 - a.cos()).abs());
         }
+        worst
+    }
+
+    #[test]
+    fn sin_cos_matches_std() {
+        let worst = worst_sin_cos_error(-1000.0, 1000.0, 400_000);
         assert!(worst < 1e-4, "worst absolute error {worst:e}");
     }
 
     #[test]
     fn sin_cos_is_accurate_for_small_arguments() {
-        let mut worst = 0.0f64;
-        for k in 0..100_000 {
-            let t = -2.0 + 4.0 * k as f32 / 100_000.0;
-            let (s, c) = sin_cos_turns(t);
-            let a = std::f64::consts::TAU * t as f64;
-            worst = worst
-                .max((s as f64 - a.sin()).abs())
-                .max((c as f64 - a.cos()).abs());
-        }
+        let worst = worst_sin_cos_error(-2.0, 2.0, 100_000);
         assert!(worst < 5e-7, "worst absolute error {worst:e}");
+    }
+
+    #[test]
+    fn lane_sum_adds_every_lane() {
+        let v: [f32; 16] = std::array::from_fn(|i| (i * i) as f32);
+        assert_eq!(lane_sum(&v), v.iter().sum::<f32>());
     }
 }

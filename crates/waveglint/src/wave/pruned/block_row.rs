@@ -1,0 +1,209 @@
+//! The tabled single-wavelength kernel (a renderer's single-λ queries):
+//! the disc's leaves taken block row by block row, so that what a block
+//! row's leaves share (the rows' factors and offsets, the chord) is set up
+//! once and a leaf costs its slope-box test, its lanes and one multiply-add
+//! of its columns' factors into the row's sums (in f32, then f64 per block
+//! row). Portable lanes here, AVX-512 intrinsics in `block_row_avx512.rs`.
+//! Oracle: the untabled leaves and brute force (`tests/fast_path.rs`), and
+//! the two lane widths against each other (`lane_widths_agree`).
+
+use super::axes::Axes;
+use super::tables::{PhaseTables, BLOCK2, PHASOR_IM, PHASOR_RE, SLOPE_X, SLOPE_Y};
+use super::traversal::for_each_block_row;
+use super::LeafConstants;
+use crate::heightfield::Heightfield;
+use crate::simd::lanes::{self, complex_mul_add};
+use crate::simd::Avx512;
+use crate::wave::hierarchy::{Hierarchy, BLOCK};
+use crate::wave::query::TermConstants;
+use crate::wave::slope_box::direction_meets_box;
+
+/// The tabled wavelength's `Σ_k T_k` over the disc around `p` (in the base
+/// tile) and the number of kernels. `avx512` selects the intrinsics for
+/// `W = 2·BLOCK` lanes.
+#[inline(always)]
+pub(super) fn disc_tabled<const W: usize>(
+    tb: &PhaseTables,
+    hf: &Heightfield,
+    tree: &Hierarchy,
+    p: [f64; 2],
+    (t, c): (&TermConstants, &LeafConstants),
+    axes: &Axes,
+    avx512: Option<Avx512>,
+) -> ([f64; 2], u64) {
+    let mut sum = [0.0f64; 2];
+    let mut count = 0;
+    let (l, w) = (hf.texel(), hf.width());
+    let r = t.radius;
+    // 2^{−|a(ψ̄ + ξ3H')|²}, a² = 2π²σ_k² log₂e/λ²: the exponent's factors
+    // folded into the slopes'.
+    let a = (c.dir_factor[0] * std::f32::consts::LOG2_E).sqrt();
+    let mut row = BlockRow::<W> {
+        tb,
+        tree,
+        t,
+        axes,
+        x: (p[0], l, w),
+        a: [a * c.xi3, a * c.psi[0], a * c.psi[1]],
+        r2: (r * r) as f32,
+        r0: 0,
+        cols: (0, 0),
+        dy2: [f32::INFINITY; BLOCK],
+        q: [[0.0; 2]; BLOCK],
+    };
+    for_each_block_row(hf, tree, p, t, t.grow, |span| {
+        let [r0, r1] = span.rows;
+        // Per row: dy² and the row's factor (∞ and 0 past the heightfield).
+        let rows = axes.rows(0, r0);
+        row.r0 = r0;
+        row.cols = span.cols;
+        for (k, (dy2, q)) in row.dy2.iter_mut().zip(&mut row.q).enumerate() {
+            (*dy2, *q) = if r0 + k < r1 {
+                let d = (((r0 + k) as f64 + 0.5) * l - p[1]) as f32;
+                (d * d, rows[k])
+            } else {
+                (f32::INFINITY, [0.0; 2])
+            };
+        }
+        let (s, n) = match avx512 {
+            #[cfg(target_arch = "x86_64")]
+            Some(token) if W == 2 * BLOCK => {
+                // SAFETY: the token proves this CPU runs AVX-512 (only
+                // `simd::dispatch` makes one, after detecting it).
+                unsafe { row.sum_avx512(token) }
+            }
+            _ => row.sum_lanes(),
+        };
+        sum[0] += s[0];
+        sum[1] += s[1];
+        count += n;
+    });
+    (sum, count)
+}
+
+/// One block row of [`disc_tabled`]: what its leaves share, with lanes as
+/// the leaf loops hold them (lane i of group g: row `r0 + g·W/BLOCK +
+/// i / BLOCK`, column `i % BLOCK` of the leaf).
+pub(super) struct BlockRow<'a, const W: usize> {
+    pub tb: &'a PhaseTables,
+    pub tree: &'a Hierarchy,
+    pub t: &'a TermConstants,
+    pub axes: &'a Axes,
+    /// x_c's first coordinate, the texel size and the heightfield's width.
+    pub x: (f64, f64, usize),
+    /// `a·ξ3`, `a·ψ̄x`, `a·ψ̄y`: the directional exponent in base 2.
+    pub a: [f32; 3],
+    /// The squared radius of the position cut.
+    pub r2: f32,
+    pub r0: usize,
+    /// The leaf blocks of the chord, first and last.
+    pub cols: (usize, usize),
+    /// Per row of the block, dy² and the row's factor of [`Axes`].
+    pub dy2: [f32; BLOCK],
+    pub q: [[f32; 2]; BLOCK],
+}
+
+impl<const W: usize> BlockRow<'_, W> {
+    /// The leaf's column block `bc` passes the slope-box test
+    /// (`BlockRow::sum_avx512` makes the same test in f64 lanes).
+    #[inline(always)]
+    fn meets(&self, bc: usize) -> bool {
+        direction_meets_box(self.t, self.tree.leaf_box(bc, self.r0 / BLOCK), self.t.grow)
+    }
+
+    /// `Σ_k T_k` over the row's leaves that pass the slope-box test, and the
+    /// number of kernels, in plain lanes: per texel
+    /// `amp = 2^{−(a ξ3 H'x + a ψ̄x)² − (a ξ3 H'y + a ψ̄y)²}` inside the disc
+    /// (`dx² + dy² ≤ r²`), times the table's phasor and the row's factor,
+    /// summed over the leaf's rows; then the leaf's columns times their
+    /// factors.
+    #[inline(always)]
+    pub(super) fn sum_lanes(&self) -> ([f64; 2], u64) {
+        let group = W / BLOCK;
+        let (x, l, w) = self.x;
+        let lf = l as f32;
+        let offset: [f32; W] = std::array::from_fn(|i| (i % BLOCK) as f32 * lf);
+        // Per group of rows: dy² and the rows' factors by lane, and whether
+        // any of its rows meets the disc.
+        let mut dy2 = [[f32::INFINITY; W]; BLOCK];
+        let mut q = [[[0f32; W]; BLOCK]; 2];
+        let mut live = [false; BLOCK];
+        for g in 0..BLOCK / group {
+            for sub in 0..group {
+                let k = g * group + sub;
+                live[g] |= self.dy2[k] <= self.r2;
+                dy2[g][sub * BLOCK..][..BLOCK].fill(self.dy2[k]);
+                q[0][g][sub * BLOCK..][..BLOCK].fill(self.q[k][0]);
+                q[1][g][sub * BLOCK..][..BLOCK].fill(self.q[k][1]);
+            }
+        }
+        let [ax, bx, by] = self.a;
+        let mut count = [0f32; W];
+        let (mut acc_re, mut acc_im) = ([0f32; W], [0f32; W]);
+        for bc in self.cols.0..=self.cols.1 {
+            if !self.meets(bc) {
+                continue;
+            }
+            let c0 = bc * BLOCK;
+            let n = (w - c0).min(BLOCK);
+            let dx0 = ((c0 as f64 + 0.5) * l - x) as f32;
+            let mut dx2 = [0f32; W];
+            for i in 0..W {
+                let dx = dx0 + offset[i];
+                dx2[i] = dx * dx;
+            }
+            if n < BLOCK {
+                // Columns past the heightfield's edge never pass the disc test.
+                for (i, d) in dx2.iter_mut().enumerate() {
+                    if i % BLOCK >= n {
+                        *d = f32::INFINITY;
+                    }
+                }
+            }
+            let block = self.tb.block(c0, self.r0);
+            let rows_of = |part: usize, g: usize| -> &[f32; W] {
+                block[part * BLOCK2 + g * W..][..W]
+                    .try_into()
+                    .expect("W wide")
+            };
+            let (mut re, mut im) = ([0f32; W], [0f32; W]);
+            for g in 0..BLOCK / group {
+                if !live[g] {
+                    continue;
+                }
+                let [sx, sy, pr, pi] =
+                    [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM].map(|part| rows_of(part, g));
+                for i in 0..W {
+                    let ex = ax.mul_add(sx[i], bx);
+                    let ey = ax.mul_add(sy[i], by);
+                    let inside = if dx2[i] + dy2[g][i] <= self.r2 {
+                        1.0
+                    } else {
+                        0.0
+                    };
+                    count[i] += inside;
+                    let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
+                    let rotated = [q[0][g][i], q[1][g][i]];
+                    complex_mul_add(
+                        [&mut re[i], &mut im[i]],
+                        rotated,
+                        [amp * pr[i], amp * pi[i]],
+                    );
+                }
+            }
+            // The leaf's columns times their factors, into the row's sums
+            // (lane i holds column i % BLOCK).
+            let (cr, ci) = self.axes.cols(0, c0);
+            for i in 0..W {
+                let factor = [cr[i % BLOCK], ci[i % BLOCK]];
+                complex_mul_add([&mut acc_re[i], &mut acc_im[i]], factor, [re[i], im[i]]);
+            }
+        }
+        let mut sum = [0.0; 2];
+        for i in 0..W {
+            sum[0] += acc_re[i] as f64;
+            sum[1] += acc_im[i] as f64;
+        }
+        (sum, lanes::lane_sum(&count) as u64)
+    }
+}

@@ -1,0 +1,245 @@
+//! The untabled leaves: each texel's term computed from its height and
+//! slope, for one wavelength or several (oracle: `wave/brute.rs`, the same
+//! terms in f64; `tests/fast_path.rs`).
+
+use super::progression::{Progression, RowPairs, StepStart};
+use super::{Lanes, LeafConstants, MAX_LANES};
+use crate::heightfield::slopes::RowStencil;
+use crate::heightfield::Heightfield;
+use crate::simd::lanes;
+use crate::wave::hierarchy::BLOCK;
+
+/// One row of a leaf block as the leaf loops read it: heights, central
+/// difference slopes and a validity mask (zero past the heightfield's
+/// edge), `BLOCK` lanes.
+struct RowInputs {
+    h: [f32; BLOCK],
+    sx: [f32; BLOCK],
+    sy: [f32; BLOCK],
+    valid: [f32; BLOCK],
+}
+
+impl RowInputs {
+    /// Row `row`, columns `c0..c1`, with periodic neighbours.
+    #[inline(always)]
+    fn read(hf: &Heightfield, row: usize, [c0, c1]: [usize; 2]) -> Self {
+        let s = RowStencil::new(hf, row);
+        let w = hf.width();
+        let mut x = Self {
+            h: [0.0; BLOCK],
+            sx: [0.0; BLOCK],
+            sy: [0.0; BLOCK],
+            valid: [0.0; BLOCK],
+        };
+        // A full-width block away from the left and right edges needs no wrap-around.
+        if c1 - c0 == BLOCK && c0 > 0 && c1 < w {
+            [x.h, x.sx, x.sy] = s.interior::<BLOCK>(c0);
+            x.valid = [1.0; BLOCK];
+        } else {
+            for (i, col) in (c0..c1).enumerate() {
+                x.h[i] = s.row[col];
+                [x.sx[i], x.sy[i]] = s.slope(col);
+                x.valid[i] = 1.0;
+            }
+        }
+        x
+    }
+}
+
+/// The wavelength-independent parts of a row's (or rows') terms, per lane:
+/// the exponents of the position weight and of the directional Gaussian
+/// (before its per-wavelength factor), the path length and the weight
+/// (ξ2 inside the disc, else 0).
+pub(super) struct TermInputs<const W: usize> {
+    pub e_pos: [f32; W],
+    pub e_dir: [f32; W],
+    pub path: [f32; W],
+    pub weight: [f32; W],
+}
+
+impl<const W: usize> TermInputs<W> {
+    /// The parts of the texels with heights `h`, slopes `sx`, `sy`, mask
+    /// `valid` and offsets from x_c `(dx0 + (i % BLOCK) l, dy_i)`; counts
+    /// the texels inside the disc into `count`.
+    #[inline(always)]
+    fn new(
+        c: &LeafConstants,
+        [h, sx, sy, valid, dy]: [&[f32; W]; 5],
+        (dx0, lf): (f32, f32),
+        r2: f32,
+        count: &mut [f32; W],
+    ) -> Self {
+        let [px, py, _] = c.psi;
+        let mut t = Self {
+            e_pos: [0.0; W],
+            e_dir: [0.0; W],
+            path: [0.0; W],
+            weight: [0.0; W],
+        };
+        for i in 0..W {
+            let dx = dx0 + (i % BLOCK) as f32 * lf;
+            let d2 = dx * dx + dy[i] * dy[i];
+            let inside = if d2 <= r2 { valid[i] } else { 0.0 };
+            count[i] += inside;
+            let ex = px + c.xi3 * sx[i];
+            let ey = py + c.xi3 * sy[i];
+            t.e_pos[i] = -d2 * c.k_pos;
+            t.e_dir[i] = -(ex * ex + ey * ey);
+            t.path[i] = -(c.xi3 * h[i] + px * dx + py * dy[i]);
+            t.weight[i] = inside * (c.xi2[0] - c.xi2[1] * sx[i] - c.xi2[2] * sy[i]);
+        }
+        t
+    }
+}
+
+/// Adds the terms of one leaf block's texels within `r` of `center` to the
+/// lane accumulators of each wavelength in `active`; returns how many texels
+/// it evaluated. Rows go eight texels at a time: the wavelength-independent
+/// parts (position weight, slope offset, path length, ξ2) once, then the
+/// exponential and the phasor per wavelength (or, for wavenumbers in
+/// progression, by [`steps`]' recurrences), all in fixed-width arrays that
+/// the compiler vectorises. Rows whose texels all miss the disc are skipped.
+#[inline(always)]
+pub(super) fn leaf(
+    hf: &Heightfield,
+    [c0, c1, r0, r1]: [usize; 4],
+    center: [f64; 2],
+    r: f64,
+    c: &LeafConstants,
+    (active, active_steps): (&[usize], u64),
+    lanes: &mut [Lanes],
+) -> u64 {
+    let l = hf.texel();
+    let lf = l as f32;
+    let r2 = (r * r) as f32;
+    let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
+    let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
+    let mut count = [0f32; BLOCK];
+    let mut pairs = RowPairs::<BLOCK>::default();
+    for row in r0..r1 {
+        let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
+        // Skip rows whose nearest texel centre misses the disc.
+        if nearest * nearest + dy * dy > r2 {
+            continue;
+        }
+        let x = RowInputs::read(hf, row, [c0, c1]);
+        let dy = [dy; BLOCK];
+        let inputs = [&x.h, &x.sx, &x.sy, &x.valid, &dy];
+        let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
+        if let Some(p) = &c.progression {
+            let st = StepStart::from_paths(p, c, &t);
+            pairs.push(p, active_steps, st, lanes);
+            continue;
+        }
+        for &j in active {
+            let (inv_lambda, dir_factor) = (c.inv_lambda[j], c.dir_factor[j]);
+            let [re, im] = &mut lanes[j];
+            for i in 0..BLOCK {
+                let amp = t.weight[i] * lanes::exp(dir_factor.mul_add(t.e_dir[i], t.e_pos[i]));
+                let (s, co) = lanes::sin_cos_turns(t.path[i] * inv_lambda);
+                re[i] = amp.mul_add(co, re[i]);
+                im[i] = amp.mul_add(s, im[i]);
+            }
+        }
+    }
+    if let Some(p) = &c.progression {
+        pairs.finish(p, active_steps, lanes);
+    }
+    lanes::lane_sum(&count) as u64
+}
+
+/// The lanes of `x` then those of `y`, joined in registers: halves stored
+/// apart and loaded whole would stall the store forwarding.
+#[inline(always)]
+fn join(x: &[f32; BLOCK], y: &[f32; BLOCK]) -> [f32; MAX_LANES] {
+    let mut out = [0f32; MAX_LANES];
+    out[..BLOCK].copy_from_slice(x);
+    out[BLOCK..].copy_from_slice(y);
+    out
+}
+
+/// [`leaf`] for wavenumbers in progression with rows two at a time, in
+/// `2·BLOCK` lanes (AVX-512): the recurrences' chains then fill a register
+/// each. Pairs whose rows both miss the disc are skipped.
+#[inline(always)]
+pub(super) fn leaf_pairs(
+    hf: &Heightfield,
+    [c0, c1, r0, r1]: [usize; 4],
+    center: [f64; 2],
+    r: f64,
+    (c, p): (&LeafConstants, &Progression),
+    active_steps: u64,
+    lanes: &mut [Lanes],
+) -> u64 {
+    let l = hf.texel();
+    let lf = l as f32;
+    let r2 = (r * r) as f32;
+    let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
+    let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
+    let mut count = [0f32; MAX_LANES];
+    let mut pairs = RowPairs::<MAX_LANES>::default();
+    for pair in 0..(r1 - r0).div_ceil(2) {
+        let first = r0 + 2 * pair;
+        let inside = |row: usize, dy: f32| row < r1 && nearest * nearest + dy * dy <= r2;
+        let dys = [first, first + 1].map(|row| ((row as f64 + 0.5) * l - center[1]) as f32);
+        let (in_a, in_b) = (inside(first, dys[0]), inside(first + 1, dys[1]));
+        if !(in_a || in_b) {
+            continue;
+        }
+        // Both rows read, branch-free (the second repeats the first past the
+        // block), so that the joins stay in registers; a row past the block
+        // or missing the disc gets invalid lanes.
+        let second = if first + 1 < r1 { first + 1 } else { first };
+        let (mut a, mut b) = (
+            RowInputs::read(hf, first, [c0, c1]),
+            RowInputs::read(hf, second, [c0, c1]),
+        );
+        let keep = |inside: bool| if inside { 1.0 } else { 0.0 };
+        a.valid = a.valid.map(|v| v * keep(in_a));
+        b.valid = b.valid.map(|v| v * keep(in_b));
+        let (h, sx, sy, valid) = (
+            join(&a.h, &b.h),
+            join(&a.sx, &b.sx),
+            join(&a.sy, &b.sy),
+            join(&a.valid, &b.valid),
+        );
+        let dy = join(&[dys[0]; BLOCK], &[dys[1]; BLOCK]);
+        let inputs = [&h, &sx, &sy, &valid, &dy];
+        let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
+        pairs.push(p, active_steps, StepStart::from_paths(p, c, &t), lanes);
+    }
+    pairs.finish(p, active_steps, lanes);
+    lanes::lane_sum(&count) as u64
+}
+
+/// Asks the cache for the heightfield rows a leaf block's texels and their
+/// central differences read, ahead of [`leaf`]: a query's rows are a
+/// heightfield row apart each, so they miss the cache wherever x_c falls.
+#[inline(always)]
+pub(super) fn prefetch_rows(hf: &Heightfield, [c0, c1, r0, r1]: [usize; 4]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let (w, h) = (hf.width(), hf.height());
+        let base = hf.data().as_ptr();
+        let (first, last) = (c0.saturating_sub(1), (c1 + 1).min(w) - 1);
+        let (above, below) = (if r0 == 0 { h - 1 } else { r0 - 1 }, r1 % h);
+        // A plain function: iterator chains here did not compile to a loop.
+        #[inline(always)]
+        fn fetch(base: *const f32, at: [usize; 2]) {
+            for i in at {
+                // SAFETY: SSE is part of every x86_64 target; the address
+                // lies in the heightfield, and a prefetch never faults.
+                unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(i).cast()) };
+            }
+        }
+        let row = |row: usize| [row * w + first, row * w + last];
+        fetch(base, row(above));
+        for r in r0..r1 {
+            fetch(base, row(r));
+        }
+        fetch(base, row(below));
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (hf, c0, c1, r0, r1);
+}
