@@ -12,7 +12,7 @@
 use std::time::Instant;
 
 use waveglint::heightfield::Isotropic;
-use waveglint::optics::{Direction, SpectralSampling};
+use waveglint::optics::{BinSpacing, Direction, SpectralSampling};
 use waveglint::wave::{Optics, Query, WaveBrdf, WaveSettings};
 
 fn dir(x: f64, y: f64) -> Direction {
@@ -26,7 +26,9 @@ fn main() {
     }
     .generate(1024, 1024, 1.0, 1)
     .unwrap();
-    let sampling = SpectralSampling::default();
+    let sampling =
+        SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())
+            .unwrap();
     let spectral = sampling.wavelengths();
     let plain = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
     let prepared1 = WaveBrdf::new(&hf, WaveSettings::default())

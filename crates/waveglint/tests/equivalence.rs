@@ -5,7 +5,8 @@
 //! geometric evaluator, against the values the code at a362438 computed for
 //! them: `tests/data/a362438.txt`, f64 bit patterns, one a line, the
 //! AVX-512 value first and, where AVX2 and the baseline (which agree) give
-//! another, that one second. Bit for bit, at the level this CPU runs.
+//! another, that one second. Bit for bit, at the level this CPU runs,
+//! except the two sections of [`TABLED_SPECTRAL`].
 //!
 //! The fixture is small (41 kB) and was written by this file's `cases` run
 //! on the code at a362438 (with `WAVEGLINT_WRITE_FIXTURE=path`, under
@@ -282,6 +283,16 @@ fn format_cases(cases: &[(String, Vec<f64>)]) -> String {
     s
 }
 
+/// The sections computed since a362438 by the tabled spectral kernel
+/// (`with_wavelengths` of wavenumbers in progression, `pruned/spectral_row.rs`),
+/// which sums the same terms in another order and rounding: they are held
+/// to [`FIELD_TOLERANCE`] instead of bit for bit. Measured: 3.3·10⁻⁷
+/// (AVX-512), 3.9·10⁻⁷ (AVX2, baseline).
+const TABLED_SPECTRAL: [&str; 2] = ["spectral rohs, render's tables", "render pattern spectral"];
+
+/// `|√f − √f_a362438|` at most this fraction of the section's peak field.
+const FIELD_TOLERANCE: f64 = 2e-6;
+
 /// The fixture's sections: name, then per value its bit patterns (AVX-512,
 /// and AVX2/baseline where they differ).
 fn read_fixture() -> Vec<(String, Vec<Vec<u64>>)> {
@@ -320,15 +331,33 @@ fn values_equal_those_of_a362438() {
     let mut compared = 0;
     for ((name, values), (_, expected)) in cases.iter().zip(&fixture) {
         assert_eq!(values.len(), expected.len(), "{name}");
-        for (i, (v, e)) in values.iter().zip(expected).enumerate() {
-            let e = f64::from_bits(*e.get(column).unwrap_or(&e[0]));
+        let expected: Vec<f64> = expected
+            .iter()
+            .map(|e| f64::from_bits(*e.get(column).unwrap_or(&e[0])))
+            .collect();
+        // Fields √f_r relative to the section's peak field, for the
+        // sections the tabled spectral kernel now computes.
+        let tabled_spectral = TABLED_SPECTRAL.contains(&name.as_str());
+        let peak = expected.iter().cloned().fold(0.0, f64::max).sqrt();
+        let mut worst = 0.0f64;
+        for (i, (v, e)) in values.iter().zip(&expected).enumerate() {
             compared += 1;
-            if v.to_bits() != e.to_bits() {
+            let field = (v.sqrt() - e.sqrt()).abs() / peak;
+            worst = worst.max(field);
+            let same = if tabled_spectral {
+                field <= FIELD_TOLERANCE
+            } else {
+                v.to_bits() == e.to_bits()
+            };
+            if !same {
                 let rel = (v - e).abs() / e.abs().max(f64::MIN_POSITIVE);
                 failures.push(format!(
-                    "{name}[{i}]: {v:e}, at a362438 {e:e} ({rel:.1e} relative)"
+                    "{name}[{i}]: {v:e}, at a362438 {e:e} ({rel:.1e} relative, field {field:.1e} of the peak)"
                 ));
             }
+        }
+        if tabled_spectral {
+            eprintln!("{name}: fields within {worst:.1e} of the peak field");
         }
     }
     assert!(

@@ -395,6 +395,86 @@ fn wavenumber_progression_equals_separate_queries() {
     assert_eq!(compared, 5 * 2 * 3 * 18);
 }
 
+/// The tabled spectral kernel (`with_wavelengths` of wavenumbers in
+/// arithmetic progression, the renderer's spectral path) against the
+/// untabled recurrences, separate untabled single-wavelength queries and
+/// the f64 brute force: 8 wavenumber bins (the default), 2 and 16
+/// wavelengths, R-OHS and OHS, one and 2×2 kernels a texel, on a wrapped
+/// 100×76 surface, near the mirror direction and where leaves are pruned
+/// for some wavelengths only. Against brute force the tabled path may err
+/// only as much as the untabled one, plus f32 rounding.
+#[test]
+fn spectral_tables_equal_separate_queries_and_brute_force() {
+    let hf = wrapped_surface();
+    let progression = |n: usize| -> Vec<f64> {
+        let (k_lo, k_hi) = (1.0 / 0.83, 1.0 / 0.36);
+        (0..n)
+            .map(|j| 1.0 / (k_lo + (k_hi - k_lo) * (j as f64 + 0.5) / n as f64))
+            .collect()
+    };
+    use waveglint::optics::{BinSpacing, SpectralSampling};
+    let eight = SpectralSampling::with_spacing(8, BinSpacing::Wavenumber)
+        .unwrap()
+        .wavelengths()
+        .to_vec();
+    let mut compared = 0;
+    for (model, n) in [(Model::Rohs, 1), (Model::Ohs, 1), (Model::Rohs, 2)] {
+        let settings = WaveSettings {
+            model,
+            coherence: 8.0,
+        };
+        let plain = WaveBrdf::subdivided(&hf, settings, n).unwrap();
+        for wavelengths in [eight.clone(), progression(2), progression(16)] {
+            let tabled = WaveBrdf::subdivided(&hf, settings, n)
+                .unwrap()
+                .with_wavelengths(&wavelengths);
+            let blocks = (100 * n).div_ceil(8) * (76 * n).div_ceil(8);
+            assert_eq!(tabled.phase_table_bytes(), blocks * 64 * 24);
+            for center in [[50.0, 38.0], [2.0, 75.5], [-30.0, 120.25]] {
+                for (wi, wo) in [
+                    ([0.2, 0.1], [-0.22, -0.05]),
+                    ([0.3, 0.1], [0.2, -0.3]),
+                    ([-0.5, 0.3], [0.9, -0.2]),
+                ] {
+                    let (wi, wo) = (dir(wi[0], wi[1]), dir(wo[0], wo[1]));
+                    let spectral = |brdf: &WaveBrdf, optics| {
+                        brdf.eval_spectral(optics, center, wi, wo, &wavelengths)
+                            .unwrap()
+                    };
+                    let (a, b) = (spectral(&tabled, Optics::Wave), spectral(&plain, Optics::Wave));
+                    let brute = spectral(&plain, Optics::Brute);
+                    for (k, &lambda) in wavelengths.iter().enumerate() {
+                        let q = Query {
+                            center,
+                            incident: wi,
+                            outgoing: wo,
+                            wavelength: lambda,
+                        };
+                        let single = plain.eval(Optics::Wave, &q).unwrap();
+                        let p = peak(&plain, center, [wi.x, wi.y], lambda);
+                        assert!(
+                            fields_agree(a[k], b[k], p) && fields_agree(a[k], single, p),
+                            "{model} n {n} x_c {center:?} λ {lambda}: tabled {:.7e}, untabled {:.7e}, single {single:.7e}",
+                            a[k],
+                            b[k]
+                        );
+                        let err = |f: f64| (f.sqrt() - brute[k].sqrt()).abs();
+                        assert!(
+                            err(a[k]) <= err(b[k]) + 1e-5 * p.sqrt(),
+                            "{model} n {n} x_c {center:?} λ {lambda}: tabled {:.7e}, untabled {:.7e}, brute {:.7e}",
+                            a[k],
+                            b[k],
+                            brute[k]
+                        );
+                        compared += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(compared, 3 * 9 * (8 + 2 + 16));
+}
+
 /// `eval_batch` returns each query's own value, bit for bit, in the order
 /// given, whatever order it evaluates them in; a batch with an invalid
 /// query fails with that query's error.
@@ -433,7 +513,8 @@ fn batch_equals_one_by_one() {
 }
 
 /// No tables past the memory budget, for invalid wavelengths or for
-/// several wavelengths; 16 bytes a kernel for one.
+/// several wavelengths not in wavenumber progression; 16 bytes a kernel for
+/// one.
 #[test]
 fn phase_tables_respect_the_budget() {
     let hf = waveglint::Heightfield::flat(64, 64, 1.0).unwrap();
@@ -446,6 +527,11 @@ fn phase_tables_respect_the_budget() {
     assert_eq!(brdf.phase_table_bytes(), 64 * 64 * 16);
     let brdf = brdf.with_wavelengths(&[0.5, 0.6, 0.7]);
     assert_eq!(brdf.phase_table_bytes(), 0);
+    // Wavenumbers in progression: up to 16, 24 bytes a kernel.
+    let brdf = brdf.with_wavelengths(&[0.5, 1.0 / 2.5, 1.0 / 3.0]);
+    assert_eq!(brdf.phase_table_bytes(), 64 * 64 * 24);
+    let many: Vec<f64> = (0..17).map(|j| 1.0 / (1.2 + 0.1 * j as f64)).collect();
+    assert_eq!(brdf.with_wavelengths(&many).phase_table_bytes(), 0);
     // 513 × 512 leaf blocks of 64 kernels, 16 bytes each: past 256 MiB.
     let big = waveglint::Heightfield::flat(4104, 4096, 1.0).unwrap();
     let brdf = WaveBrdf::new(&big, WaveSettings::default()).unwrap();

@@ -55,6 +55,31 @@ pub fn exp2(x: f32) -> f32 {
     horner(x - n, EXP2_FRACTION) * pow2(n)
 }
 
+/// 2^x for x ≤ 0 as [`exp2`], with the fraction's Taylor series
+/// [`EXP2_TAYLOR`] (one multiply-add more): exact at x = 0 and unbiased near
+/// it. For the ratios that recurrences raise to powers: [`EXP2_FRACTION`]'s
+/// error, 1·10⁻⁷ at 0 and of one sign near it, would compound with every
+/// step.
+#[inline(always)]
+#[must_use]
+pub fn exp2_taylor(x: f32) -> f32 {
+    let x = x.max(EXP2_FLOOR);
+    let n = round(x);
+    horner(x - n, EXP2_TAYLOR) * pow2(n)
+}
+
+/// `(ln 2)^k / k!`, k = 0..=6: the Taylor series of 2^f, error below
+/// 1.2·10⁻⁷ on |f| ≤ ½ and falling as f⁷ towards 0.
+pub(crate) const EXP2_TAYLOR: [f32; 7] = [
+    1.0,
+    0.693_147_2,
+    0.240_226_5,
+    0.055_504_11,
+    0.009_618_129,
+    0.001_333_355_8,
+    0.000_154_035_3,
+];
+
 /// The least exponent of [`exp2`]: 2^−126 is the smallest normal f32, and
 /// [`pow2`] needs the power in −126..=127.
 pub(crate) const EXP2_FLOOR: f32 = -126.0;
@@ -152,6 +177,14 @@ pub(crate) fn complex_mul_add([re, im]: [&mut f32; 2], [ar, ai]: [f32; 2], [br, 
     *im = ai.mul_add(br, *im);
 }
 
+/// `a · b` for complex `a`, `b`: a multiply and a fused multiply-add for
+/// each part.
+#[inline(always)]
+#[must_use]
+pub(crate) fn complex_mul([ar, ai]: [f32; 2], [br, bi]: [f32; 2]) -> [f32; 2] {
+    [ar.mul_add(br, -(ai * bi)), ar.mul_add(bi, ai * br)]
+}
+
 /// The sum of `v`'s lanes by halving, which vectorises (an ordered sum is
 /// a serial chain of adds).
 #[inline(always)]
@@ -197,6 +230,28 @@ mod tests {
         }
         assert!(worst < 3e-7, "worst relative error {worst:e}");
         assert!(exp2(-1e4) < 1e-37);
+    }
+
+    /// The Taylor 2^x is as accurate as the minimax one over the range, and
+    /// for small arguments, where it serves, unbiased: its mean relative
+    /// error over [−0.05, 0] is below 10⁻⁸, the minimax one's is 10⁻⁷.
+    #[test]
+    fn exp2_taylor_matches_std_and_is_unbiased_near_zero() {
+        let (mut worst, mut bias_taylor, mut bias_minimax) = (0.0f64, 0.0f64, 0.0f64);
+        let n = 200_000;
+        for k in 0..n {
+            let x = -126.0 * k as f32 / n as f32;
+            let exact = (x as f64).exp2();
+            worst = worst.max((exp2_taylor(x) as f64 - exact).abs() / exact);
+            let x = -0.05 * k as f32 / n as f32;
+            let exact = (x as f64).exp2();
+            bias_taylor += (exp2_taylor(x) as f64 - exact) / exact / n as f64;
+            bias_minimax += (exp2(x) as f64 - exact) / exact / n as f64;
+        }
+        assert!(worst < 3e-7, "worst relative error {worst:e}");
+        assert_eq!(exp2_taylor(0.0), 1.0);
+        assert!(bias_taylor.abs() < 1e-8, "mean error {bias_taylor:e}");
+        assert!(bias_minimax.abs() > 5e-8, "mean error {bias_minimax:e}");
     }
 
     #[test]

@@ -136,33 +136,35 @@ impl<'a> WaveBrdf<'a> {
     }
 
     /// Prepares for queries at `wavelengths` (µm), e.g. the fixed samples of
-    /// a renderer. For a single wavelength and a model whose ξ3 does not
-    /// depend on the directions (OHS and R-OHS, ξ3 = 2) this tables every
-    /// kernel's slope and `e^{−i2πξ3H_k/λ}` (16 bytes a kernel), so that the
-    /// Gabor evaluator factors each term's phase into that table times row
-    /// and column phasors of the query (docs/physics.md, "Phase tables") and
-    /// spends one exponential a kernel instead of an exponential and a
-    /// sine/cosine pair. Results equal the untabled evaluator's to float
-    /// rounding; queries at other wavelengths take the untabled path.
-    /// Nothing is tabled for other models, for several wavelengths (8 bytes
-    /// a kernel each, read from wherever x_c falls, cost a renderer's
-    /// scattered queries more than the sine/cosine pairs saved: BENCHMARKS.md,
-    /// "Phase tables / spans"), for an invalid wavelength, or past 256 MiB.
-    /// Replaces earlier tables.
+    /// a renderer. For a model whose ξ3 does not depend on the directions
+    /// (OHS and R-OHS, ξ3 = 2) this tables every kernel's slope and
+    /// `e^{−i2πξ3H_k/λ}` for a single wavelength (16 bytes a kernel), or for
+    /// up to 16 wavelengths whose wavenumbers are in arithmetic progression
+    /// (the default spectral bins) `e^{−i2πξ3H_k k_0}` and the step's
+    /// `e^{−i2πξ3H_k Δ}` (24 bytes a kernel): the Gabor evaluator then
+    /// factors each term's phase into that table times row and column
+    /// phasors of the query (docs/physics.md, "Phase tables"), and a kernel
+    /// costs one exponential instead of an exponential and a sine/cosine
+    /// pair, or for a progression three exponentials and a recurrence for
+    /// all wavelengths. Results equal the untabled evaluator's to float
+    /// rounding; queries at other wavelengths (compared exactly, in the same
+    /// order) take the untabled path. Nothing is tabled for other models,
+    /// other sets of wavelengths (tables of each would be read from
+    /// wherever x_c falls, which cost a renderer's scattered queries more
+    /// than the sine/cosine pairs saved: BENCHMARKS.md, "Phase tables /
+    /// spans"), invalid wavelengths, or past 256 MiB. Replaces earlier
+    /// tables.
     #[must_use]
     pub fn with_wavelengths(mut self, wavelengths: &[f64]) -> Self {
         self.phases = None;
         let constant_xi3 = !self.settings.model.depends_on_directions();
-        if let &[lambda] = wavelengths {
-            if constant_xi3
-                && lambda.is_finite()
-                && lambda > 0.0
-                && PhaseTables::bytes_for(&self.hf) <= PHASE_TABLE_BUDGET
-            {
-                // ξ3 does not depend on the directions: any pair gives the constant.
-                let xi3 = self.settings.model.xi3(1.0, 1.0);
-                self.phases = Some(PhaseTables::build(&self.hf, xi3, lambda));
-            }
+        let valid = wavelengths.iter().all(|l| l.is_finite() && *l > 0.0);
+        let fits = PhaseTables::bytes_for(&self.hf, wavelengths)
+            .is_some_and(|bytes| bytes <= PHASE_TABLE_BUDGET);
+        if constant_xi3 && valid && fits {
+            // ξ3 does not depend on the directions: any pair gives the constant.
+            let xi3 = self.settings.model.xi3(1.0, 1.0);
+            self.phases = PhaseTables::build(&self.hf, xi3, wavelengths);
         }
         self
     }

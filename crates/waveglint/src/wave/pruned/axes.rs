@@ -6,36 +6,44 @@ use crate::disc::centre_span;
 use crate::heightfield::Heightfield;
 use crate::simd::lanes;
 use crate::wave::hierarchy::BLOCK;
-use crate::wave::query::TermConstants;
 
-/// The row and column factors of one periodic copy of the disc, per
-/// wavelength: `e^{−d²/2σ_c²} e^{−i2πψ̄·d/λ}` with `d = dx` for the columns
-/// and `d = dy` for the rows that the leaves meeting the disc cover (whole
-/// leaves, one leaf of margin each side, clipped to the tile). Their product
-/// is a term's position weight times its phase apart from `ξ3 H_k`. See
-/// [`axis_factors`] for how they are computed.
+/// The row and column factors of one periodic copy of the disc, for each
+/// set ([`Wave`]) of a wavenumber k and a position factor: `e^{−k_pos d²}
+/// e^{−i2πkψ̄·d}` with `d = dx` for the columns and `d = dy` for the rows
+/// that the leaves meeting the disc cover (whole leaves, one leaf of margin
+/// each side, clipped to the tile). With `k = 1/λ` and `k_pos = 1/2σ_c²`
+/// their product is a term's position weight times its phase apart from
+/// `ξ3 H_k`. See [`axis_factors`] for how they are computed.
+/// One set of [`Axes`]: a wavenumber k (1/µm) and the position factor
+/// `k_pos` (1/µm², 0 for none).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Wave {
+    pub k: f64,
+    pub k_pos: f64,
+}
+
 #[derive(Default)]
 pub(super) struct Axes {
     c_base: usize,
     c_len: usize,
     r_base: usize,
     r_len: usize,
-    /// `c_len` entries per wavelength (a multiple of BLOCK), real and
-    /// imaginary parts apart, in f32 for the lanes.
+    /// `c_len` entries per set (a multiple of BLOCK), real and imaginary
+    /// parts apart, in f32 for the lanes.
     col_re: Vec<f32>,
     col_im: Vec<f32>,
-    /// `r_len` entries per wavelength, in f32 for the leaf loop.
+    /// `r_len` entries per set, in f32 for the leaf loop.
     row: Vec<[f32; 2]>,
-    /// One wavelength's rows, real parts then imaginary, before they are
+    /// One set's rows, real parts then imaginary, before they are
     /// interleaved into `row`.
     row_parts: Vec<f32>,
 }
 
 impl Axes {
     /// The factors of the disc of radius `r` around `local` (in the base
-    /// tile) for each wavelength of `t`.
+    /// tile) for direction ψ and each of `sets`.
     #[inline(always)]
-    pub fn build(&mut self, hf: &Heightfield, local: [f64; 2], r: f64, t: &[TermConstants]) {
+    pub fn build(&mut self, hf: &Heightfield, (local, r): ([f64; 2], f64), psi: [f64; 3], sets: &[Wave]) {
         let l = hf.texel();
         // Whole leaves, with one of margin each side, clipped to the tile.
         let span = |x: f64, n: usize| -> (usize, usize) {
@@ -50,24 +58,23 @@ impl Axes {
         self.c_len = c_end - c_base;
         self.r_base = r_base;
         self.r_len = r_end - r_base;
-        let k_pos = t[0].inv_two_sigma_c2;
-        let n_cols = t.len() * self.c_len;
+        let n_cols = sets.len() * self.c_len;
         self.col_re.resize(n_cols, 0.0);
         self.col_im.resize(n_cols, 0.0);
         let r_len = self.r_len;
         self.row_parts.resize(2 * r_len, 0.0);
-        self.row.resize(t.len() * r_len, [0.0; 2]);
-        for (j, tj) in t.iter().enumerate() {
-            let k = |axis: usize| -tj.psi[axis] * tj.inv_lambda;
+        self.row.resize(sets.len() * r_len, [0.0; 2]);
+        for (j, set) in sets.iter().enumerate() {
+            let k = |axis: usize| -psi[axis] * set.k;
             let cols = j * self.c_len..(j + 1) * self.c_len;
             axis_factors(
                 [&mut self.col_re[cols.clone()], &mut self.col_im[cols]],
                 (c_base, l, local[0]),
-                k_pos,
+                set.k_pos,
                 k(0),
             );
             let (re, im) = self.row_parts.split_at_mut(r_len);
-            axis_factors([re, im], (r_base, l, local[1]), k_pos, k(1));
+            axis_factors([re, im], (r_base, l, local[1]), set.k_pos, k(1));
             for (q, (&a, &b)) in self.row[j * r_len..]
                 .iter_mut()
                 .zip(re.iter().zip(im.iter()))
@@ -77,7 +84,7 @@ impl Axes {
         }
     }
 
-    /// The column phasors of wavelength `j` for columns `c0..c0 + BLOCK`.
+    /// The column factors of set `j` for columns `c0..c0 + BLOCK`.
     #[inline(always)]
     pub fn cols(&self, j: usize, c0: usize) -> (&[f32; BLOCK], &[f32; BLOCK]) {
         let (re, im) = self.cols_from(j, c0, BLOCK);
@@ -87,14 +94,14 @@ impl Axes {
         )
     }
 
-    /// The column phasors of wavelength `j` for columns `c0..c0 + n`.
+    /// The column factors of set `j` for columns `c0..c0 + n`.
     #[inline(always)]
     pub fn cols_from(&self, j: usize, c0: usize, n: usize) -> (&[f32], &[f32]) {
         let at = j * self.c_len + c0 - self.c_base;
         (&self.col_re[at..at + n], &self.col_im[at..at + n])
     }
 
-    /// The row phasors of wavelength `j` from `r0` on.
+    /// The row factors of set `j` from `r0` on.
     #[inline(always)]
     pub fn rows(&self, j: usize, r0: usize) -> &[[f32; 2]] {
         &self.row[j * self.r_len + r0 - self.r_base..(j + 1) * self.r_len]

@@ -8,8 +8,9 @@
 //! the two lane widths against each other (`lane_widths_agree`).
 
 use super::axes::Axes;
+use super::spectral_row::{Steps, TABLED_STEPS};
 use super::tables::{PhaseTables, BLOCK2, PHASOR_IM, PHASOR_RE, SLOPE_X, SLOPE_Y};
-use super::traversal::for_each_block_row;
+use super::traversal::{for_each_block_row, BlockRowSpan};
 use super::LeafConstants;
 use crate::heightfield::Heightfield;
 use crate::simd::lanes::{self, complex_mul_add};
@@ -18,30 +19,38 @@ use crate::wave::hierarchy::{Hierarchy, BLOCK};
 use crate::wave::query::TermConstants;
 use crate::wave::slope_box::direction_meets_box;
 
-/// The tabled wavelength's `Σ_k T_k` over the disc around `p` (in the base
-/// tile) and the number of kernels. `avx512` selects the intrinsics for
-/// `W = 2·BLOCK` lanes.
+/// `Σ_k T_k` over the disc around `p` (in the base tile) for each of the
+/// tabled wavelengths of `t`, added to `sums` (real, imaginary; in `t`'s
+/// order), and the number of kernels of the longest wavelength. One
+/// wavelength runs [`BlockRow::sum_lanes`], a progression
+/// `BlockRow::sum_steps_lanes` (`spectral_row.rs`); `avx512` selects their
+/// intrinsics for `W = 2·BLOCK` lanes.
 #[inline(always)]
 pub(super) fn disc_tabled<const W: usize>(
     tb: &PhaseTables,
-    hf: &Heightfield,
-    tree: &Hierarchy,
-    p: [f64; 2],
-    (t, c): (&TermConstants, &LeafConstants),
-    axes: &Axes,
+    (hf, tree): (&Heightfield, &Hierarchy),
+    (p, axes): ([f64; 2], &Axes),
+    (t, c): (&[TermConstants], &LeafConstants),
     avx512: Option<Avx512>,
-) -> ([f64; 2], u64) {
-    let mut sum = [0.0f64; 2];
+    sums: &mut [[f64; 2]],
+) -> u64 {
     let mut count = 0;
     let (l, w) = (hf.texel(), hf.width());
-    let r = t.radius;
+    let t0 = &t[0];
+    let r = t0.radius;
+    // The first step of a progression is its longest wavelength.
+    let (first, progression) = match &c.progression {
+        Some(pr) => (pr.order[0], Some(pr)),
+        None => (0, None),
+    };
     // 2^{−|a(ψ̄ + ξ3H')|²}, a² = 2π²σ_k² log₂e/λ²: the exponent's factors
     // folded into the slopes'.
-    let a = (c.dir_factor[0] * std::f32::consts::LOG2_E).sqrt();
+    let a = (c.dir_factor[first] * std::f32::consts::LOG2_E).sqrt();
     let mut row = BlockRow::<W> {
         tb,
         tree,
-        t,
+        t: t0,
+        grow: t[first].grow,
         axes,
         x: (p[0], l, w),
         a: [a * c.xi3, a * c.psi[0], a * c.psi[1]],
@@ -49,36 +58,87 @@ pub(super) fn disc_tabled<const W: usize>(
         r0: 0,
         cols: (0, 0),
         dy2: [f32::INFINITY; BLOCK],
-        q: [[0.0; 2]; BLOCK],
+        q: [[[0.0; 2]; BLOCK]; 2],
     };
-    for_each_block_row(hf, tree, p, t, t.grow, |span| {
+    let sets = if progression.is_some() { 2 } else { 1 };
+    let mut grows = [0.0; TABLED_STEPS];
+    let steps = progression.map(|pr| {
+        for (g, &o) in grows.iter_mut().zip(&pr.order) {
+            *g = t[o].grow;
+        }
+        Steps {
+            grows: &grows[..t.len()],
+            ratios: pr.ratios(),
+        }
+    });
+    let mut step_sums = [[0.0; 2]; TABLED_STEPS];
+    let grow = row.grow;
+    // Each block row's table data is asked for while the one before it is
+    // summed: a block row's leaves lie together, the next one far away.
+    let mut run = |span: BlockRowSpan| {
         let [r0, r1] = span.rows;
-        // Per row: dy² and the row's factor (∞ and 0 past the heightfield).
-        let rows = axes.rows(0, r0);
+        // Per row: dy² and the row's factors (∞ and 0 past the heightfield).
         row.r0 = r0;
         row.cols = span.cols;
-        for (k, (dy2, q)) in row.dy2.iter_mut().zip(&mut row.q).enumerate() {
-            (*dy2, *q) = if r0 + k < r1 {
+        for (k, dy2) in row.dy2.iter_mut().enumerate() {
+            *dy2 = if r0 + k < r1 {
                 let d = (((r0 + k) as f64 + 0.5) * l - p[1]) as f32;
-                (d * d, rows[k])
+                d * d
             } else {
-                (f32::INFINITY, [0.0; 2])
+                f32::INFINITY
             };
         }
-        let (s, n) = match avx512 {
+        for (set, q) in row.q.iter_mut().enumerate().take(sets) {
+            let rows = axes.rows(set, r0);
+            for (k, q) in q.iter_mut().enumerate() {
+                *q = if r0 + k < r1 { rows[k] } else { [0.0; 2] };
+            }
+        }
+        count += match (&steps, avx512) {
             #[cfg(target_arch = "x86_64")]
-            Some(token) if W == 2 * BLOCK => {
+            (None, Some(token)) if W == 2 * BLOCK => {
                 // SAFETY: the token proves this CPU runs AVX-512 (only
                 // `simd::dispatch` makes one, after detecting it).
-                unsafe { row.sum_avx512(token) }
+                let (s, n) = unsafe { row.sum_avx512(token) };
+                add(&mut sums[0], s);
+                n
             }
-            _ => row.sum_lanes(),
+            (None, _) => {
+                let (s, n) = row.sum_lanes();
+                add(&mut sums[0], s);
+                n
+            }
+            #[cfg(target_arch = "x86_64")]
+            (Some(steps), Some(token)) if W == 2 * BLOCK => {
+                // SAFETY: as above.
+                unsafe { row.sum_steps_avx512(token, steps, &mut step_sums[..t.len()]) }
+            }
+            (Some(steps), _) => row.sum_steps_lanes(steps, &mut step_sums[..t.len()]),
         };
-        sum[0] += s[0];
-        sum[1] += s[1];
-        count += n;
+    };
+    let mut pending: Option<BlockRowSpan> = None;
+    for_each_block_row(hf, tree, p, t0, grow, |span| {
+        tb.prefetch(span.rows[0], span.cols);
+        if let Some(previous) = pending.replace(span) {
+            run(previous);
+        }
     });
-    (sum, count)
+    if let Some(last) = pending {
+        run(last);
+    }
+    if let Some(pr) = progression {
+        for (&o, s) in pr.order.iter().zip(&step_sums) {
+            add(&mut sums[o], *s);
+        }
+    }
+    count
+}
+
+/// `sum += s`, complex.
+#[inline(always)]
+fn add(sum: &mut [f64; 2], s: [f64; 2]) {
+    sum[0] += s[0];
+    sum[1] += s[1];
 }
 
 /// One block row of [`disc_tabled`]: what its leaves share, with lanes as
@@ -87,20 +147,25 @@ pub(super) fn disc_tabled<const W: usize>(
 pub(super) struct BlockRow<'a, const W: usize> {
     pub tb: &'a PhaseTables,
     pub tree: &'a Hierarchy,
+    /// The query's first term: ψ̄ and ξ3 for the slope-box test.
     pub t: &'a TermConstants,
+    /// The slope-box test's reach: the longest wavelength's `grow`.
+    pub grow: f64,
     pub axes: &'a Axes,
     /// x_c's first coordinate, the texel size and the heightfield's width.
     pub x: (f64, f64, usize),
-    /// `a·ξ3`, `a·ψ̄x`, `a·ψ̄y`: the directional exponent in base 2.
+    /// `a·ξ3`, `a·ψ̄x`, `a·ψ̄y`: the directional exponent in base 2 (of
+    /// the longest wavelength).
     pub a: [f32; 3],
     /// The squared radius of the position cut.
     pub r2: f32,
     pub r0: usize,
     /// The leaf blocks of the chord, first and last.
     pub cols: (usize, usize),
-    /// Per row of the block, dy² and the row's factor of [`Axes`].
+    /// Per row of the block, dy² and the row's factors of each set of
+    /// [`Axes`] (one, or two for a progression).
     pub dy2: [f32; BLOCK],
-    pub q: [[f32; 2]; BLOCK],
+    pub q: [[[f32; 2]; BLOCK]; 2],
 }
 
 impl<const W: usize> BlockRow<'_, W> {
@@ -108,7 +173,7 @@ impl<const W: usize> BlockRow<'_, W> {
     /// (`BlockRow::sum_avx512` makes the same test in f64 lanes).
     #[inline(always)]
     fn meets(&self, bc: usize) -> bool {
-        direction_meets_box(self.t, self.tree.leaf_box(bc, self.r0 / BLOCK), self.t.grow)
+        direction_meets_box(self.t, self.tree.leaf_box(bc, self.r0 / BLOCK), self.grow)
     }
 
     /// `Σ_k T_k` over the row's leaves that pass the slope-box test, and the
@@ -133,8 +198,8 @@ impl<const W: usize> BlockRow<'_, W> {
                 let k = g * group + sub;
                 live[g] |= self.dy2[k] <= self.r2;
                 dy2[g][sub * BLOCK..][..BLOCK].fill(self.dy2[k]);
-                q[0][g][sub * BLOCK..][..BLOCK].fill(self.q[k][0]);
-                q[1][g][sub * BLOCK..][..BLOCK].fill(self.q[k][1]);
+                q[0][g][sub * BLOCK..][..BLOCK].fill(self.q[0][k][0]);
+                q[1][g][sub * BLOCK..][..BLOCK].fill(self.q[0][k][1]);
             }
         }
         let [ax, bx, by] = self.a;

@@ -45,9 +45,9 @@ impl<const W: usize> BlockRow<'_, W> {
         let dy2: [__m512; 4] =
             std::array::from_fn(|g| pair([self.dy2[2 * g], self.dy2[2 * g + 1]]));
         let qr: [__m512; 4] =
-            std::array::from_fn(|g| pair([self.q[2 * g][0], self.q[2 * g + 1][0]]));
+            std::array::from_fn(|g| pair([self.q[0][2 * g][0], self.q[0][2 * g + 1][0]]));
         let qi: [__m512; 4] =
-            std::array::from_fn(|g| pair([self.q[2 * g][1], self.q[2 * g + 1][1]]));
+            std::array::from_fn(|g| pair([self.q[0][2 * g][1], self.q[0][2 * g + 1][1]]));
         let [ax, bx, by] = self.a.map(|v| _mm512_set1_ps(v));
         let r2 = _mm512_set1_ps(self.r2);
         let floor = _mm512_set1_ps(EXP2_FLOOR);
@@ -73,7 +73,7 @@ impl<const W: usize> BlockRow<'_, W> {
         let x3 = _mm256_set1_pd(x3);
         let sign = _mm256_setr_pd(1.0, -1.0, 1.0, -1.0);
         let shift = _mm256_setr_pd(p[0], -p[0], p[1], -p[1]);
-        let grow = _mm256_set1_pd(self.t.grow);
+        let grow = _mm256_set1_pd(self.grow);
         let mut count = 0;
         let (mut acc_re, mut acc_im) = (_mm512_setzero_ps(), _mm512_setzero_ps());
         for bc in first..=last {

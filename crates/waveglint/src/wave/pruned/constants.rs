@@ -37,7 +37,7 @@ impl LeafConstants {
         self.dir_factor.clear();
         self.dir_factor
             .extend(t.iter().map(|tj| tj.dir_factor as f32));
-        let mut order = self.progression.take().map(|p| p.order).unwrap_or_default();
-        self.progression = Progression::detect(t, &mut order).then(|| Progression::new(t, order));
+        let order = self.progression.take().map(|p| p.order).unwrap_or_default();
+        self.progression = Progression::of(t, order);
     }
 }

@@ -8,8 +8,10 @@
 //! - `progression.rs`: the recurrences of wavenumbers in progression;
 //! - `tables.rs`, `axes.rs`: the tabled path's per-texel phase tables and
 //!   per-query row and column factors;
-//! - `block_row.rs`, `block_row_avx512.rs`: the tabled kernel, portable and
-//!   in AVX-512 intrinsics;
+//! - `block_row.rs`, `block_row_avx512.rs`: the tabled kernel of one
+//!   wavelength, portable and in AVX-512 intrinsics;
+//! - `spectral_row.rs`, `spectral_row_avx512.rs`: the tabled kernel of
+//!   wavenumbers in progression (a renderer's spectral queries);
 //! - `constants.rs`: the query's constants in f32.
 //!
 //! Each periodic copy of the heightfield that meets the disc is traversed
@@ -23,6 +25,9 @@ mod block_row_avx512;
 mod constants;
 mod leaf;
 mod progression;
+mod spectral_row;
+#[cfg(target_arch = "x86_64")]
+mod spectral_row_avx512;
 mod tables;
 mod traversal;
 
@@ -30,7 +35,7 @@ pub(crate) use tables::PhaseTables;
 
 use std::cell::RefCell;
 
-use axes::Axes;
+use axes::{Axes, Wave};
 use block_row::disc_tabled;
 use constants::LeafConstants;
 use leaf::{leaf, leaf_pairs, prefetch_rows};
@@ -134,6 +139,8 @@ struct Scratch {
     lanes: Vec<Lanes>,
     active: Vec<usize>,
     leaves: Vec<([usize; 4], [f32; 4])>,
+    /// Per wavelength, one periodic copy's tabled sums (real, imaginary).
+    sums: Vec<[f64; 2]>,
 }
 
 thread_local! {
@@ -162,6 +169,7 @@ fn eval_impl<const W: usize>(q: Pruned, avx512: Option<Avx512>) -> u64 {
         lanes,
         active,
         leaves,
+        sums,
     } = s;
     let tabled = tables.filter(|tb| tb.serve(t));
     let t0 = &t[0];
@@ -175,11 +183,29 @@ fn eval_impl<const W: usize>(q: Pruned, avx512: Option<Avx512>) -> u64 {
     let mut count = 0;
     for (_, local) in periodic_copies(hf.extent(), center, r) {
         if let Some(tb) = tabled {
-            axes.build(hf, local, r, t);
-            let (sum, n) = disc_tabled::<W>(tb, hf, tree, local, (t0, consts), axes, avx512);
-            acc[0][0][0] += sum[0];
-            acc[0][1][0] += sum[1];
-            count += n;
+            // One wavelength's row and column factors, or a progression's at
+            // k_0 and at Δ (the position weight with the first).
+            let position = t0.inv_two_sigma_c2;
+            let (k, sets) = match &consts.progression {
+                None => (t0.inv_lambda, 1),
+                Some(p) => (p.k0, 2),
+            };
+            let step = consts.progression.as_ref().map_or(0.0, |p| p.step64);
+            let waves = [
+                Wave { k, k_pos: position },
+                Wave {
+                    k: step,
+                    k_pos: 0.0,
+                },
+            ];
+            axes.build(hf, (local, r), t0.psi, &waves[..sets]);
+            sums.clear();
+            sums.resize(t.len(), [0.0; 2]);
+            count += disc_tabled::<W>(tb, (hf, tree), (local, axes), (t, consts), avx512, sums);
+            for (a, s) in acc.iter_mut().zip(sums.iter()) {
+                a[0][0] += s[0];
+                a[1][0] += s[1];
+            }
             continue;
         }
         leaves_meeting(hf, tree, local, t0, grow_max, leaves);
@@ -247,7 +273,8 @@ mod tests {
 
     /// The one-row (8 lanes) and two-row (16 lanes, portable and AVX-512)
     /// leaf loops give the same sums to float rounding: one wavelength with
-    /// and without tables, and wavenumbers in progression (the recurrences),
+    /// and without tables, and wavenumbers in progression (the recurrences)
+    /// with and without tables,
     /// on a surface whose odd size leaves partial blocks at the edges, with
     /// discs that wrap, and with the same kernel counts, also where the
     /// slope-box test prunes part of the disc (the AVX-512 block row has its
@@ -270,11 +297,13 @@ mod tests {
             .map(|j| 1.0 / (k_lo + (k_hi - k_lo) * (j as f64 + 0.5) / 8.0))
             .collect();
         let single = [0.5];
-        let tabled = PhaseTables::build(&hf, 2.0, 0.5);
-        let cases: [(&[f64], Option<&PhaseTables>); 3] = [
+        let tabled = PhaseTables::build(&hf, 2.0, &single).unwrap();
+        let tabled8 = PhaseTables::build(&hf, 2.0, &progression).unwrap();
+        let cases: [(&[f64], Option<&PhaseTables>); 4] = [
             (&single, None),
             (&single, Some(&tabled)),
             (&progression, None),
+            (&progression, Some(&tabled8)),
         ];
         let mut compared = 0;
         for (k, &(wavelengths, tables)) in cases.iter().enumerate() {
@@ -333,6 +362,6 @@ mod tests {
                 }
             }
         }
-        assert_eq!(compared, 2 * 5 * 3 * (1 + 1 + 8));
+        assert_eq!(compared, 2 * 5 * 3 * (1 + 1 + 8 + 8));
     }
 }

@@ -10,7 +10,26 @@ use crate::simd::lanes;
 use crate::wave::query::TermConstants;
 
 /// Most wavelengths a progression holds: its active steps are bits of a u64.
-const MAX_STEPS: usize = 64;
+pub(super) const MAX_STEPS: usize = 64;
+
+/// The first wavenumber and the step of the `n` wavenumbers `k(i)` if they
+/// are at least two, at most [`MAX_STEPS`], and equally spaced to 10⁻⁹
+/// relative; `order` becomes their indices by ascending wavenumber.
+pub(super) fn arithmetic(n: usize, k: impl Fn(usize) -> f64, order: &mut Vec<usize>) -> Option<(f64, f64)> {
+    if !(2..=MAX_STEPS).contains(&n) {
+        return None;
+    }
+    order.clear();
+    order.extend(0..n);
+    order.sort_by(|&a, &b| k(a).total_cmp(&k(b)));
+    let k0 = k(order[0]);
+    let step = (k(order[n - 1]) - k0) / (n - 1) as f64;
+    let equal = order
+        .iter()
+        .enumerate()
+        .all(|(j, &o)| (k(o) - (k0 + j as f64 * step)).abs() <= 1e-9 * k0);
+    (step > 0.0 && equal).then_some((k0, step))
+}
 
 /// Wavenumbers `1/λ_j = k_0 + jΔ` (in the order `order`, ascending), as
 /// equal wavenumber bins give them. The terms of consecutive wavelengths
@@ -23,6 +42,9 @@ const MAX_STEPS: usize = 64;
 pub(super) struct Progression {
     /// Term index of step j.
     pub order: Vec<usize>,
+    /// k_0 and Δ, 1/µm.
+    pub k0: f64,
+    pub step64: f64,
     /// Δ, 1/µm.
     pub step: f32,
     /// `c(k_1² − k_0²) = cΔ(2k_0 + Δ)`: the exponent factor of ρ_1.
@@ -32,22 +54,19 @@ pub(super) struct Progression {
 }
 
 impl Progression {
-    /// Whether `t`'s wavenumbers are at least two and equally spaced to 10⁻⁹
-    /// relative; `order` becomes the term indices by ascending wavenumber.
-    pub fn detect(t: &[TermConstants], order: &mut Vec<usize>) -> bool {
-        if t.len() < 2 || t.len() > MAX_STEPS {
-            return false;
-        }
-        order.clear();
-        order.extend(0..t.len());
-        order.sort_by(|&a, &b| t[a].inv_lambda.total_cmp(&t[b].inv_lambda));
-        let k0 = t[order[0]].inv_lambda;
-        let step = (t[order[t.len() - 1]].inv_lambda - k0) / (t.len() - 1) as f64;
-        step > 0.0
-            && order
-                .iter()
-                .enumerate()
-                .all(|(j, &o)| (t[o].inv_lambda - (k0 + j as f64 * step)).abs() <= 1e-9 * k0)
+    /// The progression of `t`'s wavenumbers ([`arithmetic`]), its order
+    /// built in `order`'s allocation.
+    pub fn of(t: &[TermConstants], mut order: Vec<usize>) -> Option<Self> {
+        let (k0, step) = arithmetic(t.len(), |i| t[i].inv_lambda, &mut order)?;
+        let c = t[order[0]].dir_factor / (k0 * k0);
+        Some(Self {
+            order,
+            k0,
+            step64: step,
+            step: step as f32,
+            first_ratio: (c * step * (2.0 * k0 + step)) as f32,
+            ratio_step: (2.0 * c * step * step) as f32,
+        })
     }
 
     /// The steps whose terms are active, as bits.
@@ -59,17 +78,11 @@ impl Progression {
             .fold(0, |bits, (step, &o)| bits | (active(o) as u64) << step)
     }
 
-    /// The recurrences' constants for the progression `order` of `t`.
-    pub fn new(t: &[TermConstants], order: Vec<usize>) -> Self {
-        let k0 = t[order[0]].inv_lambda;
-        let step = (t[order[t.len() - 1]].inv_lambda - k0) / (t.len() - 1) as f64;
-        let c = t[order[0]].dir_factor / (k0 * k0);
-        Self {
-            order,
-            step: step as f32,
-            first_ratio: (c * step * (2.0 * k0 + step)) as f32,
-            ratio_step: (2.0 * c * step * step) as f32,
-        }
+    /// `r_1 = (k_1² − k_0²)/k_0²` and `r_2 = 2Δ²/k_0²`: the exponents of
+    /// ρ_1 and q in units of the first step's amplitude exponent.
+    pub fn ratios(&self) -> [f32; 2] {
+        let (k0, step) = (self.k0, self.step64);
+        [step * (2.0 * k0 + step) / (k0 * k0), 2.0 * step * step / (k0 * k0)].map(|r| r as f32)
     }
 }
 
