@@ -441,7 +441,10 @@ fn spectral_tables_equal_separate_queries_and_brute_force() {
                         brdf.eval_spectral(optics, center, wi, wo, &wavelengths)
                             .unwrap()
                     };
-                    let (a, b) = (spectral(&tabled, Optics::Wave), spectral(&plain, Optics::Wave));
+                    let (a, b) = (
+                        spectral(&tabled, Optics::Wave),
+                        spectral(&plain, Optics::Wave),
+                    );
                     let brute = spectral(&plain, Optics::Brute);
                     for (k, &lambda) in wavelengths.iter().enumerate() {
                         let q = Query {

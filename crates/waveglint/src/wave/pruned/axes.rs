@@ -43,7 +43,13 @@ impl Axes {
     /// The factors of the disc of radius `r` around `local` (in the base
     /// tile) for direction ψ and each of `sets`.
     #[inline(always)]
-    pub fn build(&mut self, hf: &Heightfield, (local, r): ([f64; 2], f64), psi: [f64; 3], sets: &[Wave]) {
+    pub fn build(
+        &mut self,
+        hf: &Heightfield,
+        (local, r): ([f64; 2], f64),
+        psi: [f64; 3],
+        sets: &[Wave],
+    ) {
         let l = hf.texel();
         // Whole leaves, with one of margin each side, clipped to the tile.
         let span = |x: f64, n: usize| -> (usize, usize) {

@@ -116,6 +116,13 @@ pub(super) fn disc_tabled<const W: usize>(
             (Some(steps), _) => row.sum_steps_lanes(steps, &mut step_sums[..t.len()]),
         };
     };
+    // A progression's block row is summed while the next one's table data
+    // is asked for (its leaves lie together, the next row's far away); one
+    // wavelength's smaller rows run faster without (BENCHMARKS.md).
+    if progression.is_none() {
+        for_each_block_row(hf, tree, p, t0, grow, &mut run);
+        return count;
+    }
     let mut pending: Option<BlockRowSpan> = None;
     for_each_block_row(hf, tree, p, t0, grow, |span| {
         tb.prefetch(span.rows[0], span.cols);

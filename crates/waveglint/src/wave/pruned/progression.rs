@@ -15,7 +15,11 @@ pub(super) const MAX_STEPS: usize = 64;
 /// The first wavenumber and the step of the `n` wavenumbers `k(i)` if they
 /// are at least two, at most [`MAX_STEPS`], and equally spaced to 10⁻⁹
 /// relative; `order` becomes their indices by ascending wavenumber.
-pub(super) fn arithmetic(n: usize, k: impl Fn(usize) -> f64, order: &mut Vec<usize>) -> Option<(f64, f64)> {
+pub(super) fn arithmetic(
+    n: usize,
+    k: impl Fn(usize) -> f64,
+    order: &mut Vec<usize>,
+) -> Option<(f64, f64)> {
     if !(2..=MAX_STEPS).contains(&n) {
         return None;
     }
@@ -82,7 +86,11 @@ impl Progression {
     /// ρ_1 and q in units of the first step's amplitude exponent.
     pub fn ratios(&self) -> [f32; 2] {
         let (k0, step) = (self.k0, self.step64);
-        [step * (2.0 * k0 + step) / (k0 * k0), 2.0 * step * step / (k0 * k0)].map(|r| r as f32)
+        [
+            step * (2.0 * k0 + step) / (k0 * k0),
+            2.0 * step * step / (k0 * k0),
+        ]
+        .map(|r| r as f32)
     }
 }
 

@@ -95,7 +95,11 @@ impl<const W: usize> BlockRow<'_, W> {
             for i in 0..W {
                 let dx = dx0 + offset[i];
                 // Columns past the heightfield's edge never pass the disc test.
-                dx2[i] = if i % BLOCK < n_cols { dx * dx } else { f32::INFINITY };
+                dx2[i] = if i % BLOCK < n_cols {
+                    dx * dx
+                } else {
+                    f32::INFINITY
+                };
             }
             let block = self.tb.block(c0, self.r0);
             let rows_of = |part: usize, g: usize| -> &[f32; W] {
@@ -109,13 +113,18 @@ impl<const W: usize> BlockRow<'_, W> {
             let mut wf = [[[0f32; W]; 2]; BLOCK];
             let mut qf = [[0f32; W]; BLOCK];
             for g in (0..groups).filter(|&g| live[g]) {
-                let [sx, sy, pr, pi, sr, si] = [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM, STEP_RE, STEP_IM]
-                    .map(|part| rows_of(part, g));
+                let [sx, sy, pr, pi, sr, si] =
+                    [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM, STEP_RE, STEP_IM]
+                        .map(|part| rows_of(part, g));
                 for i in 0..W {
                     let ex = ax.mul_add(sx[i], bx);
                     let ey = ax.mul_add(sy[i], by);
                     let e = ex.mul_add(ex, ey * ey);
-                    let inside = if dx2[i] + dy2[g][i] <= self.r2 { 1.0 } else { 0.0 };
+                    let inside = if dx2[i] + dy2[g][i] <= self.r2 {
+                        1.0
+                    } else {
+                        0.0
+                    };
                     count[i] += inside;
                     let factor = |set: usize| {
                         let (cr, ci) = cols[set];

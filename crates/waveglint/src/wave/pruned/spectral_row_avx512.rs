@@ -72,7 +72,8 @@ impl<const W: usize> BlockRow<'_, W> {
                 _mm512_fmadd_ps(ar, bi, _mm512_mul_ps(ai, br)),
             ]
         };
-        let scale = |a: __m512, [r, i]: Complex| -> Complex { [_mm512_mul_ps(a, r), _mm512_mul_ps(a, i)] };
+        let scale =
+            |a: __m512, [r, i]: Complex| -> Complex { [_mm512_mul_ps(a, r), _mm512_mul_ps(a, i)] };
         let parts = [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM, STEP_RE, STEP_IM].map(|p| p * BLOCK2);
         let (first, last) = self.cols;
         let stride = self.tb.stride;

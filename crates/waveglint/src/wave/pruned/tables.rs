@@ -165,8 +165,7 @@ impl PhaseTables {
     #[must_use]
     pub(super) fn serve(&self, t: &[TermConstants]) -> bool {
         t.len() == self.wavelengths.len()
-            && t
-                .iter()
+            && t.iter()
                 .zip(&self.wavelengths)
                 .all(|(tj, &l)| tj.wavelength == l && tj.xi3 == self.xi3)
     }
