@@ -1,4 +1,4 @@
-//! The command-line contract (DESIGN.md), through the real binary.
+//! The command-line contract (docs/architecture.md and the README), through the real binary.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

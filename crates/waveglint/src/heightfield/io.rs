@@ -1,5 +1,5 @@
 //! Reading and writing heightfield files: OpenEXR, 16-bit grey PNG and NumPy
-//! `.npy` (DESIGN.md, "Heightfield files"); X3P and GSF, the measured
+//! `.npy` (docs/architecture.md, "Heightfield files"); X3P and GSF, the measured
 //! formats, live in `x3p.rs` and `gsf.rs` and come in through [`Measurement`].
 
 use std::fs::File;

@@ -8,7 +8,7 @@ use super::Heightfield;
 
 /// Height and slope statistics of a heightfield. Heights are in µm; slopes
 /// are dimensionless (µm per µm), taken by periodic central differences as
-/// everywhere else in the library (PHYSICS.md, "Units and frames").
+/// everywhere else in the library (docs/physics.md, "Units and axes").
 #[derive(Clone, Debug)]
 pub struct HeightfieldStats {
     /// Number of columns (along x).

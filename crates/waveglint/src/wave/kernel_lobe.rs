@@ -41,11 +41,12 @@ use std::f64::consts::{PI, SQRT_2, TAU};
 use rayon::prelude::*;
 
 use super::hierarchy::BLOCK;
-use super::lanes::{round_f64, Simd};
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
 use crate::heightfield::Heightfield;
 use crate::optics::Direction;
+use crate::simd::lanes::round_f64;
+use crate::simd::{self, Kernel, Level, Simd};
 
 /// The most kernels [`KernelLobe`] takes along one side of Q (`6σ_p/l + 1`):
 /// a larger σ_c is refused rather than allocated for on every call.
@@ -205,30 +206,16 @@ impl<'a> KernelLobe<'a> {
         SCRATCH.with_borrow_mut(|s| {
             s.fill(self, &w.frame);
             s.fill_runs(self, &w.frame);
-            let total = match Simd::detect() {
-                // SAFETY: `Simd::detect` reports only what the CPU runs.
-                #[cfg(target_arch = "x86_64")]
-                Simd::Avx512 => unsafe { self.sum_avx512(&w, s) },
-                #[cfg(target_arch = "x86_64")]
-                Simd::Avx2 => unsafe { self.sum_avx2(&w, s) },
-                _ => self.sum::<false>(&w, s),
-            };
+            let total = simd::dispatch(
+                Simd::Avx512,
+                Sum {
+                    lobe: self,
+                    w: &w,
+                    s,
+                },
+            );
             total * w.norm(self.disc_mass)
         })
-    }
-
-    /// [`KernelLobe::sum`] compiled for AVX-512 with FMA: a block row is one vector.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq")]
-    unsafe fn sum_avx512(&self, w: &Window, s: &mut Scratch) -> f64 {
-        self.sum::<true>(w, s)
-    }
-
-    /// [`KernelLobe::sum`] compiled for AVX2 with FMA: a block row is two vectors.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn sum_avx2(&self, w: &Window, s: &mut Scratch) -> f64 {
-        self.sum::<true>(w, s)
     }
 
     /// `Σ_k P_k exp(−|ψ̄ + ξ3 H'_k|²/2s_d²)` over the blocks that
@@ -517,6 +504,25 @@ const INV_FACTORIAL: [f64; 14] = [
 /// 2⁵² + 1023: adding it to an integer n ∈ [−1022, 0] leaves n + 1023 in the
 /// low mantissa bits, which a shift by 52 moves into the exponent: 2^n.
 const TWO_52_PLUS_BIAS: f64 = 4_503_599_627_371_519.0;
+
+/// [`KernelLobe::sum`] through the SIMD dispatch: with FMA wherever the
+/// level has it (a block row is one AVX-512 vector, or two AVX2 ones).
+struct Sum<'a, 'b> {
+    lobe: &'b KernelLobe<'a>,
+    w: &'b Window,
+    s: &'b mut Scratch,
+}
+
+impl Kernel for Sum<'_, '_> {
+    type Output = f64;
+    #[inline(always)]
+    fn run(self, level: Level) -> f64 {
+        match level {
+            Level::Baseline => self.lobe.sum::<false>(self.w, self.s),
+            _ => self.lobe.sum::<true>(self.w, self.s),
+        }
+    }
+}
 
 /// Per-thread buffers of the position weights, reused from call to call.
 #[derive(Default)]
