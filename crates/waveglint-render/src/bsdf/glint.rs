@@ -20,7 +20,7 @@ use waveglint::optics::Model;
 use waveglint::wave::WaveSettings;
 
 use super::kernels::Kernels;
-use super::{BsdfFlags, BsdfSample, FresnelSpectrum, Lobe, PrepareContext};
+use super::{BsdfSample, FresnelSpectrum, Lobe, PrepareContext};
 use crate::bsdf::fresnel::ConductorFresnel;
 use crate::bsdf::microgeometry::Microgeometry;
 use crate::bsdf::wave::{cos_d, direction, MIN_COSINE};
@@ -98,16 +98,11 @@ impl GlintBsdf<'_> {
         fresnel * f
     }
 
-    /// ω_i from the kernel lobe, as for `wave`.
+    /// ω_i from the kernel lobe ([`Kernels::sample_bsdf`]); the weight is F.
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
-        let (wi, f) = self.kernels.sample(self.center(uv), wo, u)?;
-        Some(BsdfSample {
-            wi,
-            f: self.fresnel.eval(cos_d(wi, wo)) * f,
-            pdf: f * wi.z,
-            flags: BsdfFlags::GLOSSY,
-        })
+        self.kernels
+            .sample_bsdf(self.center(uv), wo, u, &self.fresnel)
     }
 
     /// The kernel lobe's density of ω_i per solid angle.

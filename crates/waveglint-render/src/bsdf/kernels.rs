@@ -7,7 +7,8 @@ use glam::DVec3;
 use waveglint::wave::{KernelLobe, WaveSettings};
 use waveglint::Heightfield;
 
-use crate::bsdf::wave::{direction, MIN_COSINE};
+use super::{BsdfFlags, BsdfSample, FresnelSpectrum};
+use crate::bsdf::wave::{cos_d, direction, MIN_COSINE};
 use crate::error::Result;
 use crate::spectrum::Wavelengths;
 
@@ -46,6 +47,25 @@ impl<'s> Kernels<'s> {
         let wi = DVec3::new(d.x, d.y, d.z);
         let f = self.f(center, wi, wo);
         (f > 0.0).then_some((wi, f))
+    }
+
+    /// A BSDF sample of `wave` or `glint` from this lobe: ω_i drawn for ω_o
+    /// (a kernel picked by its weight, then its directional Gaussian, paper
+    /// §5), with f = F(θ_d) times the lobe, so that the weight is F.
+    pub fn sample_bsdf(
+        &self,
+        center: [f64; 2],
+        wo: DVec3,
+        u: [f64; 4],
+        fresnel: &FresnelSpectrum,
+    ) -> Option<BsdfSample> {
+        let (wi, f) = self.sample(center, wo, u)?;
+        Some(BsdfSample {
+            wi,
+            f: fresnel.eval(cos_d(wi, wo)) * f,
+            pdf: f * wi.z,
+            flags: BsdfFlags::GLOSSY,
+        })
     }
 
     /// The density of [`Kernels::sample`] per solid angle of ω_i: p(ψ̄) cos θ_i

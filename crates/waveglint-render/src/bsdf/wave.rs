@@ -36,7 +36,7 @@ use waveglint::optics::Direction;
 use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
 
 use super::kernels::Kernels;
-use super::{BsdfFlags, BsdfSample, FresnelSpectrum, Glint, Lobe, PrepareContext};
+use super::{BsdfSample, FresnelSpectrum, Glint, Lobe, PrepareContext};
 use crate::bsdf::fresnel::ConductorFresnel;
 use crate::bsdf::microgeometry::Microgeometry;
 use crate::error::Result;
@@ -125,17 +125,11 @@ impl WaveBsdf<'_> {
         Ok(f * self.fresnel.eval(cos_d(wi, wo)))
     }
 
-    /// ω_i from the kernel lobe: a kernel picked by its weight, then its
-    /// directional Gaussian (paper §5); the weight is F.
+    /// ω_i from the kernel lobe ([`Kernels::sample_bsdf`]); the weight is F.
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
-        let (wi, f) = self.kernels.sample(self.center(uv), wo, u)?;
-        Some(BsdfSample {
-            wi,
-            f: self.fresnel.eval(cos_d(wi, wo)) * f,
-            pdf: f * wi.z,
-            flags: BsdfFlags::GLOSSY,
-        })
+        self.kernels
+            .sample_bsdf(self.center(uv), wo, u, &self.fresnel)
     }
 
     /// The kernel lobe's density of ω_i per solid angle.

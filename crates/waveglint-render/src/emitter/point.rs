@@ -37,18 +37,25 @@ pub struct PointLightSpectrum {
     pub intensity: SampledSpectrum,
 }
 
+/// The unit direction from `p` to a light at `position`, the distance and
+/// its square; None where they coincide (or are not finite).
+pub(crate) fn toward(position: DVec3, p: DVec3) -> Option<(DVec3, f64, f64)> {
+    let to = position - p;
+    let d2 = to.length_squared();
+    if d2.is_nan() || d2 <= 0.0 {
+        return None;
+    }
+    let distance = d2.sqrt();
+    Some((to / distance, distance, d2))
+}
+
 impl PointLightSpectrum {
     /// The direction to the light, I/r², as a delta.
     #[must_use]
     pub fn sample_direction(&self, p: DVec3) -> Option<DirectionSample> {
-        let to = self.position - p;
-        let d2 = to.length_squared();
-        if d2.is_nan() || d2 <= 0.0 {
-            return None;
-        }
-        let distance = d2.sqrt();
+        let (wi, distance, d2) = toward(self.position, p)?;
         Some(DirectionSample {
-            wi: to / distance,
+            wi,
             distance,
             radiance: self.intensity / d2,
             pdf: 1.0,

@@ -64,13 +64,7 @@ impl SpotSpectrum {
     /// The direction to the light, I falloff / r², as a delta.
     #[must_use]
     pub fn sample_direction(&self, p: DVec3) -> Option<DirectionSample> {
-        let to = self.position - p;
-        let d2 = to.length_squared();
-        if d2.is_nan() || d2 <= 0.0 {
-            return None;
-        }
-        let distance = d2.sqrt();
-        let wi = to / distance;
+        let (wi, distance, d2) = super::point::toward(self.position, p)?;
         let falloff = self.falloff(self.axis.dot(-wi));
         (falloff > 0.0).then(|| DirectionSample {
             wi,
