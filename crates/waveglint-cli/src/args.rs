@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use clap::Args;
 use waveglint::geometric::GeometricSettings;
 use waveglint::optics::{BinSpacing, Direction, Model, SpectralSampling};
-use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
+use waveglint::wave::{GaborKernel, Optics, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
 /// "X,Y" → two finite numbers.
@@ -144,6 +144,11 @@ pub fn spacing(s: &str) -> Result<BinSpacing, String> {
     s.parse().map_err(|e: waveglint::Error| e.to_string())
 }
 
+/// A Gabor kernel name: `linear` or `curvature`.
+pub fn kernel(s: &str) -> Result<GaborKernel, String> {
+    s.parse().map_err(|e: waveglint::Error| e.to_string())
+}
+
 /// A diffraction model name.
 pub fn model(s: &str) -> Result<Model, String> {
     s.parse().map_err(|e: waveglint::Error| e.to_string())
@@ -237,12 +242,15 @@ pub struct BrdfArgs {
     /// Diffraction model: ohs, ghs, rohs, rghs, kirchhoff
     #[arg(long, default_value = "rohs", value_parser = model)]
     pub model: Model,
-    /// Evaluator: wave (Gabor kernels, pruned), grid (a lobe's Gabor kernels unpruned, all pixels as one matrix product; ohs and rohs), brute (no directional pruning), fft (ground truth), geometric (patch-NDF of position-normal elements), binning (patch-NDF from sampled normals, slow reference) [default: wave; for `lobe`, grid where the model allows it]
+    /// Evaluator: wave (Gabor kernels, pruned), grid (a lobe's Gabor kernels unpruned, all pixels as one matrix product; ohs and rohs, linear kernels), brute (no directional pruning), fft (ground truth), geometric (patch-NDF of position-normal elements), binning (patch-NDF from sampled normals, slow reference) [default: wave; for `lobe`, grid where the model and kernel allow it]
     #[arg(long, value_parser = optics)]
     pub optics: Option<Evaluator>,
     /// Geometric optics: the elements' intrinsic roughness σ_r [default: λ/(4√2 π σ_c), the wave lobe's own angular blur]
     #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     pub roughness: Option<f64>,
+    /// Gabor kernel: linear (the paper's: each kernel a tilted plane) or curvature (each kernel also keeps its texel's Hessian: about 10× more accurate on rough surfaces, same kernel count)
+    #[arg(long, default_value_t = GaborKernel::default(), value_parser = kernel)]
+    pub kernel: GaborKernel,
     /// Gabor kernels per texel side, on the bicubic interpolant (paper Fig. 7): 2 is 4× the cost, more accurate on rough surfaces
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub subdivide: u32,
@@ -282,7 +290,7 @@ impl BrdfArgs {
     /// product where the model allows it (the same terms as brute force,
     /// every pixel at once), else the pruned Gabor evaluator.
     pub fn lobe_evaluator(&self) -> Evaluator {
-        let default = if self.model.depends_on_directions() {
+        let default = if self.model.depends_on_directions() || self.kernel != GaborKernel::Linear {
             Optics::Wave
         } else {
             Optics::Grid
@@ -313,6 +321,7 @@ impl BrdfArgs {
         WaveSettings {
             model: self.model,
             coherence: self.coherence,
+            kernel: self.kernel,
         }
     }
 

@@ -922,3 +922,68 @@ fn envmap_studio_writes_a_latlong_map() {
         None,
     );
 }
+
+/// `--kernel curvature` changes the BRDF (an `eval` value) without changing
+/// its scale, a curvature lobe takes the pruned evaluator by default; an
+/// unknown kernel is a usage error, a grid lobe of curvature kernels (as of
+/// a model the grid cannot take) a run-time one.
+#[test]
+fn curvature_kernels_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let hf = surface(dir.path());
+    let eval = |kernel: &str| -> f64 {
+        let o = waveglint(&[
+            "eval",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0.2,0.1",
+            "--outgoing=-0.2,-0.1",
+            "--kernel",
+            kernel,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o).trim().parse().unwrap()
+    };
+    let (linear, curved) = (eval("linear"), eval("curvature"));
+    assert!(linear > 0.0 && curved > 0.0 && curved != linear);
+    assert!((curved / linear - 1.0).abs() < 0.5, "{linear} vs {curved}");
+    let out = p(dir.path(), "c.exr");
+    let lobe = |extra: &[&str]| {
+        let mut args = vec![
+            "lobe",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0.2,0.1",
+            "--out",
+            &out,
+        ];
+        args.extend(["--resolution", "16", "--kernel", "curvature"]);
+        args.extend(extra);
+        args.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let o = waveglint(&lobe(&[]).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(Path::new(&out).exists());
+    std::fs::remove_file(&out).unwrap();
+    let grid = lobe(&["--optics", "grid"]);
+    fails(
+        &grid.iter().map(String::as_str).collect::<Vec<_>>(),
+        1,
+        "linear kernels",
+        Some(&out),
+    );
+    let bad = [
+        "eval",
+        "--heightfield",
+        &hf,
+        "--incident",
+        "0,0",
+        "--outgoing",
+        "0,0",
+    ];
+    let mut bad = bad.to_vec();
+    bad.extend(["--kernel", "cubic"]);
+    fails(&bad, 2, "unknown kernel", None);
+}

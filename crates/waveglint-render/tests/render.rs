@@ -143,9 +143,15 @@ fn flat_wave_highlight_sits_at_the_mirror_point() {
 }
 
 fn bumpy(kind: &str) -> String {
+    bumpy_with(kind, "")
+}
+
+/// [`bumpy`] with `extra` parameters in the bsdf.
+fn bumpy_with(kind: &str, extra: &str) -> String {
     format!(
         r#"<bsdf type="{kind}">
             <float name="uv_scale" value="50000"/>
+            {extra}
             {model}
             <float name="coherence" value="10"/>
             <string name="material" value="Al"/>
@@ -220,6 +226,57 @@ fn wave_and_glint_agree_on_large_features() {
         (xa - xb).abs() <= 0.5 && (ya - yb).abs() <= 0.5,
         "centroids: wave ({xa:.2}, {ya:.2}), glint ({xb:.2}, {yb:.2})"
     );
+}
+
+/// Curvature kernels (the `kernel` parameter) render the large bumps of
+/// [`wave_and_glint_agree_on_large_features`] as linear kernels do: the same
+/// energy to 2% and centroid to a tenth of a pixel, but not the same image.
+#[test]
+fn curvature_kernels_render_large_features_alike() {
+    let camera = DVec3::new(0.0, -0.085, 0.085);
+    let light = DVec3::new(0.0, 0.085, 0.085);
+    let size = (64, 48);
+    let settings = RenderSettings {
+        sample_count: Some(4),
+        ..single(0.5)
+    };
+    let curved = bumpy_with("wave", r#"<string name="kernel" value="curvature"/>"#);
+    let a = render(
+        &patch(camera, light, size, 30.0, &bumpy("wave")),
+        settings.clone(),
+        None,
+        &|_| {},
+    )
+    .unwrap();
+    let b = render(
+        &patch(camera, light, size, 30.0, &curved),
+        settings,
+        None,
+        &|_| {},
+    )
+    .unwrap();
+    assert_ne!(a, b);
+    let moments = |img: &Image| {
+        let (mut s, mut sx, mut sy) = (0.0, 0.0, 0.0);
+        for y in 0..img.height {
+            for x in 0..img.width {
+                let v = f64::from(img.at(x, y)[1]);
+                s += v;
+                sx += v * f64::from(x);
+                sy += v * f64::from(y);
+            }
+        }
+        (s, sx / s, sy / s)
+    };
+    let ((ea, xa, ya), (eb, xb, yb)) = (moments(&a), moments(&b));
+    eprintln!(
+        "energy linear {ea:.2} curvature {eb:.2}; centroids ({xa:.2}, {ya:.2}) ({xb:.2}, {yb:.2})"
+    );
+    assert!(
+        ea > 0.0 && (ea - eb).abs() <= 0.02 * ea,
+        "energy: linear {ea:.4}, curvature {eb:.4}"
+    );
+    assert!((xa - xb).abs() <= 0.1 && (ya - yb).abs() <= 0.1);
 }
 
 /// Spectral renders of a wavelength-dependent surface have colour; the same

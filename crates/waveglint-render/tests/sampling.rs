@@ -182,6 +182,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
                 settings: WaveSettings {
                     model,
                     coherence: 10.0,
+                    ..WaveSettings::default()
                 },
                 subdivide: 1,
                 fresnel: perfect(),

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use glam::{DVec2, DVec3};
 use waveglint::optics::{Metal, Model};
+use waveglint::wave::GaborKernel;
 use waveglint::Heightfield;
 use waveglint_render::bsdf::{Bsdf, Distribution, Ior, Material};
 use waveglint_render::camera::Camera;
@@ -606,7 +607,7 @@ fn wave_defaults_models_and_parameters() {
         ))));
     }
     shapes.push(rect(&wave(
-        r#"<float name="coherence" value="4.5"/><float name="uv_scale" value="50000"/><integer name="subdivide" value="3"/><string name="material" value="Ag"/><rgb name="specular_reflectance" value="0.5, 0.6, 0.7"/>"#,
+        r#"<float name="coherence" value="4.5"/><float name="uv_scale" value="50000"/><integer name="subdivide" value="3"/><string name="kernel" value="curvature"/><string name="material" value="Ag"/><rgb name="specular_reflectance" value="0.5, 0.6, 0.7"/>"#,
     )));
     shapes.push(rect(&format!(
         "<bsdf type=\"twosided\">{}</bsdf>",
@@ -626,6 +627,7 @@ fn wave_defaults_models_and_parameters() {
     assert_eq!(d.settings.model, Model::Rohs);
     assert_eq!(d.settings.coherence, 10.0);
     assert_eq!(d.subdivide, 1);
+    assert_eq!(d.settings.kernel, GaborKernel::Linear);
     assert_eq!(d.micro.uv_scale, 10_000.0);
     assert_eq!(d.fresnel.ior, Ior::Metal(Metal::Al));
     assert_eq!(d.fresnel.specular_reflectance, DVec3::ONE);
@@ -646,6 +648,7 @@ fn wave_defaults_models_and_parameters() {
     assert_eq!(g.settings.coherence, 4.5);
     assert_eq!(g.micro.uv_scale, 50_000.0);
     assert_eq!(g.subdivide, 3);
+    assert_eq!(g.settings.kernel, GaborKernel::Curvature);
     assert_eq!(g.fresnel.ior, Ior::Metal(Metal::Ag));
     assert_eq!(g.fresnel.specular_reflectance, DVec3::new(0.5, 0.6, 0.7));
     assert!(material(&s, 8).two_sided);
@@ -1243,6 +1246,11 @@ fn bad_values() {
         &scene(&rect(&wave(r#"<integer name="subdivide" value="9"/>"#))),
         "type=\"wave\"",
         &["subdivide = 9"],
+    );
+    fails_at(
+        &scene(&rect(&wave(r#"<string name="kernel" value="cubic"/>"#))),
+        "type=\"wave\"",
+        &["unknown kernel 'cubic'", "linear, curvature"],
     );
     fails_at(
         &scene(&rect(&wave(r#"<float name="uv_scale" value="0"/>"#))),

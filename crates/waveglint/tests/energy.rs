@@ -18,6 +18,7 @@ fn flat_surface_albedo_is_one_for_every_model() {
             WaveSettings {
                 model,
                 coherence: 10.0,
+                ..WaveSettings::default()
             },
         )
         .unwrap();

@@ -61,7 +61,11 @@ fn query(center: [f64; 2], (wi, wo): ([f64; 2], [f64; 2]), wavelength: f64) -> Q
 }
 
 fn settings(model: Model, coherence: f64) -> WaveSettings {
-    WaveSettings { model, coherence }
+    WaveSettings {
+        model,
+        coherence,
+        ..WaveSettings::default()
+    }
 }
 
 /// Every case: a name and its values.

@@ -31,6 +31,7 @@ fn fast_path_equals_scalar_evaluation_of_the_same_terms() {
             WaveSettings {
                 model,
                 coherence: 10.0,
+                ..WaveSettings::default()
             },
         )
         .unwrap();
@@ -107,6 +108,7 @@ fn grids_equal_the_brute_force_evaluator() {
         let settings = WaveSettings {
             model,
             coherence: 6.0,
+            ..WaveSettings::default()
         };
         let brdf = WaveBrdf::subdivided(&hf, settings, n).unwrap();
         assert!(brdf.evaluates_grids());
@@ -182,6 +184,7 @@ fn grids_equal_the_brute_force_evaluator() {
         let settings = WaveSettings {
             model,
             coherence: 6.0,
+            ..WaveSettings::default()
         };
         let brdf = WaveBrdf::new(&hf, settings).unwrap();
         assert!(!brdf.evaluates_grids());
@@ -210,6 +213,7 @@ fn phase_tables_equal_the_untabled_and_brute_evaluators() {
         let settings = WaveSettings {
             model,
             coherence: 10.0,
+            ..WaveSettings::default()
         };
         let plain = WaveBrdf::new(&hf, settings).unwrap();
         let tabled = WaveBrdf::new(&hf, settings)
@@ -276,6 +280,7 @@ fn phase_tables_on_subdivided_surfaces() {
         let settings = WaveSettings {
             model,
             coherence: 8.0,
+            ..WaveSettings::default()
         };
         let plain = WaveBrdf::subdivided(&hf, settings, n).unwrap();
         let tabled = WaveBrdf::subdivided(&hf, settings, n)
@@ -347,6 +352,7 @@ fn wavenumber_progression_equals_separate_queries() {
         let settings = WaveSettings {
             model,
             coherence: 8.0,
+            ..WaveSettings::default()
         };
         let brdf = WaveBrdf::subdivided(&hf, settings, n).unwrap();
         for center in [[32.0, 24.0], [1.0, 47.0]] {
@@ -422,6 +428,7 @@ fn spectral_tables_equal_separate_queries_and_brute_force() {
         let settings = WaveSettings {
             model,
             coherence: 8.0,
+            ..WaveSettings::default()
         };
         let plain = WaveBrdf::subdivided(&hf, settings, n).unwrap();
         for wavelengths in [eight.clone(), progression(2), progression(16)] {
@@ -454,7 +461,10 @@ fn spectral_tables_equal_separate_queries_and_brute_force() {
                             wavelength: lambda,
                         };
                         let single = plain.eval(Optics::Wave, &q).unwrap();
-                        let p = peak(&plain, center, [wi.x, wi.y], lambda);
+                        // The lobe's peak is at least this direction's value:
+                        // f_r at the mirror direction alone can be a speckle
+                        // minimum, too small a scale for f32 rounding.
+                        let p = peak(&plain, center, [wi.x, wi.y], lambda).max(brute[k]);
                         assert!(
                             fields_agree(a[k], b[k], p) && fields_agree(a[k], single, p),
                             "{model} n {n} x_c {center:?} λ {lambda}: tabled {:.7e}, untabled {:.7e}, single {single:.7e}",

@@ -328,6 +328,7 @@ fn wave_lobe_approaches_geometric_lobe() {
         WaveSettings {
             model: Model::Kirchhoff,
             coherence: sc,
+            ..WaveSettings::default()
         },
     )
     .unwrap();

@@ -16,7 +16,7 @@ mod common;
 
 use common::{dir, lobe, window};
 use waveglint::optics::Model;
-use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
+use waveglint::wave::{GaborKernel, Optics, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
 /// Bessel function of the first kind J_n(z) by its power series (|z| small).
@@ -53,21 +53,31 @@ fn grating_orders_follow_the_grating_equation_and_bessel_strengths() {
     })
     .unwrap();
     let sigma_c = 10.0;
-    let brdf = WaveBrdf::new(
-        &hf,
-        WaveSettings {
-            model: Model::Rohs,
-            coherence: sigma_c,
-        },
-    )
-    .unwrap();
+    for kernel in GaborKernel::ALL {
+        let brdf = WaveBrdf::new(
+            &hf,
+            WaveSettings {
+                model: Model::Rohs,
+                coherence: sigma_c,
+                kernel,
+            },
+        )
+        .unwrap();
+        orders_match(&brdf, a, d, lambda, texel, sigma_c);
+    }
+}
+
+/// The orders −2…2 of `brdf` on the grating `a sin(2πx/d)` sit at the
+/// grating equation's directions with the Bessel strengths.
+fn orders_match(brdf: &WaveBrdf, a: f64, d: f64, lambda: f64, texel: f64, sigma_c: f64) {
+    let kernel = brdf.settings().kernel;
     let wi = dir(0.2, 0.1);
     let z = std::f64::consts::TAU * 2.0 * a / lambda;
     let keep = sigma_c * sigma_c / (sigma_c * sigma_c + 0.25 * texel * texel);
     for n in -2..=2 {
         let expected_x = -wi.x - f64::from(n) * lambda / d;
         let grid = window(40, [expected_x, -wi.y], 0.025);
-        let l = lobe(&brdf, Optics::Wave, [31.0, 2.0], wi, lambda, grid);
+        let l = lobe(brdf, Optics::Wave, [31.0, 2.0], wi, lambda, grid);
         // Position: the energy-weighted centroid of the order.
         let (mut sx, mut sy, mut s) = (0.0, 0.0, 0.0);
         for (k, &v) in l.values.iter().enumerate() {
@@ -79,7 +89,7 @@ fn grating_orders_follow_the_grating_equation_and_bessel_strengths() {
         let (cx, cy) = (sx / s, sy / s);
         assert!(
             (cx - expected_x).abs() < 5e-4 && (cy + wi.y).abs() < 5e-4,
-            "order {n}: centroid ({cx:.5}, {cy:.5}), grating equation says ({expected_x:.5}, {:.5})",
+            "{kernel}, order {n}: centroid ({cx:.5}, {cy:.5}), grating equation says ({expected_x:.5}, {:.5})",
             -wi.y
         );
         // Strength: ξ1 λ² J_n(z)², ξ1 at the order's direction.
@@ -87,9 +97,15 @@ fn grating_orders_follow_the_grating_equation_and_bessel_strengths() {
         let xi1 = Model::Rohs.xi1(wi.z, wo.z, lambda);
         let expected = xi1 * lambda * lambda * bessel_j(n, z).powi(2) * keep;
         let got = l.albedo();
+        // Curvature kernels follow the sinusoid's bend within each texel:
+        // 0.02–0.1% from scalar theory here, against linear kernels' 0.4–1.6%.
+        let bound = match kernel {
+            GaborKernel::Linear => 0.02,
+            GaborKernel::Curvature => 0.005,
+        };
         assert!(
-            (got - expected).abs() <= 0.02 * expected,
-            "order {n}: energy {got:.5}, scalar theory {expected:.5} (J_{n}({z:.3})² = {:.5})",
+            (got - expected).abs() <= bound * expected,
+            "{kernel}, order {n}: energy {got:.5}, scalar theory {expected:.5} (J_{n}({z:.3})² = {:.5})",
             bessel_j(n, z).powi(2)
         );
     }

@@ -37,6 +37,7 @@ fn gabor_matches_fft_on_a_smooth_surface() {
         WaveSettings {
             model: Model::Rohs,
             coherence: 10.0,
+            ..WaveSettings::default()
         },
     )
     .unwrap();

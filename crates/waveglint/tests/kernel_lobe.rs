@@ -17,7 +17,11 @@ fn dir(x: f64, y: f64) -> Direction {
 }
 
 fn settings(model: Model, coherence: f64) -> WaveSettings {
-    WaveSettings { model, coherence }
+    WaveSettings {
+        model,
+        coherence,
+        ..WaveSettings::default()
+    }
 }
 
 fn isotropic(seed: u64) -> Heightfield {

@@ -20,6 +20,7 @@ fn compare(hf: &Heightfield, model: Model, center: [f64; 2], inc: [f64; 2], grid
         WaveSettings {
             model,
             coherence: 10.0,
+            ..WaveSettings::default()
         },
     )
     .unwrap();
@@ -170,7 +171,15 @@ fn pruned_point_queries_keep_the_bound_and_match_brute_force() {
     let (pixels, outgoing) = grid.disc_pixels();
     let (mut queries, mut mostly_pruned, mut near_bound) = (0, 0, 0);
     for model in [Model::Rohs, Model::Kirchhoff] {
-        let brdf = WaveBrdf::new(&hf, WaveSettings { model, coherence }).unwrap();
+        let brdf = WaveBrdf::new(
+            &hf,
+            WaveSettings {
+                model,
+                coherence,
+                ..WaveSettings::default()
+            },
+        )
+        .unwrap();
         for (center, inc) in [([40.3, 37.9], [0.1, 0.2]), ([2.0, 78.5], [-0.5, 0.3])] {
             let incident = dir(inc[0], inc[1]);
             let query = |wo: Direction| Query {

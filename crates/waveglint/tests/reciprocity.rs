@@ -1,4 +1,5 @@
-//! Reciprocity: R-OHS, R-GHS and Kirchhoff give f(ω_i, ω_o) = f(ω_o, ω_i);
+//! Reciprocity: R-OHS, R-GHS and Kirchhoff give f(ω_i, ω_o) = f(ω_o, ω_i),
+//! with linear and curvature kernels;
 //! OHS and GHS do not (their ξ1 = c_o/(λ² c_i) is not symmetric).
 
 mod common;
@@ -6,7 +7,7 @@ mod common;
 use common::dir;
 use waveglint::heightfield::Isotropic;
 use waveglint::optics::Model;
-use waveglint::wave::{Optics, Query, WaveBrdf, WaveSettings};
+use waveglint::wave::{GaborKernel, Optics, Query, WaveBrdf, WaveSettings};
 
 fn pairs() -> Vec<([f64; 2], [f64; 2])> {
     vec![
@@ -35,23 +36,32 @@ fn reciprocal_models_are_reciprocal() {
     }
     .generate(128, 128, 1.0, 9)
     .unwrap();
-    for model in [Model::Rohs, Model::Rghs, Model::Kirchhoff] {
+    for (model, kernel) in [Model::Rohs, Model::Rghs, Model::Kirchhoff]
+        .into_iter()
+        .flat_map(|m| GaborKernel::ALL.map(|k| (m, k)))
+    {
         let brdf = WaveBrdf::new(
             &hf,
             WaveSettings {
                 model,
                 coherence: 10.0,
+                kernel,
             },
         )
         .unwrap();
-        for optics in [Optics::Wave, Optics::Brute, Optics::Fft] {
+        // The FFT ground truth has no kernels: once is enough.
+        let optics: &[Optics] = match kernel {
+            GaborKernel::Linear => &[Optics::Wave, Optics::Brute, Optics::Fft],
+            GaborKernel::Curvature => &[Optics::Wave, Optics::Brute],
+        };
+        for &optics in optics {
             for (a, b) in pairs() {
                 let (ab, ba) = (f(&brdf, optics, a, b), f(&brdf, optics, b, a));
-                assert!(ab > 0.0, "{model} {optics}: f = 0 at {a:?} {b:?}");
+                assert!(ab > 0.0, "{model} {kernel} {optics}: f = 0 at {a:?} {b:?}");
                 let rel = (ab - ba).abs() / ab.max(ba);
                 assert!(
                     rel <= 1e-4,
-                    "{model} {optics}: f({a:?},{b:?}) = {ab:.6e}, swapped {ba:.6e}, rel {rel:.2e}"
+                    "{model} {kernel} {optics}: f({a:?},{b:?}) = {ab:.6e}, swapped {ba:.6e}, rel {rel:.2e}"
                 );
             }
         }
@@ -72,6 +82,7 @@ fn ohs_and_ghs_are_not_reciprocal() {
             WaveSettings {
                 model,
                 coherence: 10.0,
+                ..WaveSettings::default()
             },
         )
         .unwrap();

@@ -58,6 +58,7 @@ fn spectral_equals_separate_single_wavelength_queries() {
             WaveSettings {
                 model,
                 coherence: 10.0,
+                ..WaveSettings::default()
             },
         )
         .unwrap();

@@ -11,7 +11,7 @@ use rand_pcg::Pcg64;
 use waveglint::heightfield::Isotropic;
 use waveglint::lobe::{relative_l2, Lobe, LobeGrid};
 use waveglint::optics::{BinSpacing, Direction, SpectralSampling};
-use waveglint::wave::{Optics, Query, WaveBrdf, WaveSettings};
+use waveglint::wave::{GaborKernel, Optics, Query, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
 #[derive(Args, Debug)]
@@ -102,6 +102,7 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     // Without tables (as `eval` and `lobe`), then with the phase tables a
     // renderer builds for a fixed wavelength.
     let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
+    let mut untabled = 0.0;
     for (label, brdf) in [("", &brdf), (", phase tables", &tabled)] {
         let [qps, qps_batch, qps_brute] = point_queries(brdf, a.queries, a.runs)?;
         println!(
@@ -112,7 +113,30 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             "  the same as one batch (eval_batch)    wave {qps_batch:10.0}/s   batch/one by one {:6.2}×",
             qps_batch / qps
         );
+        if untabled == 0.0 {
+            untabled = qps;
+        }
     }
+    // Curvature kernels: never tabled (their phase depends on ψ̄ and H'').
+    let curved = WaveSettings {
+        kernel: GaborKernel::Curvature,
+        ..WaveSettings::default()
+    };
+    let curved = WaveBrdf::new(&iso, curved)?.with_wavelengths(&[0.5]);
+    let [qps_c, _, _] = point_queries(&curved, a.queries, a.runs)?;
+    println!(
+        "point queries, curvature kernels       wave {qps_c:10.0}/s   cost against linear, untabled {:.2}×, tabled {:.2}×",
+        untabled / qps_c,
+        point_queries(&tabled, a.queries, a.runs)?[0] / qps_c
+    );
+    let pruned_c = median(a.runs, || {
+        Lobe::compute(&curved, Optics::Wave, center, wi, 0.5, grid, &none).map(drop)
+    })?;
+    println!(
+        "128² lobe pixel by pixel, curvature kernels   wave {pruned_c:8.4} s   against linear wave {:.2}×, grid {:.2}×",
+        pruned_c / pruned,
+        pruned_c / single
+    );
 
     subdivision()?;
     if a.big > 0 {
@@ -287,8 +311,9 @@ fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<[f64
     Ok([n as f64 / wave, n as f64 / wave_batch, m as f64 / brute])
 }
 
-/// Accuracy at speed on a rough surface (rms slope 0.1): 1 and 2×2 kernels
-/// per texel against the FFT ground truth.
+/// Accuracy at speed on a rough surface (rms slope 0.1): 1 and 2×2 linear
+/// kernels and one curvature kernel per texel against the FFT ground truth,
+/// each lobe pruned pixel by pixel.
 fn subdivision() -> waveglint::Result<()> {
     let hf = Isotropic {
         rms_height: 0.7,
@@ -312,13 +337,18 @@ fn subdivision() -> waveglint::Result<()> {
         "rough surface (rms slope {:.3}), 64² lobe: FFT {t_fft:.3} s",
         hf.stats().rms_slope[0]
     );
-    for n in [1, 2] {
+    for (kernel, n) in [
+        (GaborKernel::Linear, 1),
+        (GaborKernel::Linear, 2),
+        (GaborKernel::Curvature, 1),
+    ] {
+        let settings = WaveSettings { kernel, ..settings };
         let brdf = WaveBrdf::subdivided(&hf, settings, n)?;
         let start = Instant::now();
-        let l = Lobe::compute(&brdf, Optics::Grid, center, wi, 0.5, grid, &none)?;
+        let l = Lobe::compute(&brdf, Optics::Wave, center, wi, 0.5, grid, &none)?;
         let t = start.elapsed().as_secs_f64();
         print!(
-            ";  {n}×{n}/texel {t:.3} s, {:.1}% rel. L2",
+            ";  {kernel} {n}×{n}/texel {t:.3} s, {:.1}% rel. L2",
             100.0 * relative_l2(&l.values, &truth.values)
         );
     }

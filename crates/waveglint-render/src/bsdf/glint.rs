@@ -57,6 +57,7 @@ impl Glint {
         let lobe_settings = WaveSettings {
             model: self.lobe_model,
             coherence: self.coherence,
+            ..WaveSettings::default()
         };
         Ok(GlintBsdf {
             micro: self.micro,

@@ -10,6 +10,7 @@
 //! | model                | string          | rohs     | ohs, ghs, rohs, rghs, kirchhoff                           |
 //! | coherence            | float           | 10       | σ_c, the coherence kernel's standard deviation, in µm     |
 //! | subdivide            | integer         | 1        | n×n Gabor kernels per texel (paper Fig. 7)                |
+//! | kernel               | string          | linear   | linear (the paper's) or curvature (docs/physics.md, "Curvature kernels") |
 //! | material             | string          | Al       | Al, Ag, Au, Cu, Fe or none                                |
 //! | eta, k               | float, spectrum | —        | complex IOR instead of `material`                         |
 //! | specular_reflectance | rgb, float      | 1        | a factor on F                                             |
@@ -30,6 +31,9 @@
 //! heightfield whatever `subdivide`: subdividing refines the full lobe's
 //! accuracy (paper Fig. 7), while narrower kernels would only widen the
 //! Gaussian lobe's diffraction blur, an artefact of the discretisation.
+//! Likewise `kernel` sets the full lobe's kernels; the kernel lobe keeps
+//! the linear kernels' Gaussians (a curvature kernel's |term|² is an
+//! anisotropic Gaussian in ψ̄, not yet sampled).
 
 use glam::{DVec2, DVec3};
 use waveglint::optics::Direction;

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use glam::DVec3;
 use waveglint::optics::{Metal, Model};
-use waveglint::wave::WaveSettings;
+use waveglint::wave::{GaborKernel, WaveSettings};
 use waveglint::Heightfield;
 
 use crate::accel::Accel;
@@ -393,15 +393,21 @@ impl Builder {
                     "model",
                     "coherence",
                     "subdivide",
+                    "kernel",
                 ]))?;
                 let micro = self.microgeometry(e)?;
                 let model: Model = e
                     .string_or("model", "rohs")?
                     .parse()
                     .map_err(|err| e.error(err))?;
+                let kernel: GaborKernel = e
+                    .string_or("kernel", GaborKernel::default().name())?
+                    .parse()
+                    .map_err(|err| e.error(err))?;
                 let settings = WaveSettings {
                     model,
                     coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
+                    kernel,
                 };
                 let subdivide = e.integer_or("subdivide", 1)?;
                 if !(1..=8).contains(&subdivide) {

@@ -1,6 +1,7 @@
 //! Heightfields: periodic grids of heights in µm (docs/physics.md, "Units
 //! and axes").
 
+pub(crate) mod curvature;
 mod fill;
 mod generate;
 mod gsf;

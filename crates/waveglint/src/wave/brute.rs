@@ -15,7 +15,11 @@ pub(crate) fn eval(hf: &Heightfield, center: [f64; 2], t: &TermConstants) -> (f6
     let mut sum = Complex64::new(0.0, 0.0);
     let mut count = 0;
     for_each_in_disc(hf, center, t.radius, |d, row, col| {
-        sum += term(t, d, hf.at(row, col) as f64, hf.slope(row, col));
+        let hessian = match t.tau {
+            Some(_) => hf.hessian(row, col),
+            None => [0.0; 3],
+        };
+        sum += term(t, d, hf.at(row, col) as f64, hf.slope(row, col), hessian);
         count += 1;
     });
     (t.xi1 * t.norm2 * sum.norm_sqr(), count)

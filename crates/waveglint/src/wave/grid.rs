@@ -241,17 +241,11 @@ impl<const R: usize, const C: usize> Kernel for Product<'_, R, C> {
     type Output = ([[f64; R]; C], [[f64; R]; C]);
     #[inline(always)]
     fn run(self, level: Level) -> Self::Output {
-        match level {
-            #[cfg(target_arch = "x86_64")]
-            Level::Avx512(token) if R == 16 && C == 8 => {
-                product(self.rows, self.columns, |yr, yi, xr, xi| {
-                    // SAFETY: the token proves this CPU runs AVX-512 (only
-                    // `simd::dispatch` makes one, after detecting it).
-                    unsafe { block_sum_avx512(token, yr, yi, xr, xi) }
-                })
-            }
-            _ => product(self.rows, self.columns, block_sum::<R, C>),
-        }
+        let avx512 = match level {
+            Level::Avx512(token) if R == 16 && C == 8 => Some(token),
+            _ => None,
+        };
+        product(self.rows, self.columns, avx512)
     }
 }
 
@@ -335,12 +329,16 @@ fn rows<const R: usize>(disc: &Disc, psi_y: &[f32], t: usize) -> Factor<R> {
 }
 
 /// `S[c][r] = Σ_k rows[k][r] · columns[k][c]`, complex, in f32 over blocks of
-/// [`SUM_BLOCK`] kernels and in f64 across them.
+/// [`SUM_BLOCK`] kernels and in f64 across them; the blocks in AVX-512
+/// intrinsics where `avx512` is given (16×8 tiles). The block sum is called
+/// here, not passed in: a function or closure handed over is compiled
+/// without the SIMD level's features (`simd/mod.rs`), its `mul_add`s as
+/// calls to `fmaf`.
 #[inline(always)]
 fn product<const R: usize, const C: usize>(
     rows: &Factor<R>,
     columns: &Factor<C>,
-    block_sum: impl Fn(&[[f32; R]], &[[f32; R]], &[[f32; C]], &[[f32; C]]) -> BlockSums<R, C>,
+    avx512: Option<Avx512>,
 ) -> ([[f64; R]; C], [[f64; R]; C]) {
     let mut tot_re = [[0.0; R]; C];
     let mut tot_im = [[0.0; R]; C];
@@ -355,7 +353,15 @@ fn product<const R: usize, const C: usize>(
                 .zip(columns.im.chunks(SUM_BLOCK)),
         );
     for ((yr, yi), (xr, xi)) in blocks {
-        let (sr, si) = block_sum(yr, yi, xr, xi);
+        let (sr, si) = match avx512 {
+            #[cfg(target_arch = "x86_64")]
+            Some(token) => {
+                // SAFETY: the token proves this CPU runs AVX-512 (only
+                // `simd::dispatch` makes one, after detecting it).
+                unsafe { block_sum_avx512(token, yr, yi, xr, xi) }
+            }
+            _ => block_sum::<R, C>(yr, yi, xr, xi),
+        };
         for c in 0..C {
             for l in 0..R {
                 tot_re[c][l] += sr[c][l] as f64;

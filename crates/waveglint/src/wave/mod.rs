@@ -21,12 +21,14 @@ mod fft;
 mod gabor;
 mod grid;
 pub(crate) mod hierarchy;
+mod kernel;
 pub mod kernel_lobe;
 mod pruned;
 pub(crate) mod query;
 mod slope_box;
 
 pub use hierarchy::{Hierarchy, BLOCK};
+pub use kernel::GaborKernel;
 pub use kernel_lobe::KernelLobe;
 pub use query::{Query, WaveSettings, CUT_SIGMAS};
 
@@ -127,7 +129,7 @@ impl<'a> WaveBrdf<'a> {
             1 => Cow::Borrowed(hf),
             n => Cow::Owned(hf.subdivided(n)?),
         };
-        let tree = Hierarchy::build(&kernels);
+        let tree = Hierarchy::build_for(&kernels, settings.kernel);
         Ok(Self {
             surface: hf,
             hf: kernels,
@@ -150,16 +152,17 @@ impl<'a> WaveBrdf<'a> {
     /// pair, or for a progression three exponentials and a recurrence for
     /// all wavelengths. Results equal the untabled evaluator's to float
     /// rounding; queries at other wavelengths (compared exactly, in the same
-    /// order) take the untabled path. Nothing is tabled for other models,
-    /// other sets of wavelengths (tables of each would be read from
-    /// wherever x_c falls, which cost a renderer's scattered queries more
-    /// than the sine/cosine pairs saved: BENCHMARKS.md, "Phase tables /
-    /// spans"), invalid wavelengths, or past 256 MiB. Replaces earlier
-    /// tables.
+    /// order) take the untabled path. Nothing is tabled for curvature
+    /// kernels, other models, other sets of wavelengths (tables of each
+    /// would be read from wherever x_c falls, which cost a renderer's
+    /// scattered queries more than the sine/cosine pairs saved:
+    /// BENCHMARKS.md, "Phase tables / spans"), invalid wavelengths, or past
+    /// 256 MiB. Replaces earlier tables.
     #[must_use]
     pub fn with_wavelengths(mut self, wavelengths: &[f64]) -> Self {
         self.phases = None;
-        let constant_xi3 = !self.settings.model.depends_on_directions();
+        let constant_xi3 = !self.settings.model.depends_on_directions()
+            && self.settings.kernel == GaborKernel::Linear;
         let valid = wavelengths.iter().all(|l| l.is_finite() && *l > 0.0);
         let fits = PhaseTables::bytes_for(&self.hf, wavelengths)
             .is_some_and(|bytes| bytes <= PHASE_TABLE_BUDGET);
@@ -312,10 +315,12 @@ impl<'a> WaveBrdf<'a> {
     }
 
     /// Whether [`WaveBrdf::eval_grid`] applies: the model's reflection
-    /// function R(s) is the same for every pair of directions (OHS, R-OHS).
+    /// function R(s) is the same for every pair of directions (OHS, R-OHS)
+    /// and the kernels are linear (a curvature kernel's Hessian couples ψ̄x
+    /// and ψ̄y, so its term does not factor into a row and a column part).
     #[must_use]
     pub fn evaluates_grids(&self) -> bool {
-        !self.settings.model.depends_on_directions()
+        !self.settings.model.depends_on_directions() && self.settings.kernel == GaborKernel::Linear
     }
 
     /// f_r in 1/sr at every ω_o = (`xs[col]`, `ys[row]`) for one x_c, ω_i
@@ -340,6 +345,12 @@ impl<'a> WaveBrdf<'a> {
             wavelength,
         }
         .validate()?;
+        if self.settings.kernel != GaborKernel::Linear {
+            return Err(Error::invalid(format!(
+                "grid evaluation needs linear kernels, not {}; use the wave evaluator",
+                self.settings.kernel
+            )));
+        }
         if !self.evaluates_grids() {
             return Err(Error::invalid(format!(
                 "grid evaluation needs a model whose reflection function does not depend on the directions (ohs, rohs), not {}",

@@ -2,6 +2,7 @@
 
 use std::f64::consts::PI;
 
+use super::kernel::GaborKernel;
 use crate::error::{Error, Result};
 use crate::optics::{Direction, Model};
 
@@ -17,6 +18,8 @@ pub struct WaveSettings {
     pub model: Model,
     /// σ_c, the standard deviation of the Gaussian coherence kernel, in µm.
     pub coherence: f64,
+    /// The expansion of the height each Gabor kernel keeps.
+    pub kernel: GaborKernel,
 }
 
 impl Default for WaveSettings {
@@ -24,6 +27,7 @@ impl Default for WaveSettings {
         Self {
             model: Model::Rohs,
             coherence: 10.0,
+            kernel: GaborKernel::default(),
         }
     }
 }
@@ -109,9 +113,30 @@ pub(crate) struct TermConstants {
     /// `CUT_SIGMAS·λ/(2πσ_k)`: how far the directional cut reaches beyond a
     /// slope box (docs/physics.md, "Pruning").
     pub grow: f64,
+    /// With curvature kernels, `τ = σ_k² (2π/λ) ξ3`, the weight of the
+    /// Hessian in `σ_k² A_k = I + iτH''_k` (docs/physics.md, "Curvature
+    /// kernels"); `None` for linear kernels.
+    pub tau: Option<f64>,
 }
 
 impl TermConstants {
+    /// How far the directional cut reaches beyond a slope box whose kernels'
+    /// Hessians have spectral radius at most `rho` (docs/physics.md,
+    /// "Curvature kernels"): curvature widens a kernel's window, as a curved
+    /// mirror spreads light, to `grow·√(1 + τ²ρ²)`; `grow` for linear
+    /// kernels.
+    #[inline]
+    #[must_use]
+    pub fn grow_with(&self, rho: f32) -> f64 {
+        match self.tau {
+            None => self.grow,
+            Some(tau) => {
+                let tr = tau * rho as f64;
+                self.grow * (1.0 + tr * tr).sqrt()
+            }
+        }
+    }
+
     /// The constants of query `q` on texels of side `texel` µm.
     pub fn new(q: &Query, settings: &WaveSettings, texel: f64) -> Self {
         let (ci, co) = (q.incident.z, q.outgoing.z);
@@ -120,11 +145,12 @@ impl TermConstants {
         let lambda = q.wavelength;
         let inv_lambda = 1.0 / lambda;
         let norm = texel * texel / (PI.sqrt() * sc);
+        let xi3 = settings.model.xi3(ci, co);
         Self {
             model: settings.model,
             psi: q.psi(),
             xi1: settings.model.xi1(ci, co, lambda),
-            xi3: settings.model.xi3(ci, co),
+            xi3,
             wavelength: lambda,
             inv_lambda,
             inv_two_sigma_c2: 0.5 / (sc * sc),
@@ -132,6 +158,10 @@ impl TermConstants {
             norm2: norm * norm,
             radius: CUT_SIGMAS * sc,
             grow: CUT_SIGMAS / (2.0 * PI * sigma_k * inv_lambda),
+            tau: match settings.kernel {
+                GaborKernel::Linear => None,
+                GaborKernel::Curvature => Some(sigma_k * sigma_k * 2.0 * PI * inv_lambda * xi3),
+            },
         }
     }
 }

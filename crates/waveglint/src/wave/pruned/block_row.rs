@@ -10,7 +10,7 @@
 use super::axes::Axes;
 use super::spectral_row::{Steps, TABLED_STEPS};
 use super::tables::{PhaseTables, BLOCK2, PHASOR_IM, PHASOR_RE, SLOPE_X, SLOPE_Y};
-use super::traversal::{for_each_block_row, BlockRowSpan};
+use super::traversal::{block_rows, BlockRowSpan};
 use super::LeafConstants;
 use crate::heightfield::Heightfield;
 use crate::simd::lanes::{self, complex_mul_add};
@@ -72,73 +72,89 @@ pub(super) fn disc_tabled<const W: usize>(
         }
     });
     let mut step_sums = [[0.0; 2]; TABLED_STEPS];
-    let grow = row.grow;
-    // Each block row's table data is asked for while the one before it is
-    // summed: a block row's leaves lie together, the next one far away.
-    let mut run = |span: BlockRowSpan| {
-        let [r0, r1] = span.rows;
-        // Per row: dy² and the row's factors (∞ and 0 past the heightfield).
-        row.r0 = r0;
-        row.cols = span.cols;
-        for (k, dy2) in row.dy2.iter_mut().enumerate() {
-            *dy2 = if r0 + k < r1 {
-                let d = (((r0 + k) as f64 + 0.5) * l - p[1]) as f32;
-                d * d
-            } else {
-                f32::INFINITY
-            };
-        }
-        for (set, q) in row.q.iter_mut().enumerate().take(sets) {
-            let rows = axes.rows(set, r0);
-            for (k, q) in q.iter_mut().enumerate() {
-                *q = if r0 + k < r1 { rows[k] } else { [0.0; 2] };
-            }
-        }
-        count += match (&steps, avx512) {
-            #[cfg(target_arch = "x86_64")]
-            (None, Some(token)) if W == 2 * BLOCK => {
-                // SAFETY: the token proves this CPU runs AVX-512 (only
-                // `simd::dispatch` makes one, after detecting it).
-                let (s, n) = unsafe { row.sum_avx512(token) };
-                add(&mut sums[0], s);
-                n
-            }
-            (None, _) => {
-                let (s, n) = row.sum_lanes();
-                add(&mut sums[0], s);
-                n
-            }
-            #[cfg(target_arch = "x86_64")]
-            (Some(steps), Some(token)) if W == 2 * BLOCK => {
-                // SAFETY: as above.
-                unsafe { row.sum_steps_avx512(token, steps, &mut step_sums[..t.len()]) }
-            }
-            (Some(steps), _) => row.sum_steps_lanes(steps, &mut step_sums[..t.len()]),
-        };
-    };
+    let step_sums = &mut step_sums[..t.len()];
+    let spans = block_rows(hf, tree, p, t0, row.grow);
+    let shared = (p, l, sets, steps.as_ref(), avx512);
     // A progression's block row is summed while the next one's table data
     // is asked for (its leaves lie together, the next row's far away); one
-    // wavelength's smaller rows run faster without (BENCHMARKS.md).
+    // wavelength's smaller rows run faster without (BENCHMARKS.md). Loops,
+    // not closures: a closure's body is compiled without the SIMD level's
+    // features (`simd/mod.rs`), and its `mul_add`s become calls to `fmaf`.
     if progression.is_none() {
-        for_each_block_row(hf, tree, p, t0, grow, &mut run);
+        for span in spans {
+            count += sum_block_row(&mut row, span, shared, sums, step_sums);
+        }
         return count;
     }
     let mut pending: Option<BlockRowSpan> = None;
-    for_each_block_row(hf, tree, p, t0, grow, |span| {
+    for span in spans {
         tb.prefetch(span.rows[0], span.cols);
         if let Some(previous) = pending.replace(span) {
-            run(previous);
+            count += sum_block_row(&mut row, previous, shared, sums, step_sums);
         }
-    });
+    }
     if let Some(last) = pending {
-        run(last);
+        count += sum_block_row(&mut row, last, shared, sums, step_sums);
     }
     if let Some(pr) = progression {
-        for (&o, s) in pr.order.iter().zip(&step_sums) {
+        for (&o, s) in pr.order.iter().zip(step_sums.iter()) {
             add(&mut sums[o], *s);
         }
     }
     count
+}
+
+/// Sums block row `span` of [`disc_tabled`] into `sums` (one wavelength) or
+/// `step_sums` (a progression's steps); returns its kernel count. `shared`:
+/// x_c, the texel size, the sets of [`Axes`], a progression's steps and the
+/// AVX-512 token.
+#[inline(always)]
+fn sum_block_row<const W: usize>(
+    row: &mut BlockRow<'_, W>,
+    span: BlockRowSpan,
+    (p, l, sets, steps, avx512): ([f64; 2], f64, usize, Option<&Steps>, Option<Avx512>),
+    sums: &mut [[f64; 2]],
+    step_sums: &mut [[f64; 2]],
+) -> u64 {
+    let [r0, r1] = span.rows;
+    // Per row: dy² and the row's factors (∞ and 0 past the heightfield).
+    row.r0 = r0;
+    row.cols = span.cols;
+    for (k, dy2) in row.dy2.iter_mut().enumerate() {
+        *dy2 = if r0 + k < r1 {
+            let d = (((r0 + k) as f64 + 0.5) * l - p[1]) as f32;
+            d * d
+        } else {
+            f32::INFINITY
+        };
+    }
+    for (set, q) in row.q.iter_mut().enumerate().take(sets) {
+        let rows = row.axes.rows(set, r0);
+        for (k, q) in q.iter_mut().enumerate() {
+            *q = if r0 + k < r1 { rows[k] } else { [0.0; 2] };
+        }
+    }
+    match (steps, avx512) {
+        #[cfg(target_arch = "x86_64")]
+        (None, Some(token)) if W == 2 * BLOCK => {
+            // SAFETY: the token proves this CPU runs AVX-512 (only
+            // `simd::dispatch` makes one, after detecting it).
+            let (s, n) = unsafe { row.sum_avx512(token) };
+            add(&mut sums[0], s);
+            n
+        }
+        (None, _) => {
+            let (s, n) = row.sum_lanes();
+            add(&mut sums[0], s);
+            n
+        }
+        #[cfg(target_arch = "x86_64")]
+        (Some(steps), Some(token)) if W == 2 * BLOCK => {
+            // SAFETY: as above.
+            unsafe { row.sum_steps_avx512(token, steps, step_sums) }
+        }
+        (Some(steps), _) => row.sum_steps_lanes(steps, step_sums),
+    }
 }
 
 /// `sum += s`, complex.

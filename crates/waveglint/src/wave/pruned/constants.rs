@@ -15,7 +15,12 @@ pub(super) struct LeafConstants {
     pub k_pos: f32,
     pub inv_lambda: Vec<f32>,
     pub dir_factor: Vec<f32>,
-    /// Set when the wavenumbers form an arithmetic progression.
+    /// Per wavelength, τ of curvature kernels (`TermConstants::tau`); empty
+    /// for linear kernels.
+    pub tau: Vec<f32>,
+    /// Set when the wavenumbers form an arithmetic progression and the
+    /// kernels are linear (a curvature kernel's terms follow no recurrence
+    /// in the wavenumber: its A_k depends on it).
     pub progression: Option<Progression>,
 }
 
@@ -37,7 +42,14 @@ impl LeafConstants {
         self.dir_factor.clear();
         self.dir_factor
             .extend(t.iter().map(|tj| tj.dir_factor as f32));
+        self.tau.clear();
+        self.tau
+            .extend(t.iter().filter_map(|tj| tj.tau.map(|tau| tau as f32)));
         let order = self.progression.take().map(|p| p.order).unwrap_or_default();
-        self.progression = Progression::of(t, order);
+        self.progression = if self.tau.is_empty() {
+            Progression::of(t, order)
+        } else {
+            None
+        };
     }
 }

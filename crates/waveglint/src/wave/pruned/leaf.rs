@@ -1,7 +1,8 @@
 //! The untabled leaves: each texel's term computed from its height and
-//! slope, for one wavelength or several (oracle: `wave/brute.rs`, the same
+//! slope (and Hessian, for curvature kernels), for one wavelength or several (oracle: `wave/brute.rs`, the same
 //! terms in f64; `tests/fast_path.rs`).
 
+use super::curved::{self, CurvedInputs};
 use super::progression::{Progression, RowPairs, StepStart};
 use super::{Lanes, LeafConstants, MAX_LANES};
 use crate::heightfield::slopes::RowStencil;
@@ -17,12 +18,15 @@ struct RowInputs {
     sx: [f32; BLOCK],
     sy: [f32; BLOCK],
     valid: [f32; BLOCK],
+    /// The Hessians `[H''xx, H''yy, H''xy]`, read only for curvature kernels.
+    m: [[f32; BLOCK]; 3],
 }
 
 impl RowInputs {
-    /// Row `row`, columns `c0..c1`, with periodic neighbours.
+    /// Row `row`, columns `c0..c1`, with periodic neighbours; the Hessians
+    /// too if `CURVED`.
     #[inline(always)]
-    fn read(hf: &Heightfield, row: usize, [c0, c1]: [usize; 2]) -> Self {
+    fn read<const CURVED: bool>(hf: &Heightfield, row: usize, [c0, c1]: [usize; 2]) -> Self {
         let s = RowStencil::new(hf, row);
         let w = hf.width();
         let mut x = Self {
@@ -30,16 +34,23 @@ impl RowInputs {
             sx: [0.0; BLOCK],
             sy: [0.0; BLOCK],
             valid: [0.0; BLOCK],
+            m: [[0.0; BLOCK]; 3],
         };
         // A full-width block away from the left and right edges needs no wrap-around.
         if c1 - c0 == BLOCK && c0 > 0 && c1 < w {
             [x.h, x.sx, x.sy] = s.interior::<BLOCK>(c0);
             x.valid = [1.0; BLOCK];
+            if CURVED {
+                x.m = s.interior_hessian::<BLOCK>(c0);
+            }
         } else {
             for (i, col) in (c0..c1).enumerate() {
                 x.h[i] = s.row[col];
                 [x.sx[i], x.sy[i]] = s.slope(col);
                 x.valid[i] = 1.0;
+                if CURVED {
+                    [x.m[0][i], x.m[1][i], x.m[2][i]] = s.hessian(col);
+                }
             }
         }
         x
@@ -97,10 +108,11 @@ impl<const W: usize> TermInputs<W> {
 /// it evaluated. Rows go eight texels at a time: the wavelength-independent
 /// parts (position weight, slope offset, path length, ξ2) once, then the
 /// exponential and the phasor per wavelength (or, for wavenumbers in
-/// progression, by [`steps`]' recurrences), all in fixed-width arrays that
-/// the compiler vectorises. Rows whose texels all miss the disc are skipped.
+/// progression, by [`steps`]' recurrences; for curvature kernels, `CURVED`,
+/// by `curved.rs`), all in fixed-width arrays that the compiler vectorises.
+/// Rows whose texels all miss the disc are skipped.
 #[inline(always)]
-pub(super) fn leaf(
+pub(super) fn leaf<const CURVED: bool>(
     hf: &Heightfield,
     [c0, c1, r0, r1]: [usize; 4],
     center: [f64; 2],
@@ -122,10 +134,15 @@ pub(super) fn leaf(
         if nearest * nearest + dy * dy > r2 {
             continue;
         }
-        let x = RowInputs::read(hf, row, [c0, c1]);
+        let x = RowInputs::read::<CURVED>(hf, row, [c0, c1]);
         let dy = [dy; BLOCK];
         let inputs = [&x.h, &x.sx, &x.sy, &x.valid, &dy];
         let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
+        if CURVED {
+            let k = CurvedInputs::new(c, [&x.sx, &x.sy], &x.m);
+            curved::add_terms(c, active, &t, &k, lanes);
+            continue;
+        }
         if let Some(p) = &c.progression {
             let st = StepStart::from_paths(p, c, &t);
             pairs.push(p, active_steps, st, lanes);
@@ -191,8 +208,8 @@ pub(super) fn leaf_pairs(
         // or missing the disc gets invalid lanes.
         let second = if first + 1 < r1 { first + 1 } else { first };
         let (mut a, mut b) = (
-            RowInputs::read(hf, first, [c0, c1]),
-            RowInputs::read(hf, second, [c0, c1]),
+            RowInputs::read::<false>(hf, first, [c0, c1]),
+            RowInputs::read::<false>(hf, second, [c0, c1]),
         );
         let keep = |inside: bool| if inside { 1.0 } else { 0.0 };
         a.valid = a.valid.map(|v| v * keep(in_a));

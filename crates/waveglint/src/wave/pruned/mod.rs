@@ -5,6 +5,7 @@
 //!
 //! - `traversal.rs`: the leaf blocks that survive the pruning;
 //! - `leaf.rs`: untabled leaves, each term from its texel's height and slope;
+//! - `curved.rs`: the terms of curvature kernels in those leaves;
 //! - `progression.rs`: the recurrences of wavenumbers in progression;
 //! - `tables.rs`, `axes.rs`: the tabled path's per-texel phase tables and
 //!   per-query row and column factors;
@@ -23,6 +24,7 @@ mod block_row;
 #[cfg(target_arch = "x86_64")]
 mod block_row_avx512;
 mod constants;
+mod curved;
 mod leaf;
 mod progression;
 mod spectral_row;
@@ -138,7 +140,7 @@ struct Scratch {
     acc: Vec<[[f64; BLOCK]; 2]>,
     lanes: Vec<Lanes>,
     active: Vec<usize>,
-    leaves: Vec<([usize; 4], [f32; 4])>,
+    leaves: Vec<traversal::Leaf>,
     /// Per wavelength, one periodic copy's tabled sums (real, imaginary).
     sums: Vec<[f64; 2]>,
 }
@@ -174,7 +176,12 @@ fn eval_impl<const W: usize>(q: Pruned, avx512: Option<Avx512>) -> u64 {
     let tabled = tables.filter(|tb| tb.serve(t));
     let t0 = &t[0];
     let r = t0.radius;
-    let grow_max = t.iter().map(|tj| tj.grow).fold(0.0, f64::max);
+    // The longest wavelength's window is the widest, with curvature too
+    // (`TermConstants::grow_with`: grow·τ does not depend on λ).
+    let widest = t
+        .iter()
+        .max_by(|a, b| a.grow.total_cmp(&b.grow))
+        .unwrap_or(t0);
     consts.set(t);
     debug_assert!(t.iter().all(|tj| tj.psi == t0.psi && tj.xi3 == t0.xi3));
     acc.clear();
@@ -208,16 +215,16 @@ fn eval_impl<const W: usize>(q: Pruned, avx512: Option<Avx512>) -> u64 {
             }
             continue;
         }
-        leaves_meeting(hf, tree, local, t0, grow_max, leaves);
-        for (k, &(range, b)) in leaves.iter().enumerate() {
+        leaves_meeting(hf, tree, local, widest, leaves);
+        for (k, &(range, b, rho)) in leaves.iter().enumerate() {
             // The wavelengths share ψ̄ and ξ3, so one distance serves all.
             let excess = box_excess(t0, b);
             active.clear();
-            active.extend((0..t.len()).filter(|&j| excess <= t[j].grow));
+            active.extend((0..t.len()).filter(|&j| excess <= t[j].grow_with(rho)));
             for &j in active.iter() {
                 lanes[j] = [[0.0; MAX_LANES]; 2];
             }
-            if let Some(&(next, _)) = leaves.get(k + 1) {
+            if let Some(&(next, _, _)) = leaves.get(k + 1) {
                 prefetch_rows(hf, next);
             }
             let active_steps = consts
@@ -228,7 +235,10 @@ fn eval_impl<const W: usize>(q: Pruned, avx512: Option<Avx512>) -> u64 {
                 Some(p) if W == MAX_LANES => {
                     leaf_pairs(hf, range, local, r, (consts, p), active_steps, lanes)
                 }
-                _ => leaf(hf, range, local, r, consts, (active, active_steps), lanes),
+                _ if !consts.tau.is_empty() => {
+                    leaf::<true>(hf, range, local, r, consts, (active, 0), lanes)
+                }
+                _ => leaf::<false>(hf, range, local, r, consts, (active, active_steps), lanes),
             };
             // Column by column into f64: no horizontal sum per leaf.
             for &j in active.iter() {
@@ -291,6 +301,7 @@ mod tests {
         let settings = WaveSettings {
             model: Model::Rohs,
             coherence: 6.0,
+            ..WaveSettings::default()
         };
         let (k_lo, k_hi) = (1.0 / 0.8, 1.0 / 0.4);
         let progression: Vec<f64> = (0..8)

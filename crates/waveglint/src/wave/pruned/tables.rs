@@ -161,10 +161,12 @@ impl PhaseTables {
     }
 
     /// Whether these tables serve the query `t`: its wavelengths are these,
-    /// in this order (compared exactly), at this ξ3.
+    /// in this order (compared exactly), at this ξ3, with linear kernels
+    /// (a curvature kernel's phase depends on its Hessian and ψ̄ too).
     #[must_use]
     pub(super) fn serve(&self, t: &[TermConstants]) -> bool {
         t.len() == self.wavelengths.len()
+            && t[0].tau.is_none()
             && t.iter()
                 .zip(&self.wavelengths)
                 .all(|(tj, &l)| tj.wavelength == l && tj.xi3 == self.xi3)

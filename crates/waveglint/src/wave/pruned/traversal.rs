@@ -25,54 +25,93 @@ pub(super) struct BlockRowSpan {
     pub cols: (usize, usize),
 }
 
-/// Calls `f` for each block row the disc of `t` (radius `t.radius`, centre
-/// `p` in the base tile) crosses, unless the root's slope box fails the
-/// directional test with `grow`.
+/// The block rows the disc of `t` (radius `t.radius`, centre `p` in the
+/// base tile) crosses, none if the root's slope box fails the directional
+/// test with `grow`. An iterator rather than a callback: the hot loops that
+/// consume it must not sit in a closure, whose body is compiled without the
+/// SIMD level's features (`simd/mod.rs`).
 #[inline(always)]
-pub(super) fn for_each_block_row(
+pub(super) fn block_rows(
     hf: &Heightfield,
     tree: &Hierarchy,
     p: [f64; 2],
     t: &TermConstants,
     grow: f64,
-    mut f: impl FnMut(BlockRowSpan),
-) {
-    if !direction_meets_box(t, tree.slope_box(tree.root()), grow) {
-        return;
-    }
+) -> BlockRows {
     let (l, w, h) = (hf.texel(), hf.width(), hf.height());
     let r = widened(t.radius, l);
-    let Some((row_lo, row_hi)) = texel_span(p[1] - r, p[1] + r, h, l) else {
-        return;
+    let span = direction_meets_box(t, tree.slope_box(tree.root()), grow)
+        .then(|| texel_span(p[1] - r, p[1] + r, h, l))
+        .flatten();
+    let (next, last) = match span {
+        Some((row_lo, row_hi)) => (row_lo / BLOCK, row_hi / BLOCK),
+        None => (1, 0),
     };
-    for br in row_lo / BLOCK..=row_hi / BLOCK {
-        if let Some((rows, (col_lo, col_hi))) = block_row_chord(p, r, br, l, [w, h]) {
-            let cols = (col_lo / BLOCK, col_hi / BLOCK);
-            f(BlockRowSpan { br, rows, cols });
-        }
+    BlockRows {
+        p,
+        r,
+        l,
+        size: [w, h],
+        next,
+        last,
     }
 }
 
+/// The iterator of [`block_rows`]: block rows `next..=last`, those whose
+/// chord holds a texel centre.
+pub(super) struct BlockRows {
+    p: [f64; 2],
+    r: f64,
+    l: f64,
+    size: [usize; 2],
+    next: usize,
+    last: usize,
+}
+
+impl Iterator for BlockRows {
+    type Item = BlockRowSpan;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<BlockRowSpan> {
+        while self.next <= self.last {
+            let br = self.next;
+            self.next += 1;
+            if let Some((rows, (col_lo, col_hi))) =
+                block_row_chord(self.p, self.r, br, self.l, self.size)
+            {
+                let cols = (col_lo / BLOCK, col_hi / BLOCK);
+                return Some(BlockRowSpan { br, rows, cols });
+            }
+        }
+        None
+    }
+}
+
+/// A leaf block that survives: texel range `[c0, c1, r0, r1]`, slope box
+/// and curvature bound ([`Hierarchy::curvature_bound`]).
+pub(super) type Leaf = ([usize; 4], [f32; 4], f32);
+
 /// The leaf blocks of the disc around `p` whose slope box passes
-/// [`direction_meets_box`] with `grow`, with their texel ranges
-/// `[c0, c1, r0, r1]` and boxes, into `leaves`.
+/// [`direction_meets_box`] with the term `t` of the widest window, into
+/// `leaves`.
 pub(super) fn leaves_meeting(
     hf: &Heightfield,
     tree: &Hierarchy,
     p: [f64; 2],
     t: &TermConstants,
-    grow: f64,
-    leaves: &mut Vec<([usize; 4], [f32; 4])>,
+    leaves: &mut Vec<Leaf>,
 ) {
     leaves.clear();
     let w = hf.width();
-    for_each_block_row(hf, tree, p, t, grow, |s| {
+    let root_grow = t.grow_with(tree.curvature_bound(None));
+    for s in block_rows(hf, tree, p, t, root_grow) {
         let [r0, r1] = s.rows;
         for bc in s.cols.0..=s.cols.1 {
             let b = tree.leaf_box(bc, s.br);
-            if direction_meets_box(t, b, grow) {
-                leaves.push(([bc * BLOCK, ((bc + 1) * BLOCK).min(w), r0, r1], b));
+            let rho = tree.curvature_bound(Some((bc, s.br)));
+            if direction_meets_box(t, b, t.grow_with(rho)) {
+                leaves.push(([bc * BLOCK, ((bc + 1) * BLOCK).min(w), r0, r1], b, rho));
             }
         }
-    });
+    }
 }

@@ -1,0 +1,129 @@
+//! The Hessian H'' of a texel, by periodic second differences
+//! (docs/physics.md, "Curvature kernels"):
+//! `H''xx = (H[r][c+1] − 2H[r][c] + H[r][c−1]) / l²`,
+//! `H''yy = (H[r+1][c] − 2H[r][c] + H[r−1][c]) / l²`,
+//! `H''xy = (H[r+1][c+1] − H[r+1][c−1] − H[r−1][c+1] + H[r−1][c−1]) / 4l²`,
+//! indices modulo the grid: the curvature Gabor kernels' second-order term.
+//!
+//! As with the slopes (`slopes.rs`), two roundings: f32 from the row
+//! stencil, which the wave evaluator's leaves and the hierarchy's curvature
+//! bounds share (so that a bound holds exactly the Hessians its leaves
+//! evaluate), and f64 of the f32 heights ([`Heightfield::hessian`]) for the
+//! brute-force oracle.
+
+use super::slopes::{wrap_next, wrap_prev, RowStencil};
+use super::Heightfield;
+
+/// A symmetric 2×2 Hessian `[H''xx, H''yy, H''xy]`, in 1/µm.
+pub(crate) type Hessian<T> = [T; 3];
+
+impl RowStencil<'_> {
+    /// The f32 Hessian of column `c` (< width).
+    #[inline(always)]
+    pub(crate) fn hessian(&self, c: usize) -> Hessian<f32> {
+        let w = self.row.len();
+        let (cl, cr) = (wrap_prev(c, w), wrap_next(c, w));
+        let inv_l2 = 4.0 * self.inv_2l * self.inv_2l;
+        let centre = 2.0 * self.row[c];
+        [
+            (self.row[cr] - centre + self.row[cl]) * inv_l2,
+            (self.above[c] - centre + self.below[c]) * inv_l2,
+            ((self.above[cr] - self.above[cl]) - (self.below[cr] - self.below[cl]))
+                * (0.25 * inv_l2),
+        ]
+    }
+
+    /// The f32 Hessians of the `N` columns from `c0`, none of which wraps
+    /// (`c0 ≥ 1`, `c0 + N < width`): [`RowStencil::hessian`] column by
+    /// column, read without the per-column wrap.
+    #[inline(always)]
+    pub(crate) fn interior_hessian<const N: usize>(&self, c0: usize) -> [[f32; N]; 3] {
+        let at = |v: &[f32], start: usize| -> [f32; N] {
+            v[start..start + N].try_into().expect("N wide")
+        };
+        let inv_l2 = 4.0 * self.inv_2l * self.inv_2l;
+        let (left, mid, right) = (at(self.row, c0 - 1), at(self.row, c0), at(self.row, c0 + 1));
+        let (below, above) = (at(self.below, c0), at(self.above, c0));
+        let (bl, br) = (at(self.below, c0 - 1), at(self.below, c0 + 1));
+        let (al, ar) = (at(self.above, c0 - 1), at(self.above, c0 + 1));
+        let mut out = [[0.0; N]; 3];
+        for i in 0..N {
+            let centre = 2.0 * mid[i];
+            out[0][i] = (right[i] - centre + left[i]) * inv_l2;
+            out[1][i] = (above[i] - centre + below[i]) * inv_l2;
+            out[2][i] = ((ar[i] - al[i]) - (br[i] - bl[i])) * (0.25 * inv_l2);
+        }
+        out
+    }
+}
+
+/// The spectral radius `max |μ|` of the Hessian `m` (its eigenvalues μ):
+/// `|tr|/2 + √(((m_xx − m_yy)/2)² + m_xy²)`.
+#[inline(always)]
+#[must_use]
+pub(crate) fn spectral_radius(m: Hessian<f32>) -> f32 {
+    let half_diff = 0.5 * (m[0] - m[1]);
+    0.5 * (m[0] + m[1]).abs() + (half_diff * half_diff + m[2] * m[2]).sqrt()
+}
+
+impl Heightfield {
+    /// The Hessian `[H''xx, H''yy, H''xy]` of texel (r, c), both taken
+    /// modulo the grid, by periodic second differences in f64.
+    #[must_use]
+    pub fn hessian(&self, r: isize, c: isize) -> [f64; 3] {
+        let at = |dr: isize, dc: isize| self.at(r + dr, c + dc) as f64;
+        let inv_l2 = 1.0 / (self.texel() * self.texel());
+        let centre = 2.0 * at(0, 0);
+        [
+            (at(0, 1) - centre + at(0, -1)) * inv_l2,
+            (at(1, 0) - centre + at(-1, 0)) * inv_l2,
+            (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1)) * 0.25 * inv_l2,
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a quadratic surface `a x² + b y² + c x y` second differences are
+    /// exact: the f64 Hessian is (2a, 2b, c) away from the wrap, and the f32
+    /// stencil's column and interior reads agree with it to f32 rounding.
+    #[test]
+    fn second_differences_of_a_quadratic_are_exact() {
+        let (a, b, c) = (0.013, -0.021, 0.007);
+        let hf =
+            Heightfield::from_fn(17, 11, 0.7, |x, y| a * x * x + b * y * y + c * x * y).unwrap();
+        for r in 1..10 {
+            let s = RowStencil::new(&hf, r);
+            for col in 1..16 {
+                let h = hf.hessian(r as isize, col as isize);
+                let expected = [2.0 * a, 2.0 * b, c];
+                for k in 0..3 {
+                    assert!((h[k] - expected[k]).abs() < 2e-4, "({r},{col}) {h:?}");
+                    assert!((s.hessian(col)[k] as f64 - h[k]).abs() < 2e-4);
+                }
+            }
+            for c0 in 1..16 - 4 {
+                let m = s.interior_hessian::<4>(c0);
+                for (i, col) in (c0..c0 + 4).enumerate() {
+                    assert_eq!(m.map(|v| v[i]), s.hessian(col));
+                }
+            }
+        }
+    }
+
+    /// The spectral radius is the larger eigenvalue magnitude, checked on a
+    /// rotated diagonal matrix diag(0.3, −0.5).
+    #[test]
+    fn spectral_radius_of_a_rotated_diagonal() {
+        let (ct, st) = (0.6f32, 0.8f32);
+        let (l1, l2) = (0.3f32, -0.5f32);
+        let m = [
+            l1 * ct * ct + l2 * st * st,
+            l1 * st * st + l2 * ct * ct,
+            (l1 - l2) * ct * st,
+        ];
+        assert!((spectral_radius(m) - 0.5).abs() < 1e-6);
+    }
+}
