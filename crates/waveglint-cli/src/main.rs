@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use commands::{bench, demo, envmap, eval, figures, heightfield, lobe, render};
+use commands::{bench, demo, envmap, eval, figures, heightfield, lobe, render, scene};
 
 /// Wave-optics reflection from micron-scale surface detail (Yan et al., SIGGRAPH 2018).
 #[derive(Parser, Debug)]
@@ -37,6 +37,11 @@ enum Command {
     Figures(figures::FiguresArgs),
     /// Render a scene (Mitsuba 3 XML subset) with wave-optics surfaces: point, area and environment light, direct and indirect
     Render(render::RenderArgs),
+    /// Make the files the paper's scenes in scenes/ open (meshes, the studio environment)
+    Scene {
+        #[command(subcommand)]
+        command: scene::SceneCommand,
+    },
     /// Make environment maps (the grey studio)
     Envmap {
         #[command(subcommand)]
@@ -79,6 +84,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::run(a).map_err(|e| e.to_string()),
         Command::Figures(a) => figures::run(a).map_err(|e| e.to_string()),
         Command::Render(a) => render::run(a).map_err(|e| e.to_string()),
+        Command::Scene { command } => scene::run(command).map_err(|e| e.to_string()),
         Command::Envmap { command } => envmap::run(command).map_err(|e| e.to_string()),
     };
     match result {

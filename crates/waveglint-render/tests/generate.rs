@@ -194,9 +194,9 @@ fn tumbler_is_closed_and_its_body_has_exact_uv_along_the_circumference() {
         let p = corners(&mesh, t);
         assert!((m.sv - 1.0).abs() < 1e-9);
         assert!(m.su <= 1.0 + 1e-9, "nowhere wider than the body");
-        let on_body = p
-            .iter()
-            .all(|q| (q.truncate().length() - r).abs() < 1e-9 && q.z > 0.004 && q.z <= h);
+        let on_body = p.iter().all(|q| {
+            (q.truncate().length() - r).abs() < 1e-9 && q.z >= 0.004 - 1e-12 && q.z <= h + 1e-12
+        });
         if on_body {
             body_area += m.area;
             // Length and area preserving to the chord's sinc (256 steps).

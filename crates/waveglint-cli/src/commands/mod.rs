@@ -9,3 +9,4 @@ pub mod figures;
 pub mod heightfield;
 pub mod lobe;
 pub mod render;
+pub mod scene;
