@@ -11,6 +11,7 @@
 //! ([`bsdf::wave`]). See docs/rendering.md.
 
 pub mod accel;
+pub mod animation;
 pub mod bsdf;
 pub mod camera;
 pub mod distribution;

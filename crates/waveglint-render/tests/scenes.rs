@@ -119,3 +119,19 @@ fn brushed_tumbler_highlight_is_a_vertical_line() {
         h.count
     );
 }
+
+/// The defaults a scene declares, those of included files too: what
+/// `animate --vary` may move.
+#[test]
+fn default_names_include_included_files() {
+    use waveglint_render::scene::xml::default_names;
+    let names = default_names(&scene_file("tumbler"), &[]).unwrap();
+    for n in ["light_x", "light2_z", "hf_size", "assets", "brush_angle"] {
+        assert!(names.iter().any(|m| m == n), "{n} missing from {names:?}");
+    }
+    // patch_isotropic.xml declares none itself; patch_common.xml, which it
+    // includes, declares the light's intensity.
+    let names = default_names(&scene_file("patch_isotropic"), &[]).unwrap();
+    assert!(names.iter().any(|m| m == "intensity"), "{names:?}");
+    assert!(!names.iter().any(|m| m == "light_x"));
+}

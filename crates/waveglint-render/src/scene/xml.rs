@@ -147,7 +147,28 @@ pub fn parse_file(path: &Path, defaults: &[(String, String)]) -> Result<Element>
 /// relative paths and includes are resolved against; `defaults` override the
 /// `<default>` values.
 pub fn parse_str(text: &str, file: &Path, defaults: &[(String, String)]) -> Result<Element> {
+    parse(text, file, defaults).map(|(root, _)| root)
+}
+
+/// The names of the `<default>`s that the scene file at `path` and the
+/// files it includes declare, sorted (the names `-D` and `animate --vary`
+/// can set), after parsing it with `defaults` as [`parse_file`] does.
+pub fn default_names(path: &Path, defaults: &[(String, String)]) -> Result<Vec<String>> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    parse(&text, path, defaults).map(|(_, names)| names.into_iter().collect())
+}
+
+/// [`parse_str`], and the names of the `<default>`s declared.
+fn parse(
+    text: &str,
+    file: &Path,
+    defaults: &[(String, String)],
+) -> Result<(Element, std::collections::BTreeSet<String>)> {
     let mut parser = Parser {
+        declared: std::collections::BTreeSet::new(),
         ids: HashMap::new(),
         // The top file need not exist on disk (parse_str); when it does, an
         // include of it is a cycle.
@@ -173,7 +194,10 @@ pub fn parse_str(text: &str, file: &Path, defaults: &[(String, String)]) -> Resu
         root = Some(element);
         result
     })?;
-    Ok(root.expect("parse_document calls back on success"))
+    Ok((
+        root.expect("parse_document calls back on success"),
+        parser.declared,
+    ))
 }
 
 impl Element {
@@ -407,6 +431,8 @@ struct IdEntry {
 
 /// State shared across a scene file and everything it includes.
 struct Parser {
+    /// The names of every `<default>` read, in any file.
+    declared: std::collections::BTreeSet<String>,
     /// Ids are global across includes, as in Mitsuba.
     ids: HashMap<String, IdEntry>,
     /// Canonical paths of the files being parsed, outermost first.
@@ -584,6 +610,7 @@ impl FileCtx<'_, '_, '_> {
                     format_args!("default \"{name}\" is already given on line {first}"),
                 ));
             }
+            self.parser.declared.insert(name.clone());
             self.vars.entry(name).or_insert(value);
         }
         Ok(())
