@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use commands::{bench, demo, envmap, eval, figures, heightfield, lobe, render, scene};
+use commands::{animate, bench, demo, envmap, eval, figures, heightfield, lobe, render, scene};
 
 /// Wave-optics reflection from micron-scale surface detail (Yan et al., SIGGRAPH 2018).
 #[derive(Parser, Debug)]
@@ -37,6 +37,8 @@ enum Command {
     Figures(figures::FiguresArgs),
     /// Render a scene (Mitsuba 3 XML subset) with wave-optics surfaces: point, area and environment light, direct and indirect
     Render(render::RenderArgs),
+    /// Render frames of a scene in which one <default> (e.g. a light's position) moves linearly, and an animated PNG of them
+    Animate(animate::AnimateArgs),
     /// Make the files the paper's scenes in scenes/ open (meshes, the studio environment)
     Scene {
         #[command(subcommand)]
@@ -84,6 +86,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::run(a).map_err(|e| e.to_string()),
         Command::Figures(a) => figures::run(a).map_err(|e| e.to_string()),
         Command::Render(a) => render::run(a).map_err(|e| e.to_string()),
+        Command::Animate(a) => animate::run(a).map_err(|e| e.to_string()),
         Command::Scene { command } => scene::run(command).map_err(|e| e.to_string()),
         Command::Envmap { command } => envmap::run(command).map_err(|e| e.to_string()),
     };

@@ -1,5 +1,6 @@
 //! One file a command.
 
+pub mod animate;
 pub mod bench;
 pub mod bench_path;
 pub mod demo;

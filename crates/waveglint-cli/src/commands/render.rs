@@ -20,6 +20,13 @@ pub struct RenderArgs {
     /// Also write an sRGB PNG to look at
     #[arg(long, value_name = "OUT.png", value_parser = png_path)]
     pub png: Option<PathBuf>,
+    #[command(flatten)]
+    pub flags: RenderFlags,
+}
+
+/// The flags `render` and `animate` share: how to render a scene.
+#[derive(Args, Debug)]
+pub struct RenderFlags {
     /// PNG exposure: linear values times this before sRGB encoding
     #[arg(long, default_value_t = 1.0, value_parser = crate::args::positive)]
     pub exposure: f64,
@@ -85,14 +92,14 @@ fn crop(s: &str) -> Result<Crop, String> {
     }
 }
 
-fn define(s: &str) -> Result<(String, String), String> {
+pub fn define(s: &str) -> Result<(String, String), String> {
     match s.split_once('=') {
         Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.to_string())),
         _ => Err(format!("expected NAME=VALUE, got '{s}'")),
     }
 }
 
-impl RenderArgs {
+impl RenderFlags {
     /// The render settings these arguments ask for.
     pub fn settings(&self) -> waveglint_render::Result<RenderSettings> {
         let wavelengths = match self.wavelength {
@@ -114,18 +121,18 @@ impl RenderArgs {
 
 pub fn run(a: RenderArgs) -> waveglint_render::Result<()> {
     let t0 = Instant::now();
-    let scene = Scene::load(&a.scene, &a.define)?;
+    let scene = Scene::load(&a.scene, &a.flags.define)?;
     let t_load = t0.elapsed().as_secs_f64();
-    let crop = a.crop.unwrap_or(scene.film.full());
+    let crop = a.flags.crop.unwrap_or(scene.film.full());
     scene.film.check(crop)?;
     let bar = progress::bar(u64::from(crop.width) * u64::from(crop.height), "render");
     let t1 = Instant::now();
-    let image = render(&scene, a.settings()?, Some(crop), &|n| bar.inc(n))?;
+    let image = render(&scene, a.flags.settings()?, Some(crop), &|n| bar.inc(n))?;
     bar.finish_and_clear();
     let t_render = t1.elapsed().as_secs_f64();
     image.write_exr(&a.out)?;
     if let Some(png) = &a.png {
-        image.write_png(png, a.exposure)?;
+        image.write_png(png, a.flags.exposure)?;
     }
     let mut luminance: Vec<f32> = image.rgb.iter().map(|p| p[1]).collect();
     luminance.sort_by(f32::total_cmp);
