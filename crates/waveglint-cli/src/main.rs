@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod paper_scenes;
 mod patch;
 mod progress;
 

@@ -393,6 +393,8 @@ fn demo_writes_what_it_promises() {
         "16",
         "--spp",
         "1",
+        "--scene-width",
+        "16",
     ]);
     assert!(o.status.success(), "demo failed: {}", stderr(&o));
     for f in [
@@ -407,9 +409,30 @@ fn demo_writes_what_it_promises() {
         "brushed-lobe.png",
         "scratched-lobe.png",
         "isotropic-lobe-fft.png",
+        "cutlery-wave.png",
+        "cutlery-geometric.png",
+        "laptop-wave.png",
+        "laptop-geometric.png",
+        "tumbler-wave.png",
+        "tumbler-geometric.png",
+        "tumbler-anim/animation.png",
     ] {
         assert!(out.join(f).exists(), "demo did not write {f}");
         assert!(stdout(&o).contains(f), "demo does not say where {f} is");
+    }
+    // Every image the page shows exists.
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    let srcs: Vec<&str> = html
+        .split("src=\"")
+        .skip(1)
+        .filter_map(|rest| rest.split('"').next())
+        .collect();
+    assert!(srcs.len() >= 20, "{srcs:?}");
+    for src in srcs {
+        assert!(
+            out.join(src).exists(),
+            "index.html shows {src}, which is not there"
+        );
     }
 }
 

@@ -34,7 +34,10 @@ pub struct DemoArgs {
     /// Samples per pixel of the gallery (a regular sub-pixel grid)
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
     pub spp: u32,
-    /// Skip the Patch gallery (lobes only, a few seconds)
+    /// Width of the renders of Cutlery, Laptop and Tumbler and of the moving-light animation
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(8..=8192))]
+    pub scene_width: u32,
+    /// Skip the renders: the Patch gallery, the other scenes and the animation (lobes only, a few seconds)
     #[arg(long)]
     pub no_gallery: bool,
 }
@@ -145,7 +148,7 @@ pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
     let gallery = if a.no_gallery {
         String::new()
     } else {
-        gallery(&a)?
+        gallery(&a)? + &paper_scenes(&a)?
     };
     let index = a.out.join("index.html");
     let html = format!(
@@ -228,6 +231,98 @@ fn gallery(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
         html.push_str("</tr>\n");
     }
     html.push_str("</table>\n");
+    Ok(html)
+}
+
+/// Renders Cutlery, Laptop and Tumbler small, in wave optics and in
+/// geometric optics, and a short animation of the tumbler's light moving;
+/// returns their HTML.
+fn paper_scenes(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
+    let dir = a.out.join("scenes");
+    let paths = crate::paper_scenes::write_scenes(&dir)?;
+    let (width, height) = (a.scene_width, (a.scene_width * 9 / 16).max(1));
+    // Few samples: 1 a pixel of direct light (the regular grid's centre), 4
+    // of everything else, and the demo's heightfield size.
+    let defines = [
+        ("width".to_string(), width.to_string()),
+        ("height".to_string(), height.to_string()),
+        ("spp".to_string(), "1".to_string()),
+        ("hf_size".to_string(), a.size.to_string()),
+    ];
+    let mut html = format!(
+        "<h2>The paper's other scenes (§6.2)</h2>\n<p>{width}×{height} pixels, 1 sample per pixel of direct light and 4 of all other light (the paper uses 9–25 and 256–1024), heightfields of {n}² µm. Their meshes are made by <code>waveglint scene generate all</code>; at full size: <code>waveglint render scenes/tumbler.xml -o tumbler.exr --png tumbler.png --spp-indirect 32</code> (docs/scenes.md).</p>\n<table><tr><th></th><th>wave optics (spectral)</th><th>geometric optics</th></tr>\n",
+        n = a.size
+    );
+    for ((assets, _, caption), path) in crate::paper_scenes::SCENES.iter().zip(&paths) {
+        let scene = Scene::load(path, &defines)?;
+        let name = assets.name();
+        html.push_str(&format!("<tr><td style=\"max-width:300px\">{caption}</td>"));
+        for (key, optics) in [
+            ("wave", SurfaceOptics::Wave),
+            ("geometric", SurfaceOptics::Geometric),
+        ] {
+            let settings = RenderSettings {
+                optics,
+                indirect_sample_count: Some(4),
+                ..RenderSettings::default()
+            };
+            let bar = progress::bar(
+                u64::from(width) * u64::from(height),
+                &format!("{name}, {key}"),
+            );
+            let t = Instant::now();
+            let image = render(&scene, settings, None, &|n| bar.inc(n))?;
+            bar.finish_and_clear();
+            let secs = t.elapsed().as_secs_f64();
+            let file = format!("{name}-{key}.png");
+            image.write_exr(&a.out.join(format!("{name}-{key}.exr")))?;
+            image.write_png(&a.out.join(&file), 1.0)?;
+            println!(
+                "  {name:<8} {key:<10} {secs:6.1} s  {}",
+                a.out.join(&file).display()
+            );
+            html.push_str(&format!(
+                "<td><figure><img src=\"{file}\"><figcaption>{secs:.1} s</figcaption></figure></td>"
+            ));
+        }
+        html.push_str("</tr>\n");
+    }
+    html.push_str("</table>\n");
+
+    // The moving light: the tumbler's first light from left to right.
+    let frames = 8;
+    let anim = a.out.join("tumbler-anim");
+    let t = Instant::now();
+    let mut flags = crate::commands::render::RenderFlags::defaults();
+    flags.passes = waveglint_render::Passes::Direct;
+    // Half the size of the stills.
+    flags.define = vec![
+        ("width".to_string(), (width / 2).max(1).to_string()),
+        ("height".to_string(), (height / 2).max(1).to_string()),
+        ("spp".to_string(), "1".to_string()),
+        ("hf_size".to_string(), a.size.to_string()),
+        ("intensity2".to_string(), "0".to_string()),
+    ];
+    super::animate::run(super::animate::AnimateArgs {
+        scene: paths[2].clone(),
+        vary: super::animate::Vary {
+            name: "light_x".into(),
+            from: -0.3,
+            to: 0.3,
+        },
+        frames,
+        out: anim.clone(),
+        fps: 6,
+        flags,
+    })?;
+    let secs = t.elapsed().as_secs_f64();
+    println!(
+        "  tumbler, moving light, {frames} frames {secs:6.1} s  {}",
+        anim.join("animation.png").display()
+    );
+    html.push_str(&format!(
+        "<h2>The moving light (the paper's video)</h2>\n<p>The tumbler's first light moves from x = −0.3 m to 0.3 m over {frames} frames (direct light only, the same sample positions every frame, {secs:.0} s): the vertical highlight line travels across the body without flicker. Made by <code>waveglint animate scenes/tumbler.xml --vary light_x=-0.3:0.3 --frames {frames} --out tumbler-anim</code>.</p>\n<figure><img src=\"tumbler-anim/animation.png\"><figcaption>tumbler-anim/animation.png (an animated PNG; the frames are beside it as EXR and PNG)</figcaption></figure>\n"
+    ));
     Ok(html)
 }
 

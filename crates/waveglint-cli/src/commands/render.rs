@@ -100,6 +100,16 @@ pub fn define(s: &str) -> Result<(String, String), String> {
 }
 
 impl RenderFlags {
+    /// The flags as an empty command line gives them (every default).
+    pub fn defaults() -> Self {
+        #[derive(clap::Parser)]
+        struct Only {
+            #[command(flatten)]
+            flags: RenderFlags,
+        }
+        <Only as clap::Parser>::parse_from(["waveglint"]).flags
+    }
+
     /// The render settings these arguments ask for.
     pub fn settings(&self) -> waveglint_render::Result<RenderSettings> {
         let wavelengths = match self.wavelength {
