@@ -89,9 +89,10 @@
         </heightfield>
     </bsdf>
 
-    <!-- Each piece is made along +x from its tip, flat part at z = 0 from
-         its underside's −t/2: turned to point away from the camera (+y),
-         raised by half its thickness, and laid side by side. -->
+    <!-- Each piece is made along +x from its tip, the mid-surface of its
+         flat part at z = 0 (its underside at minus half its thickness):
+         turned to point away from the camera (+y), raised by half its
+         thickness onto the table, and laid side by side. -->
     <shape type="ply">
         <string name="filename" value="$assets/fork.ply"/>
         <transform name="to_world">
