@@ -1,5 +1,6 @@
 //! One file a command.
 
+pub mod animate;
 pub mod bench;
 pub mod bench_path;
 pub mod demo;
@@ -9,3 +10,4 @@ pub mod figures;
 pub mod heightfield;
 pub mod lobe;
 pub mod render;
+pub mod scene;
