@@ -142,6 +142,20 @@ fn flat_wave_highlight_sits_at_the_mirror_point() {
     );
 }
 
+/// The green channel's sum and centroid (x, y) in pixels.
+fn green_moments(img: &Image) -> (f64, f64, f64) {
+    let (mut s, mut sx, mut sy) = (0.0, 0.0, 0.0);
+    for y in 0..img.height {
+        for x in 0..img.width {
+            let v = f64::from(img.at(x, y)[1]);
+            s += v;
+            sx += v * f64::from(x);
+            sy += v * f64::from(y);
+        }
+    }
+    (s, sx / s, sy / s)
+}
+
 fn bumpy(kind: &str) -> String {
     bumpy_with(kind, "")
 }
@@ -202,20 +216,8 @@ fn wave_and_glint_agree_on_large_features() {
     )
     .unwrap();
     assert_eq!(b, c);
-    let moments = |img: &Image| {
-        let (mut s, mut sx, mut sy) = (0.0, 0.0, 0.0);
-        for y in 0..img.height {
-            for x in 0..img.width {
-                let v = f64::from(img.at(x, y)[1]);
-                s += v;
-                sx += v * f64::from(x);
-                sy += v * f64::from(y);
-            }
-        }
-        (s, sx / s, sy / s)
-    };
-    let (ea, xa, ya) = moments(&a);
-    let (eb, xb, yb) = moments(&b);
+    let (ea, xa, ya) = green_moments(&a);
+    let (eb, xb, yb) = green_moments(&b);
     assert!(ea > 0.0 && eb > 0.0);
     eprintln!("energy wave {ea:.1} glint {eb:.1}; centroids ({xa:.2}, {ya:.2}) ({xb:.2}, {yb:.2})");
     assert!(
@@ -256,19 +258,7 @@ fn curvature_kernels_render_large_features_alike() {
     )
     .unwrap();
     assert_ne!(a, b);
-    let moments = |img: &Image| {
-        let (mut s, mut sx, mut sy) = (0.0, 0.0, 0.0);
-        for y in 0..img.height {
-            for x in 0..img.width {
-                let v = f64::from(img.at(x, y)[1]);
-                s += v;
-                sx += v * f64::from(x);
-                sy += v * f64::from(y);
-            }
-        }
-        (s, sx / s, sy / s)
-    };
-    let ((ea, xa, ya), (eb, xb, yb)) = (moments(&a), moments(&b));
+    let ((ea, xa, ya), (eb, xb, yb)) = (green_moments(&a), green_moments(&b));
     eprintln!(
         "energy linear {ea:.2} curvature {eb:.2}; centroids ({xa:.2}, {ya:.2}) ({xb:.2}, {yb:.2})"
     );

@@ -95,8 +95,13 @@ pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
         let lobe_png = a.out.join(format!("{name}-lobe.png"));
         lobe.write_png(&lobe_png, None)?;
         lobe.write_exr(&a.out.join(format!("{name}-lobe.exr")))?;
-        lobe_cells.push(format!(
-            "<figure><img src=\"{name}-lobe.png\"><figcaption>{name}: {look}</figcaption></figure><figure><img src=\"{name}.png\"><figcaption>{name} heights (viridis)</figcaption></figure>"
+        lobe_cells.push(thumb(
+            &format!("{name}-lobe.png"),
+            &format!("{name}: {look}"),
+        ));
+        lobe_cells.push(thumb(
+            &format!("{name}.png"),
+            &format!("{name} heights (viridis)"),
         ));
         notes.push(format!(
             "  {name:<10} {}  (heights: {})\n             look for {look}",
@@ -115,8 +120,9 @@ pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
             let fft_png = a.out.join("isotropic-lobe-fft.png");
             fft.write_png(&fft_png, None)?;
             let l2 = 100.0 * relative_l2(&lobe.values, &fft.values);
-            lobe_cells.push(format!(
-                "<figure><img src=\"isotropic-lobe-fft.png\"><figcaption>isotropic, FFT ground truth ({l2:.1}% relative L2 from the Gabor lobe)</figcaption></figure>"
+            lobe_cells.push(thumb(
+                "isotropic-lobe-fft.png",
+                &format!("isotropic, FFT ground truth ({l2:.1}% relative L2 from the Gabor lobe)"),
             ));
             notes.push(format!(
                 "  ground truth {}  (FFT of the bicubic surface; relative L2 difference from the Gabor lobe: {l2:.1}%)",
@@ -152,7 +158,7 @@ pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
     };
     let index = a.out.join("index.html");
     let html = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>waveglint demo</title>\n<style>body{{font-family:sans-serif;max-width:1300px;margin:2em auto;color:#222}} td,th{{vertical-align:top;text-align:left}} img{{max-width:400px;background:#000}} figure{{margin:4px;display:inline-block}} figcaption{{font-size:85%;max-width:400px}}</style></head><body>\n<h1>waveglint demo</h1>\n<p>Yan et al., <i>Rendering Specular Microgeometry with Wave Optics</i> (SIGGRAPH 2018), made from nothing by <code>waveglint demo</code> in {:.0} s.</p>\n{gallery}<h2>BRDF lobes of one coherence area</h2>\n<p>R-OHS, σ<sub>c</sub> = {} µm, λ = {WAVELENGTH} µm, incident ({}, {}); ω<sub>o</sub> within ±0.3 of the mirror direction, x right, y down.</p>\n{}\n</body></html>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>waveglint demo</title>\n<style>{STYLE}</style></head><body>\n<h1>waveglint demo</h1>\n<p>Yan et al., <i>Rendering Specular Microgeometry with Wave Optics</i> (SIGGRAPH 2018), made from nothing by <code>waveglint demo</code> in {:.0} s.</p>\n{gallery}<h2>BRDF lobes of one coherence area</h2>\n<p>R-OHS, σ<sub>c</sub> = {} µm, λ = {WAVELENGTH} µm, incident ({}, {}); ω<sub>o</sub> within ±0.3 of the mirror direction, x right, y down.</p>\n<div class=\"grid square\">\n{}\n</div>\n</body></html>\n",
         start.elapsed().as_secs_f64(),
         settings.coherence,
         incident.x,
@@ -195,15 +201,13 @@ fn gallery(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
         ),
     ];
     let mut html = format!(
-        "<h2>The Patch scene (paper Fig. 12)</h2>\n<p>A 5 cm aluminium patch seen from 45° elevation, a point light opposite; {}×{height} pixels, {} samples per pixel on a regular sub-pixel grid, PNG exposure {GALLERY_EXPOSURE}. The scenes are in <code>scenes/</code>; the full size is <code>waveglint render scenes/patch_isotropic.xml -o patch.exr --png patch.png --exposure {GALLERY_EXPOSURE}</code>. Look for a round highlight (isotropic), a vertical streak (brushed) and a spider web of lines (scratched), with colour in the spectral row only.</p>\n<table><tr><th></th>",
+        "<h2>The Patch scene (paper Fig. 12)</h2>\n<p>A 5 cm aluminium patch seen from 45° elevation, a point light opposite; {}×{height} pixels, {} samples per pixel on a regular sub-pixel grid, PNG exposure {GALLERY_EXPOSURE}. The scenes are in <code>scenes/</code>; the full size is <code>waveglint render scenes/patch_isotropic.xml -o patch.exr --png patch.png --exposure {GALLERY_EXPOSURE}</code>. Look for a round highlight (isotropic), a vertical streak (brushed) and a spider web of lines (scratched), with colour in the spectral row only. Each image opens at full size.</p>\n",
         a.width, a.spp
     );
-    for s in crate::patch::SURFACES {
-        html.push_str(&format!("<th>{s}</th>"));
-    }
-    html.push_str("</tr>\n");
     for (label, key, wavelengths, optics) in rows {
-        html.push_str(&format!("<tr><th>{label}</th>"));
+        html.push_str(&format!(
+            "<h3>{label}</h3>\n<div class=\"grid three wide\">\n"
+        ));
         for (surface, path) in crate::patch::SURFACES.iter().zip(&scenes) {
             let scene = Scene::load(path, &defines)?;
             let settings = RenderSettings {
@@ -224,13 +228,13 @@ fn gallery(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
                 "  Patch {surface:<10} {label:<26} {secs:6.1} s  {}",
                 a.out.join(format!("{name}.png")).display()
             );
-            html.push_str(&format!(
-                "<td><figure><img src=\"{name}.png\"><figcaption>{secs:.1} s</figcaption></figure></td>"
+            html.push_str(&thumb(
+                &format!("{name}.png"),
+                &format!("{surface}, {secs:.1} s"),
             ));
         }
-        html.push_str("</tr>\n");
+        html.push_str("</div>\n");
     }
-    html.push_str("</table>\n");
     Ok(html)
 }
 
@@ -250,13 +254,15 @@ fn paper_scenes(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
         ("hf_size".to_string(), a.size.to_string()),
     ];
     let mut html = format!(
-        "<h2>The paper's other scenes (§6.2)</h2>\n<p>{width}×{height} pixels, 1 sample per pixel of direct light and 4 of all other light (the paper uses 9–25 and 256–1024), heightfields of {n}² µm. Their meshes are made by <code>waveglint scene generate all</code>; at full size: <code>waveglint render scenes/tumbler.xml -o tumbler.exr --png tumbler.png --spp-indirect 32</code> (docs/scenes.md).</p>\n<table><tr><th></th><th>wave optics (spectral)</th><th>geometric optics</th></tr>\n",
+        "<h2>The paper's other scenes (§6.2)</h2>\n<p>{width}×{height} pixels, 1 sample per pixel of direct light and 4 of all other light (the paper uses 9–25 and 256–1024), heightfields of {n}² µm. Their meshes are made by <code>waveglint scene generate all</code>; at full size: <code>waveglint render scenes/tumbler.xml -o tumbler.exr --png tumbler.png --spp-indirect 32</code> (docs/scenes.md).</p>\n",
         n = a.size
     );
     for ((assets, _, caption), path) in crate::paper_scenes::SCENES.iter().zip(&paths) {
         let scene = Scene::load(path, &defines)?;
         let name = assets.name();
-        html.push_str(&format!("<tr><td style=\"max-width:300px\">{caption}</td>"));
+        html.push_str(&format!(
+            "<p>{caption}</p>\n<div class=\"grid two wide\">\n"
+        ));
         for (key, optics) in [
             ("wave", SurfaceOptics::Wave),
             ("geometric", SurfaceOptics::Geometric),
@@ -281,13 +287,14 @@ fn paper_scenes(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
                 "  {name:<8} {key:<10} {secs:6.1} s  {}",
                 a.out.join(&file).display()
             );
-            html.push_str(&format!(
-                "<td><figure><img src=\"{file}\"><figcaption>{secs:.1} s</figcaption></figure></td>"
-            ));
+            let what = match optics {
+                SurfaceOptics::Wave => "wave optics (spectral)",
+                SurfaceOptics::Geometric => "geometric optics",
+            };
+            html.push_str(&thumb(&file, &format!("{name}, {what}, {secs:.1} s")));
         }
-        html.push_str("</tr>\n");
+        html.push_str("</div>\n");
     }
-    html.push_str("</table>\n");
 
     // The moving light: the tumbler's first light from left to right.
     let frames = 8;
@@ -321,9 +328,26 @@ fn paper_scenes(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
         anim.join("animation.png").display()
     );
     html.push_str(&format!(
-        "<h2>The moving light (the paper's video)</h2>\n<p>The tumbler's first light moves from x = −0.3 m to 0.3 m over {frames} frames (direct light only, the same sample positions every frame, {secs:.0} s): the vertical highlight line travels across the body without flicker. Made by <code>waveglint animate scenes/tumbler.xml --vary light_x=-0.3:0.3 --frames {frames} --out tumbler-anim</code>.</p>\n<figure><img src=\"tumbler-anim/animation.png\"><figcaption>tumbler-anim/animation.png (an animated PNG; the frames are beside it as EXR and PNG)</figcaption></figure>\n"
+        "<h2>The moving light (the paper's video)</h2>\n<p>The tumbler's first light moves from x = −0.3 m to 0.3 m over {frames} frames (direct light only, the same sample positions every frame, {secs:.0} s): the vertical highlight line travels across the body without flicker. Made by <code>waveglint animate scenes/tumbler.xml --vary light_x=-0.3:0.3 --frames {frames} --out tumbler-anim</code>.</p>\n<div class=\"grid two wide\">{}</div>\n",
+        thumb(
+            "tumbler-anim/animation.png",
+            "tumbler-anim/animation.png (an animated PNG; the frames are beside it as EXR and PNG)"
+        )
     ));
     Ok(html)
+}
+
+/// The page's style: grids of same-size thumbnails (`square` for lobes and
+/// heightfields, `wide` for 16:9 renders) that fit a laptop's width.
+const STYLE: &str = "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222} \
+.grid{display:grid;gap:12px;grid-template-columns:repeat(auto-fill,minmax(220px,1fr));margin-bottom:1em} \
+.grid.three{grid-template-columns:repeat(3,minmax(0,1fr))} .grid.two{grid-template-columns:repeat(2,minmax(0,1fr))} \
+figure{margin:0} figure img{display:block;width:100%;background:#000;object-fit:contain} \
+.square img{aspect-ratio:1} .wide img{aspect-ratio:16/9} figcaption{font-size:85%} code{overflow-wrap:anywhere}";
+
+/// One thumbnail: `file` shown at the grid's size, opening at full size.
+fn thumb(file: &str, caption: &str) -> String {
+    format!("<figure><a href=\"{file}\"><img src=\"{file}\" alt=\"{caption}\"></a><figcaption>{caption}</figcaption></figure>\n")
 }
 
 fn compute(
