@@ -175,3 +175,51 @@ fn grid_lobes_and_tables_need_linear_kernels() {
         .unwrap_err();
     assert!(err.to_string().contains("linear kernels"), "{err}");
 }
+
+/// `--subdivide 2` with curvature kernels: the sub-kernels' Hessians are
+/// second differences of the bicubic interpolant sampled at l/2, and they
+/// stay as accurate as one curvature kernel a texel on the rough surface
+/// (≤ 2%, and better than 2×2 linear kernels; measured 0.94%, against 1.10%
+/// for one curvature kernel a texel and 3.0% for 2×2 linear kernels).
+#[test]
+fn subdivided_curvature_kernels_stay_accurate() {
+    let rough = Isotropic {
+        rms_height: 0.7,
+        correlation: 10.0,
+    }
+    .generate(512, 512, 1.0, 8)
+    .unwrap();
+    let (wi, center) = (dir(0.3, 0.1), [100.5, 400.2]);
+    let grid = window(48, [-0.3, -0.1], 0.45);
+    let brdf =
+        |kernel, n| WaveBrdf::subdivided(&rough, settings(Model::Rohs, kernel, 10.0), n).unwrap();
+    let truth = lobe(
+        &brdf(GaborKernel::Linear, 1),
+        Optics::Fft,
+        center,
+        wi,
+        0.5,
+        grid,
+    );
+    let err = |kernel, n| {
+        relative_l2(
+            &lobe(&brdf(kernel, n), Optics::Wave, center, wi, 0.5, grid).values,
+            &truth.values,
+        )
+    };
+    let (c1, c2, l2) = (
+        err(GaborKernel::Curvature, 1),
+        err(GaborKernel::Curvature, 2),
+        err(GaborKernel::Linear, 2),
+    );
+    eprintln!(
+        "curvature 1×1 {:.2}%, 2×2 {:.2}%; linear 2×2 {:.2}%",
+        100.0 * c1,
+        100.0 * c2,
+        100.0 * l2
+    );
+    assert!(
+        c2 <= 0.02 && c2 < l2,
+        "curvature 2×2 {c2:.4}, linear 2×2 {l2:.4}"
+    );
+}
