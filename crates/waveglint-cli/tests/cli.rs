@@ -1010,3 +1010,33 @@ fn curvature_kernels_through_the_cli() {
     bad.extend(["--kernel", "cubic"]);
     fails(&bad, 2, "unknown kernel", None);
 }
+
+/// `bench --scene NAME` measures Table 1 for one of the paper's other
+/// scenes (here at a tiny size) and names the scaling it applies; an
+/// unknown scene is a usage error.
+#[test]
+fn bench_measures_table1_of_a_paper_scene() {
+    let o = waveglint(&[
+        "bench",
+        "--scene",
+        "cutlery",
+        "--scene-width",
+        "16",
+        "--spp-indirect",
+        "1",
+        "--runs",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("Table 1, cutlery") && out.contains("scaled to 1280×720"),
+        "{out}"
+    );
+    assert_eq!(
+        out.lines().filter(|l| l.contains(" min (")).count(),
+        3,
+        "{out}"
+    );
+    fails(&["bench", "--scene", "bogus"], 2, "unknown scene", None);
+}

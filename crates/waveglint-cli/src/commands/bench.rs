@@ -28,9 +28,9 @@ pub struct BenchArgs {
     /// Number of random point queries
     #[arg(long, default_value_t = 200_000)]
     pub queries: usize,
-    /// Instead: Table 1 for the Patch scene: render it geometric, single-wavelength and spectral
-    #[arg(long)]
-    pub scene: bool,
+    /// Instead: Table 1 for a scene: patch (the default), cutlery, laptop or tumbler, rendered geometric, single-wavelength and spectral
+    #[arg(long, value_name = "NAME", num_args = 0..=1, default_missing_value = "patch", value_parser = table1_scene)]
+    pub scene: Option<String>,
     /// Instead: path-tracing throughput on a scene of standard plugins, against Mitsuba 3 (python3 with mitsuba) in the same run
     #[arg(long, conflicts_with = "scene")]
     pub mitsuba: bool,
@@ -44,8 +44,10 @@ pub struct BenchArgs {
 
 pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     println!("machine: {}", machine());
-    if a.scene {
-        return table1(&a);
+    match a.scene.as_deref() {
+        Some("patch") => return table1(&a),
+        Some(name) => return paper_table1(&a, name),
+        None => {}
     }
     if a.mitsuba {
         return crate::commands::bench_path::run(a.runs);
@@ -245,6 +247,127 @@ fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         all[1] / all[0],
         all[2] / all[0]
     );
+    Ok(())
+}
+
+/// A scene `bench --scene` measures: patch or one of the paper's others.
+fn table1_scene(s: &str) -> Result<String, String> {
+    let known = ["patch", "cutlery", "laptop", "tumbler"];
+    known
+        .iter()
+        .find(|k| k.eq_ignore_ascii_case(s))
+        .map(|k| k.to_string())
+        .ok_or_else(|| format!("unknown scene '{s}'; expected one of {}", known.join(", ")))
+}
+
+/// The paper's Table 1 rows for Cutlery, Laptop and Tumbler (seconds, on a
+/// 6-core i7-4770K, 12 threads): indirect samples per pixel, Direct
+/// (geometric, single, spectral), Indirect + env., All (geometric, single,
+/// spectral).
+fn paper_row(name: &str) -> (u32, [f64; 3], f64, [f64; 3]) {
+    match name {
+        "cutlery" => (256, [3.1, 48.0, 144.0], 240.0, [252.0, 288.0, 384.0]),
+        "laptop" => (
+            1024,
+            [37.4, 384.0, 1266.0],
+            1506.0,
+            [1542.0, 1890.0, 2772.0],
+        ),
+        _ => (1024, [19.8, 114.0, 384.0], 582.0, [600.0, 696.0, 966.0]),
+    }
+}
+
+/// Table 1 for Cutlery, Laptop or Tumbler: each column (Direct, Indirect +
+/// env., All; geometric, single wavelength, spectral) rendered at
+/// `--scene-width` with the scene's own direct samples (the paper's) and
+/// `--spp-indirect`, then scaled to 1280×720 and the paper's indirect
+/// samples by pixel and sample count (render time is linear in both), and
+/// set beside the paper's figures.
+fn paper_table1(a: &BenchArgs, name: &str) -> Result<(), Box<dyn std::error::Error>> {
+    use waveglint_render::{render, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+    let dir = std::env::temp_dir().join(format!("waveglint-bench-{}", std::process::id()));
+    let paths = crate::paper_scenes::write_scenes(&dir)?;
+    let path = paths
+        .iter()
+        .find(|p| p.file_stem().is_some_and(|s| s == name))
+        .ok_or("the scene was not written")?;
+    let (w, h) = (a.scene_width, (a.scene_width * 9 / 16).max(1));
+    let defines = [
+        ("width".to_string(), w.to_string()),
+        ("height".to_string(), h.to_string()),
+    ];
+    let t = Instant::now();
+    let scene = Scene::load(path, &defines);
+    let load = t.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&dir);
+    let scene = scene?;
+    let spp = scene.sampler.sample_count();
+    let (paper_spp, paper_direct, paper_indirect, paper_all) = paper_row(name);
+    let pixels = 1280.0 * 720.0 / f64::from(w * h);
+    let samples = f64::from(paper_spp) / f64::from(a.spp_indirect);
+    println!(
+        "Table 1, {name}: measured at {w}×{h}, {spp} spp direct, {} spp indirect + env., median of {} runs (scene load {load:.2} s); scaled to 1280×720 (×{pixels:.1}) and {paper_spp} spp indirect (×{samples:.1})",
+        a.spp_indirect, a.runs
+    );
+    let spectral =
+        SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())?;
+    let modes = [
+        (
+            "geometric",
+            Wavelengths::default(),
+            SurfaceOptics::Geometric,
+        ),
+        (
+            "single (0.4 µm)",
+            Wavelengths::Single(0.4),
+            SurfaceOptics::Wave,
+        ),
+        (
+            "spectral (8)",
+            Wavelengths::Spectral(spectral),
+            SurfaceOptics::Wave,
+        ),
+    ];
+    let time = |settings: RenderSettings| -> Result<f64, Box<dyn std::error::Error>> {
+        let mut runs = Vec::new();
+        for _ in 0..a.runs {
+            let t = Instant::now();
+            render(&scene, settings.clone(), None, &|_| {})?;
+            runs.push(t.elapsed().as_secs_f64());
+        }
+        Ok(median_of(runs))
+    };
+    println!(
+        "  {:<16} {:>22} {:>22} {:>22}",
+        "", "Direct: measured, scaled (paper)", "Indirect + env.", "All"
+    );
+    for (k, (label, wavelengths, optics)) in modes.into_iter().enumerate() {
+        let settings = RenderSettings {
+            wavelengths,
+            optics,
+            indirect_sample_count: Some(a.spp_indirect),
+            ..RenderSettings::default()
+        };
+        let pass = |passes| RenderSettings {
+            passes,
+            ..settings.clone()
+        };
+        let d = time(pass(Passes::Direct))?;
+        let i = time(pass(Passes::Indirect))?;
+        let all = time(settings.clone())?;
+        let (d_full, i_full) = (d * pixels, i * pixels * samples);
+        let min = |s: f64| s / 60.0;
+        println!(
+            "  {label:<16} {d:6.2} s, {:6.2} min ({:5.2} min)   {i:6.2} s, {:7.1} min ({:5.1} min)   {all:6.2} s, {:7.1} min ({:5.1} min)",
+            min(d_full),
+            min(paper_direct[k]),
+            min(i_full),
+            min(paper_indirect),
+            min(d_full + i_full),
+            min(paper_all[k])
+        );
+    }
+    println!("  (the paper's Indirect + env. column is one figure for all three modes; scaled All = scaled Direct + scaled Indirect)");
     Ok(())
 }
 
