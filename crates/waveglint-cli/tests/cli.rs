@@ -1040,3 +1040,17 @@ fn bench_measures_table1_of_a_paper_scene() {
     );
     fails(&["bench", "--scene", "bogus"], 2, "unknown scene", None);
 }
+
+/// A paper scene whose generated files are missing fails in one line that
+/// names the file and says how to make them.
+#[test]
+fn missing_scene_assets_say_how_to_make_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/tumbler.xml");
+    let assets = format!("assets={}", dir.path().display());
+    let out = p(dir.path(), "t.exr");
+    let args = [
+        "render", scene, "-D", &assets, "-D", "width=8", "-D", "height=8", "-o", &out,
+    ];
+    fails(&args, 1, "waveglint scene generate", Some(&out));
+}

@@ -14,7 +14,7 @@ use waveglint_render::animation::{check_size, srgb8, write_apng};
 use waveglint_render::scene::xml::default_names;
 use waveglint_render::{render, Error, Scene};
 
-use super::render::RenderFlags;
+use super::render::{load_scene, RenderFlags};
 use crate::progress;
 
 #[derive(Args, Debug)]
@@ -111,7 +111,7 @@ pub fn run(a: AnimateArgs) -> waveglint_render::Result<()> {
         )));
     }
     let settings = a.flags.settings()?;
-    let first = Scene::load(&a.scene, &defines(a.vary.from))?;
+    let first = load_scene(&a.scene, &defines(a.vary.from))?;
     let crop = a.flags.crop.unwrap_or(first.film.full());
     first.film.check(crop)?;
     check_size(crop.width, crop.height, a.frames)?;
@@ -159,7 +159,7 @@ fn frames(
     for k in 0..a.frames {
         let scene = match first.take() {
             Some(s) => s,
-            None => Scene::load(&a.scene, &defines(a.vary.at(k, a.frames)))?,
+            None => load_scene(&a.scene, &defines(a.vary.at(k, a.frames)))?,
         };
         // The same settings, seed included, every frame: the same sample
         // positions, so that glints move without flicker.

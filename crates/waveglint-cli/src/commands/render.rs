@@ -129,9 +129,37 @@ impl RenderFlags {
     }
 }
 
+/// Loads a scene; where a file it names is missing and the scene declares
+/// an `assets` default (the paper's scenes, whose meshes are generated), the
+/// error says how to make them.
+pub fn load_scene(
+    path: &std::path::Path,
+    defines: &[(String, String)],
+) -> waveglint_render::Result<Scene> {
+    Scene::load(path, defines).map_err(|e| match e {
+        waveglint_render::Error::Scene {
+            file,
+            line,
+            message,
+        } if message.contains("No such file")
+            && waveglint_render::scene::xml::default_names(path, defines)
+                .is_ok_and(|names| names.iter().any(|n| n == "assets")) =>
+        {
+            waveglint_render::Error::Scene {
+                file,
+                line,
+                message: format!(
+                    "{message}; make the scene's files with `waveglint scene generate` (docs/scenes.md)"
+                ),
+            }
+        }
+        e => e,
+    })
+}
+
 pub fn run(a: RenderArgs) -> waveglint_render::Result<()> {
     let t0 = Instant::now();
-    let scene = Scene::load(&a.scene, &a.flags.define)?;
+    let scene = load_scene(&a.scene, &a.flags.define)?;
     let t_load = t0.elapsed().as_secs_f64();
     let crop = a.flags.crop.unwrap_or(scene.film.full());
     scene.film.check(crop)?;
