@@ -141,6 +141,30 @@ fn pruned_curvature_kernels_match_brute_force() {
     assert!(worst <= 2e-3, "spectral against brute force: {worst:.2e}");
 }
 
+/// Strong curvature (correlation 2 texels: τρ of order 1, a kernel's
+/// window widened up to about twofold, `TermConstants::grow_with`): the
+/// pruned evaluator still matches brute force to 2e-3 over whole lobes,
+/// which it does not with the windows left at the linear kernels' width.
+#[test]
+fn widened_windows_keep_strongly_curved_kernels() {
+    let hf = Isotropic {
+        rms_height: 0.3,
+        correlation: 2.0,
+    }
+    .generate(128, 128, 1.0, 5)
+    .unwrap();
+    let brdf = WaveBrdf::new(&hf, settings(Model::Rohs, GaborKernel::Curvature, 10.0)).unwrap();
+    for inc in [[0.0, 0.0], [0.3, -0.2]] {
+        let wi = dir(inc[0], inc[1]);
+        let grid = LobeGrid::full(48);
+        let w = lobe(&brdf, Optics::Wave, [60.3, 70.7], wi, 0.5, grid);
+        let b = lobe(&brdf, Optics::Brute, [60.3, 70.7], wi, 0.5, grid);
+        let e = relative_l2(&w.values, &b.values);
+        eprintln!("incident {inc:?}: relative L2 {e:.3e}");
+        assert!(e <= 2e-3, "incident {inc:?}: relative L2 {e:.3e} > 2e-3");
+    }
+}
+
 /// Where the Hessian vanishes a curvature kernel is a linear one: on a
 /// surface that is flat up to a constant, both kernels give the same lobe
 /// to f32 rounding, so the flat surface's energy is unchanged.
