@@ -287,13 +287,13 @@ impl BrdfArgs {
     }
 
     /// The evaluator of a whole lobe: the one asked for, else the grid
-    /// product where the model allows it (the same terms as brute force,
-    /// every pixel at once), else the pruned Gabor evaluator.
+    /// product where the model and kernel allow it (the same terms as brute
+    /// force, every pixel at once), else the pruned Gabor evaluator.
     pub fn lobe_evaluator(&self) -> Evaluator {
-        let default = if self.model.depends_on_directions() || self.kernel != GaborKernel::Linear {
-            Optics::Wave
-        } else {
+        let default = if self.settings().evaluates_grids() {
             Optics::Grid
+        } else {
+            Optics::Wave
         };
         self.optics.unwrap_or(Evaluator::Wave(default))
     }

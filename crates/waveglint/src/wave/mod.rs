@@ -314,13 +314,11 @@ impl<'a> WaveBrdf<'a> {
         })
     }
 
-    /// Whether [`WaveBrdf::eval_grid`] applies: the model's reflection
-    /// function R(s) is the same for every pair of directions (OHS, R-OHS)
-    /// and the kernels are linear (a curvature kernel's Hessian couples ψ̄x
-    /// and ψ̄y, so its term does not factor into a row and a column part).
+    /// Whether [`WaveBrdf::eval_grid`] applies
+    /// ([`WaveSettings::evaluates_grids`]).
     #[must_use]
     pub fn evaluates_grids(&self) -> bool {
-        !self.settings.model.depends_on_directions() && self.settings.kernel == GaborKernel::Linear
+        self.settings.evaluates_grids()
     }
 
     /// f_r in 1/sr at every ω_o = (`xs[col]`, `ys[row]`) for one x_c, ω_i

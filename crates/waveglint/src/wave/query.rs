@@ -33,6 +33,16 @@ impl Default for WaveSettings {
 }
 
 impl WaveSettings {
+    /// Whether a whole lobe can be one matrix product (`Optics::Grid`): the
+    /// model's reflection function R(s) is the same for every pair of
+    /// directions (OHS, R-OHS) and the kernels are linear (a curvature
+    /// kernel's Hessian couples ψ̄x and ψ̄y, so its term does not factor
+    /// into a row and a column part).
+    #[must_use]
+    pub fn evaluates_grids(&self) -> bool {
+        !self.model.depends_on_directions() && self.kernel == GaborKernel::Linear
+    }
+
     /// Checks that σ_c is a positive number.
     pub fn validate(&self) -> Result<()> {
         if !(self.coherence.is_finite() && self.coherence > 0.0) {
