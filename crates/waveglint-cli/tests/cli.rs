@@ -1,22 +1,9 @@
 //! The command-line contract (docs/architecture.md and the README), through the real binary.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn waveglint(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_waveglint"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+mod common;
+use common::{stderr, stdout, waveglint};
 
 fn p(dir: &Path, name: &str) -> String {
     dir.join(name).to_string_lossy().into_owned()

@@ -4,14 +4,9 @@
 
 use std::io::{Read, Write};
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn waveglint(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_waveglint"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::waveglint;
 
 fn ok(args: &[&str]) -> String {
     let o = waveglint(args);

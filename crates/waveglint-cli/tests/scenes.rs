@@ -3,18 +3,10 @@
 //! wave optics, geometric optics and at a single wavelength.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn waveglint(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_waveglint"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{stderr, waveglint};
 
 fn scene_file(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
