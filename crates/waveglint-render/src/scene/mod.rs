@@ -5,10 +5,12 @@
 //! BVH, materials, emitters and the heightfields of the microgeometry
 //! surfaces.
 
+mod bsdf;
 mod emitter;
 pub mod heightfield;
 mod integrator;
 mod load;
+mod sensor;
 pub mod transform;
 pub mod xml;
 
