@@ -83,6 +83,68 @@ pub fn resolution(s: &str) -> Result<usize, String> {
     }
 }
 
+/// An output file name ending in one of `exts`, which can be written: both
+/// checked while parsing, before any work is done.
+fn output_with(s: &str, exts: &[&str]) -> Result<PathBuf, String> {
+    let p = path_with(s, exts)?;
+    waveglint::atomic::check_writable(&p).map_err(|e| e.to_string())?;
+    Ok(p)
+}
+
+/// An output folder: one that exists and can be written, or one that can
+/// be made (its nearest existing parent is a writable folder).
+pub fn output_folder(s: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    let mut existing = p.as_path();
+    while !existing.as_os_str().is_empty() && !existing.exists() {
+        existing = existing.parent().unwrap_or(std::path::Path::new(""));
+    }
+    let existing = if existing.as_os_str().is_empty() {
+        std::path::Path::new(".")
+    } else {
+        existing
+    };
+    if !existing.is_dir() {
+        return Err(format!("{} is not a folder", existing.display()));
+    }
+    waveglint::atomic::check_writable(&existing.join("probe")).map_err(|_| {
+        format!(
+            "{s} cannot be written: the folder {} is not writable",
+            existing.display()
+        )
+    })?;
+    Ok(p)
+}
+
+/// A whole number from `lo` to `hi`, with what it counts in the message
+/// (clap's own range parser says "0 is not in 1..=65536").
+pub fn count(
+    lo: u32,
+    hi: u32,
+    what: &'static str,
+) -> impl Fn(&str) -> Result<u32, String> + Clone + Send + Sync + 'static {
+    move |s: &str| match s.trim().parse::<u32>() {
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ => Err(format!(
+            "'{s}' is not {what}; expected a whole number from {lo} to {hi}"
+        )),
+    }
+}
+
+/// A wavelength in µm inside the visible range that renders need (the CIE
+/// colour-matching and metal IOR tables cover it).
+pub fn visible_wavelength(s: &str) -> Result<f64, String> {
+    let l = positive(s)?;
+    let (lo, hi) = (SpectralSampling::LAMBDA_MIN, SpectralSampling::LAMBDA_MAX);
+    if (lo..=hi).contains(&l) {
+        Ok(l)
+    } else {
+        Err(format!(
+            "{l} µm is outside the visible range {lo}–{hi} µm that a render's colours and metals are tabulated over"
+        ))
+    }
+}
+
 /// A file name ending in one of `exts` (checked before any work is done).
 fn path_with(s: &str, exts: &[&str]) -> Result<PathBuf, String> {
     let p = PathBuf::from(s);
@@ -102,17 +164,17 @@ fn path_with(s: &str, exts: &[&str]) -> Result<PathBuf, String> {
 
 /// An `.exr` output path.
 pub fn exr_path(s: &str) -> Result<PathBuf, String> {
-    path_with(s, &["exr"])
+    output_with(s, &["exr"])
 }
 
 /// A `.png` output path.
 pub fn png_path(s: &str) -> Result<PathBuf, String> {
-    path_with(s, &["png"])
+    output_with(s, &["png"])
 }
 
 /// A heightfield output path: `.exr`, `.npy`, `.x3p` or `.gsf`.
 pub fn heightfield_path(s: &str) -> Result<PathBuf, String> {
-    path_with(s, &["exr", "npy", "x3p", "gsf"])
+    output_with(s, &["exr", "npy", "x3p", "gsf"])
 }
 
 /// "C,R": two whole numbers, a column and a row.
@@ -252,7 +314,7 @@ pub struct BrdfArgs {
     #[arg(long, default_value_t = GaborKernel::default(), value_parser = kernel)]
     pub kernel: GaborKernel,
     /// Gabor kernels per texel side, on the bicubic interpolant (paper Fig. 7): 2 is 4× the cost, more accurate on rough surfaces
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
+    #[arg(long, default_value_t = 1, value_parser = count(1, 16, "a kernel count"))]
     pub subdivide: u32,
     /// Evaluate K wavelengths over 0.36–0.83 µm (one a bin, see --spacing) instead of --wavelength
     #[arg(long, conflicts_with = "wavelength")]
@@ -269,6 +331,18 @@ impl BrdfArgs {
     /// The BRDF of `hf` with these settings.
     pub fn brdf<'a>(&self, hf: &'a Heightfield) -> waveglint::Result<WaveBrdf<'a>> {
         WaveBrdf::subdivided(hf, self.settings(), self.subdivide as usize)
+    }
+
+    /// A note on stderr when the one wavelength asked for lies outside the
+    /// visible range: the BRDF is defined there too, so it is computed.
+    pub fn note_wavelength(&self) {
+        let (lo, hi) = (SpectralSampling::LAMBDA_MIN, SpectralSampling::LAMBDA_MAX);
+        let l = self.wavelength;
+        if !self.spectral && !(lo..=hi).contains(&l) {
+            eprintln!(
+                "note: λ = {l} µm is outside the visible range {lo}–{hi} µm; computed all the same"
+            );
+        }
     }
 
     /// The geometric-optics settings matching these wave settings: the

@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod failure;
 mod paper_scenes;
 mod patch;
 mod progress;
@@ -80,22 +81,24 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Heightfield { command } => heightfield::run(command).map_err(|e| e.to_string()),
-        Command::Lobe(a) => lobe::run(a).map_err(|e| e.to_string()),
-        Command::Eval(a) => eval::run(a).map_err(|e| e.to_string()),
-        Command::Demo(a) => demo::run(a).map_err(|e| e.to_string()),
-        Command::Bench(a) => bench::run(a).map_err(|e| e.to_string()),
-        Command::Figures(a) => figures::run(a).map_err(|e| e.to_string()),
-        Command::Render(a) => render::run(a).map_err(|e| e.to_string()),
-        Command::Animate(a) => animate::run(a).map_err(|e| e.to_string()),
-        Command::Scene { command } => scene::run(command).map_err(|e| e.to_string()),
-        Command::Envmap { command } => envmap::run(command).map_err(|e| e.to_string()),
+        Command::Heightfield { command } => {
+            heightfield::run(command).map_err(failure::Failure::from)
+        }
+        Command::Lobe(a) => lobe::run(a).map_err(failure::Failure::from),
+        Command::Eval(a) => eval::run(a).map_err(failure::Failure::from),
+        Command::Demo(a) => demo::run(a).map_err(failure::Failure::from),
+        Command::Bench(a) => bench::run(a).map_err(failure::Failure::from),
+        Command::Figures(a) => figures::run(a).map_err(failure::Failure::from),
+        Command::Render(a) => render::run(a).map_err(failure::Failure::from),
+        Command::Animate(a) => animate::run(a).map_err(failure::Failure::from),
+        Command::Scene { command } => scene::run(command).map_err(failure::Failure::from),
+        Command::Envmap { command } => envmap::run(command).map_err(failure::Failure::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
+            eprintln!("error: {}", e.message());
+            ExitCode::from(e.code())
         }
     }
 }

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{stderr, stdout, waveglint};
+use common::{fails, stderr, stdout, waveglint};
 
 fn p(dir: &Path, name: &str) -> String {
     dir.join(name).to_string_lossy().into_owned()
@@ -25,40 +25,6 @@ fn surface(dir: &Path) -> String {
     ]);
     assert!(o.status.success(), "generate failed: {}", stderr(&o));
     f
-}
-
-/// Runs a command that must fail with `code`, one line on stderr mentioning
-/// `needle`, no panic, and no file at `out`.
-fn fails(args: &[&str], code: i32, needle: &str, out: Option<&str>) {
-    let o = waveglint(args);
-    let err = stderr(&o);
-    assert_eq!(
-        o.status.code(),
-        Some(code),
-        "{args:?}: exit {:?}, stderr {err}",
-        o.status.code()
-    );
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "{args:?}: stderr is not one line: {err}"
-    );
-    assert!(
-        err.to_lowercase().contains(&needle.to_lowercase()),
-        "{args:?}: stderr {err:?} does not mention {needle:?}"
-    );
-    if let Some(out) = out {
-        assert!(!Path::new(out).exists(), "{args:?} left {out} behind");
-        let dir = Path::new(out).parent().unwrap();
-        for e in std::fs::read_dir(dir).unwrap() {
-            let name = e.unwrap().file_name().to_string_lossy().into_owned();
-            assert!(
-                !name.ends_with(".tmp"),
-                "{args:?} left a temporary file {name}"
-            );
-        }
-    }
 }
 
 #[test]
@@ -343,7 +309,8 @@ fn bad_files_are_run_time_errors() {
         Some(&prev),
     );
 
-    // An output folder that does not exist: a run-time error, nothing written.
+    // An output folder that does not exist: a usage error found while the
+    // flags are read, before any work; nothing written.
     let hf = surface(dir.path());
     let nowhere = p(&dir.path().join("no/such/dir"), "l.exr");
     fails(
@@ -358,8 +325,8 @@ fn bad_files_are_run_time_errors() {
             "--resolution",
             "4",
         ],
-        1,
-        "l.exr",
+        2,
+        "does not exist",
         None,
     );
 }
@@ -481,11 +448,26 @@ fn spectral_and_geometric_evaluators_through_the_cli() {
         "5",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let values: Vec<f64> = stdout(&o)
+    let out = stdout(&o);
+    let (header, rest) = out.split_once('\n').unwrap();
+    let values: Vec<f64> = rest
         .split_whitespace()
         .map(|v| v.parse().unwrap())
         .collect();
-    assert_eq!(values.len(), 5, "{}", stdout(&o));
+    assert_eq!(values.len(), 5, "{out}");
+    // The header names the 5 wavelengths: midpoints in 1/λ of 5 bins over
+    // [0.36, 0.83] µm.
+    let lambdas: Vec<f64> = header
+        .strip_prefix("# wavelengths (µm): ")
+        .unwrap_or_else(|| panic!("no wavelength header: {out}"))
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(lambdas.len(), 5, "{header}");
+    for (j, l) in lambdas.iter().enumerate() {
+        let expected = 1.0 / (1.0 / 0.36 - (1.0 / 0.36 - 1.0 / 0.83) * (j as f64 + 0.5) / 5.0);
+        assert!((l - expected).abs() < 1e-6, "{j}: {l} vs {expected}");
+    }
     for optics in ["geometric", "binning"] {
         let out = p(dir.path(), &format!("{optics}.exr"));
         let o = waveglint(&[
@@ -571,7 +553,9 @@ fn spectral_bin_spacing_through_the_cli() {
         let o = waveglint(&args);
         assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
         stdout(&o)
-            .split_whitespace()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .flat_map(str::split_whitespace)
             .map(|v| v.parse().unwrap())
             .collect()
     };
@@ -824,11 +808,12 @@ fn render_errors() {
         Some(&out),
     );
 
-    // A crop outside the 24×16 frame: a run-time error, no output.
+    // A crop outside the 24×16 frame: a usage error naming the flag (issue
+    // 19: it was exit code 1 with a double negative), no output.
     fails(
         &["render", &scene, "-o", &out, "--crop", "20,0,10,4"],
-        1,
-        "crop 20,0,10,4",
+        2,
+        "--crop 20,0,10,4: the crop reaches column 30 and row 4, past the 24×16 frame",
         Some(&out),
     );
     let o = waveglint(&["render", &scene, "-o", &out, "--crop", "0,10,4,10"]);
@@ -885,11 +870,11 @@ fn render_errors() {
         "--spacing",
         Some(&out),
     );
-    // A -D that breaks the scene is the scene's error.
+    // A -D that breaks the scene is the flag's error, at the scene's place.
     fails(
         &["render", &scene, "-o", &out, "-D", "width=0"],
-        1,
-        "width = 0",
+        2,
+        "-D width=0: ",
         Some(&out),
     );
 

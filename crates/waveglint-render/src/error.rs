@@ -27,6 +27,10 @@ pub enum Error {
     /// An error from the physics library (heightfields, BRDFs, images).
     #[error(transparent)]
     Physics(#[from] waveglint::Error),
+    /// A caller's define (`-D name=value`) is wrong: it names nothing in the
+    /// scene, or its value is bad where the scene uses it.
+    #[error("-D {define}: {source}")]
+    Define { define: String, source: Box<Error> },
     /// A parameter of the render itself (crop, samples) is out of range.
     #[error("{0}")]
     Invalid(String),

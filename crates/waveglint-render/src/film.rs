@@ -34,12 +34,18 @@ impl Film {
 
     /// Checks that `crop` is non-empty and lies inside the frame.
     pub fn check(&self, crop: Crop) -> Result<()> {
-        let inside = u64::from(crop.x) + u64::from(crop.width) <= u64::from(self.width)
-            && u64::from(crop.y) + u64::from(crop.height) <= u64::from(self.height);
-        if crop.width == 0 || crop.height == 0 || !inside {
+        if crop.width == 0 || crop.height == 0 {
             return Err(Error::Invalid(format!(
-                "crop {},{},{},{} is not a non-empty region of the {}×{} frame",
-                crop.x, crop.y, crop.width, crop.height, self.width, self.height
+                "the crop is {}×{} pixels; it needs at least one",
+                crop.width, crop.height
+            )));
+        }
+        let right = u64::from(crop.x) + u64::from(crop.width);
+        let bottom = u64::from(crop.y) + u64::from(crop.height);
+        if right > u64::from(self.width) || bottom > u64::from(self.height) {
+            return Err(Error::Invalid(format!(
+                "the crop reaches column {right} and row {bottom}, past the {}×{} frame",
+                self.width, self.height
             )));
         }
         Ok(())

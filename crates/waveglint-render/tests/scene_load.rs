@@ -1386,6 +1386,92 @@ fn structural_errors() {
         "twosided",
         &["<bsdf type=\"twosided\">", "one nested bsdf"],
     );
+    // Objects nested where the plugin takes none used to be dropped without
+    // a word (issue 19): an emitter in a bsdf, anything in a sampler, an
+    // emitter beside a twosided's bsdf.
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"diffuse\">\n<emitter type=\"point\"/>\n</bsdf>",
+        )),
+        "type=\"point\"",
+        &[
+            "<emitter type=\"point\">",
+            "not allowed inside a diffuse bsdf",
+        ],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"roughconductor\">\n<bsdf type=\"diffuse\"/>\n</bsdf>",
+        )),
+        "type=\"diffuse\"",
+        &[
+            "<bsdf type=\"diffuse\">",
+            "not allowed inside a roughconductor bsdf",
+        ],
+    );
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/>\n<emitter type=\"point\"/>\n</bsdf>",
+        )),
+        "type=\"point\"",
+        &[
+            "<emitter type=\"point\">",
+            "not allowed inside a twosided bsdf",
+        ],
+    );
+    let xml = format!(
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/>\n<sampler type=\"independent\">\n<rfilter type=\"box\"/>\n</sampler>\n</sensor>\n</scene>"
+    );
+    fails_at(
+        &xml,
+        "type=\"box\"",
+        &["<rfilter type=\"box\">", "not allowed inside a sampler"],
+    );
+}
+
+/// A caller's define (`-D`) that names nothing in the scene, and one whose
+/// value the scene cannot use, are errors that name the define first.
+#[test]
+fn defines_are_checked_and_blamed() {
+    let xml = "<scene version=\"3.0.0\">\n<default name=\"width\" value=\"8\"/>\n<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/><film type=\"hdrfilm\"><integer name=\"width\" value=\"$width\"/></film></sensor>\n</scene>";
+    let err = |defines: &[(&str, &str)]| {
+        let d: Vec<(String, String)> = defines
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        match Scene::from_str(xml, Path::new(FILE), &d) {
+            Ok(_) => panic!("{defines:?} built"),
+            Err(e) => (
+                matches!(e, waveglint_render::Error::Define { .. }),
+                e.to_string(),
+            ),
+        }
+    };
+    let (is_define, m) = err(&[("widht", "32")]);
+    assert!(is_define, "{m}");
+    assert_eq!(
+        m,
+        "-D widht=32: the scene has no <default name=\"widht\"> and no \"$widht\"; its defaults are width"
+    );
+    let (is_define, m) = err(&[("width", "0")]);
+    assert!(is_define, "{m}");
+    assert_eq!(
+        m,
+        format!("-D width=0: {FILE}:3: <film type=\"hdrfilm\">: width = 0 is not within 1 to 65536 pixels")
+    );
+    // The same bad value written in the file is the file's error.
+    let file_err = load_err(&xml.replace("$width", "0"));
+    assert_at(
+        &file_err,
+        FILE,
+        3,
+        &["width = 0 is not within 1 to 65536 pixels"],
+    );
+    // A define that a `$name` uses without a <default> is fine.
+    let xml2 = xml.replace("$width", "$w");
+    let d = vec![("w".to_string(), "4".to_string())];
+    let scene = Scene::from_str(&xml2, Path::new(FILE), &d).unwrap();
+    assert_eq!(scene.film.width, 4);
 }
 
 // ---- emitters, integrators: parameters and bad input (issue 14) ------------

@@ -108,6 +108,10 @@ pub struct Lobe {
     pub rgb: Option<Vec<[f64; 3]>>,
 }
 
+/// Rows of a grid lobe evaluated together ([`Lobe::compute`] with
+/// [`Optics::Grid`]).
+pub const GRID_BAND: usize = 512;
+
 impl Lobe {
     /// A lobe from any BRDF: `eval(ω_o)` gives f_r at each of `wavelengths`.
     /// Pixels are evaluated in parallel; `progress` is called with the number
@@ -135,7 +139,9 @@ impl Lobe {
         Ok(Self::scatter(grid, wavelengths, &pixels, |i, k| v[i][k]))
     }
 
-    /// f_r at each of `wavelengths` by [`WaveBrdf::eval_grid`], one grid each.
+    /// f_r at each of `wavelengths` by [`WaveBrdf::eval_grid`], in bands of
+    /// [`GRID_BAND`] rows so that `progress` moves on large lobes (each band
+    /// repeats only the column factors, O(1/band) of the work).
     fn from_grids(
         brdf: &WaveBrdf,
         center: [f64; 2],
@@ -147,21 +153,29 @@ impl Lobe {
         grid.validate()?;
         let [xs, ys] = grid.axes();
         let k = wavelengths.len();
-        let pixels = xs.len() * ys.len();
-        // Wavelengths side by side too: each grid alone leaves cores idle
-        // between its phases.
-        let per_lambda: Vec<Vec<f64>> = wavelengths
+        let rows = ys.len();
+        let bands: Vec<(usize, std::ops::Range<usize>)> = (0..k)
+            .flat_map(|j| {
+                (0..rows)
+                    .step_by(GRID_BAND)
+                    .map(move |r| (j, r..(r + GRID_BAND).min(rows)))
+            })
+            .collect();
+        // Wavelengths and bands side by side: each grid alone leaves cores
+        // idle between its phases.
+        let per_band: Vec<Vec<f64>> = bands
             .par_iter()
-            .map(|&l| {
-                let v = brdf.eval_grid(center, incident, l, &xs, &ys);
-                progress((pixels / k.max(1)) as u64);
+            .map(|(j, rows)| {
+                let v = brdf.eval_grid(center, incident, wavelengths[*j], &xs, &ys[rows.clone()]);
+                progress((xs.len() * rows.len()) as u64);
                 v
             })
             .collect::<Result<_>>()?;
-        let mut values = vec![0.0; pixels * k];
-        for (j, v) in per_lambda.iter().enumerate() {
+        let mut values = vec![0.0; xs.len() * ys.len() * k];
+        for ((j, rows), v) in bands.iter().zip(&per_band) {
+            let first = rows.start * xs.len();
             for (p, &f) in v.iter().enumerate() {
-                values[p * k + j] = f;
+                values[(first + p) * k + j] = f;
             }
         }
         Ok(Self {

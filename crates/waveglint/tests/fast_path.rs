@@ -550,3 +550,35 @@ fn phase_tables_respect_the_budget() {
     let brdf = WaveBrdf::new(&big, WaveSettings::default()).unwrap();
     assert_eq!(brdf.with_wavelengths(&[0.5]).phase_table_bytes(), 0);
 }
+
+/// `Lobe::compute` with the grid product evaluates large lobes in bands of
+/// `GRID_BAND` rows (for its progress); the bands must reassemble into the
+/// lobe that one product over all rows gives, pixel for pixel.
+#[test]
+fn grid_lobes_in_bands_equal_one_product() {
+    use waveglint::lobe::{Lobe, LobeGrid, GRID_BAND};
+    let hf = wrapped_surface();
+    let brdf = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
+    let grid = LobeGrid {
+        resolution: GRID_BAND + 40,
+        center: [0.1, 0.0],
+        half_width: 0.3,
+    };
+    let (center, incident) = ([50.0, 38.0], dir(0.1, 0.0));
+    let banded = Lobe::compute(&brdf, Optics::Grid, center, incident, 0.5, grid, &|_| {}).unwrap();
+    let [xs, ys] = grid.axes();
+    let whole = brdf.eval_grid(center, incident, 0.5, &xs, &ys).unwrap();
+    assert_eq!(banded.values.len(), whole.len());
+    let peak = whole.iter().cloned().fold(0.0, f64::max);
+    assert!(peak > 0.0);
+    let worst = banded
+        .values
+        .iter()
+        .zip(&whole)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst <= 1e-6 * peak,
+        "banded vs whole: {worst:e} of peak {peak:e}"
+    );
+}

@@ -14,7 +14,8 @@ use waveglint_render::animation::{check_size, srgb8, write_apng};
 use waveglint_render::scene::xml::default_names;
 use waveglint_render::{render, Error, Scene};
 
-use super::render::{load_scene, RenderFlags};
+use super::render::{crop_of, load_scene, RenderFlags};
+use crate::failure::Failure;
 use crate::progress;
 
 #[derive(Args, Debug)]
@@ -25,14 +26,14 @@ pub struct AnimateArgs {
     #[arg(long, value_name = "NAME=FROM:TO", value_parser = vary, allow_hyphen_values = true)]
     pub vary: Vary,
     /// Number of frames: FROM in the first, TO in the last
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
+    #[arg(long, value_parser = crate::args::count(1, 10000, "a frame count"))]
     pub frames: u32,
     /// Folder for frame_0000.exr, frame_0000.png, … and animation.png (made if missing)
-    #[arg(long, short, value_name = "DIR")]
+    #[arg(long, short, value_name = "DIR", value_parser = crate::args::output_folder)]
     pub out: PathBuf,
     /// Frames per second of animation.png
-    #[arg(long, default_value_t = 12, value_parser = clap::value_parser!(u16).range(1..=120))]
-    pub fps: u16,
+    #[arg(long, default_value_t = 12, value_parser = crate::args::count(1, 120, "a frame rate"))]
+    pub fps: u32,
     #[command(flatten)]
     pub flags: RenderFlags,
 }
@@ -85,11 +86,11 @@ fn vary(s: &str) -> Result<Vary, String> {
     })
 }
 
-pub fn run(a: AnimateArgs) -> waveglint_render::Result<()> {
+pub fn run(a: AnimateArgs) -> Result<(), Failure> {
     let t0 = Instant::now();
     let name = &a.vary.name;
     if a.flags.define.iter().any(|(k, _)| k == name) {
-        return Err(Error::Invalid(format!(
+        return Err(Failure::usage(format!(
             "-D {name}=… and --vary {name}=… both set \"{name}\"; give it once"
         )));
     }
@@ -98,10 +99,10 @@ pub fn run(a: AnimateArgs) -> waveglint_render::Result<()> {
         d.push((name.clone(), value.to_string()));
         d
     };
-    let declared = default_names(&a.scene, &defines(a.vary.from))?;
+    let declared = default_names(&a.scene, &a.flags.define)?;
     if !declared.contains(name) {
-        return Err(Error::Invalid(format!(
-            "{}: no <default name=\"{name}\"> to vary (its defaults: {})",
+        return Err(Failure::usage(format!(
+            "--vary {name}: {} has no <default name=\"{name}\"> to vary (its defaults: {})",
             a.scene.display(),
             if declared.is_empty() {
                 "none".to_string()
@@ -112,8 +113,7 @@ pub fn run(a: AnimateArgs) -> waveglint_render::Result<()> {
     }
     let settings = a.flags.settings()?;
     let first = load_scene(&a.scene, &defines(a.vary.from))?;
-    let crop = a.flags.crop.unwrap_or(first.film.full());
-    first.film.check(crop)?;
+    let crop = crop_of(&a.flags, &first.film)?;
     check_size(crop.width, crop.height, a.frames)?;
 
     std::fs::create_dir_all(&a.out).map_err(|source| Error::Io {
@@ -177,7 +177,7 @@ fn frames(
         crop.width,
         crop.height,
         &rgb8,
-        a.fps,
+        u16::try_from(a.fps).expect("at most 120 by the parser"),
     )?;
     names.push("animation.png".into());
     Ok(names)

@@ -23,7 +23,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 8192)]
     pub big: usize,
     /// Repetitions of each timing (the median is reported)
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100))]
+    #[arg(long, default_value_t = 5, value_parser = crate::args::count(1, 100, "a repetition count"))]
     pub runs: u32,
     /// Number of random point queries
     #[arg(long, default_value_t = 200_000)]
@@ -35,10 +35,10 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with = "scene")]
     pub mitsuba: bool,
     /// Width of the Table 1 renders (height 9/16 of it)
-    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(8..=8192))]
+    #[arg(long, default_value_t = 1280, value_parser = crate::args::count(8, 8192, "a width in pixels"))]
     pub scene_width: u32,
     /// Samples per pixel of Table 1's "Indirect + env." column
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    #[arg(long, default_value_t = 64, value_parser = crate::args::count(1, 65536, "a sample count"))]
     pub spp_indirect: u32,
 }
 

@@ -20,7 +20,7 @@ use crate::progress;
 #[derive(Args, Debug)]
 pub struct DemoArgs {
     /// Folder to write into (created if missing)
-    #[arg(long, default_value = "waveglint-demo")]
+    #[arg(long, default_value = "waveglint-demo", value_parser = crate::args::output_folder)]
     pub out: PathBuf,
     /// Heightfield size in texels (1 µm each)
     #[arg(long, default_value_t = 1024, value_parser = crate::args::resolution)]
@@ -29,13 +29,13 @@ pub struct DemoArgs {
     #[arg(long, default_value_t = 256, value_parser = crate::args::resolution)]
     pub resolution: usize,
     /// Width of the Patch gallery's renders (1280 for the paper's size)
-    #[arg(long, default_value_t = 384, value_parser = clap::value_parser!(u32).range(8..=8192))]
+    #[arg(long, default_value_t = 384, value_parser = crate::args::count(8, 8192, "a width in pixels"))]
     pub width: u32,
     /// Samples per pixel of the gallery (a regular sub-pixel grid)
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
+    #[arg(long, default_value_t = 4, value_parser = crate::args::count(1, 64, "a sample count"))]
     pub spp: u32,
     /// Width of the renders of Cutlery, Laptop and Tumbler and of the moving-light animation
-    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(8..=8192))]
+    #[arg(long, default_value_t = 256, value_parser = crate::args::count(8, 8192, "a width in pixels"))]
     pub scene_width: u32,
     /// Skip the renders: the Patch gallery, the other scenes and the animation (lobes only, a few seconds)
     #[arg(long)]

@@ -19,6 +19,7 @@ pub struct EvalArgs {
 }
 
 pub fn run(a: EvalArgs) -> waveglint::Result<()> {
+    a.brdf.note_wavelength();
     let hf = a.surface.load()?;
     let (center, incident) = (a.brdf.center_on(&hf), a.brdf.incident);
     if a.brdf.evaluator() == Evaluator::Geometric {
@@ -32,8 +33,11 @@ pub fn run(a: EvalArgs) -> waveglint::Result<()> {
     let optics = a.brdf.wave_optics()?;
     let brdf = a.brdf.brdf(&hf)?;
     match a.brdf.sampling() {
-        // One line a direction: f_r at each wavelength, shortest first.
+        // A header naming the wavelengths (a comment to numpy.loadtxt), then
+        // one line a direction: f_r at each wavelength, shortest first.
         Some(s) => {
+            let lambdas: Vec<String> = s.wavelengths().iter().map(|l| format!("{l:.6}")).collect();
+            println!("# wavelengths (µm): {}", lambdas.join(" "));
             for &wo in &a.outgoing {
                 let v = brdf.eval_spectral(optics, center, incident, wo, s.wavelengths())?;
                 let line: Vec<String> = v.iter().map(|x| format!("{x:.9e}")).collect();

@@ -21,7 +21,7 @@ use crate::progress;
 #[derive(Args, Debug)]
 pub struct FiguresArgs {
     /// Folder to write into (created if missing)
-    #[arg(long, default_value = "waveglint-figures")]
+    #[arg(long, default_value = "waveglint-figures", value_parser = crate::args::output_folder)]
     pub out: PathBuf,
     /// Heightfield size in texels (1 µm each)
     #[arg(long, default_value_t = 1024, value_parser = crate::args::resolution)]

@@ -58,7 +58,7 @@ pub enum HeightfieldCommand {
         #[command(flatten)]
         io: InOut,
         /// Polynomial order: 0 the mean, 1 a plane, 2 a bow, up to 10
-        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(0..=MAX_LEVEL_ORDER as i64))]
+        #[arg(long, default_value_t = 1, value_parser = crate::args::count(0, MAX_LEVEL_ORDER as u32, "a polynomial order"))]
         order: u32,
     },
     /// Keep a rectangle of points
@@ -155,22 +155,22 @@ pub enum Kind {
     Brushed {
         #[command(flatten)]
         common: Common,
-        /// rms height of the brushing in µm
+        /// rms height of the brushing in µm [default: 0.1]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         rms_height: Option<f64>,
-        /// Correlation length along the brush in µm
+        /// Correlation length along the brush in µm [default: 200]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         length_along: Option<f64>,
-        /// Correlation length across the brush in µm
+        /// Correlation length across the brush in µm [default: 2]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         length_across: Option<f64>,
-        /// Brush direction in degrees from the x axis
+        /// Brush direction in degrees from the x axis [default: 90, grooves along y]
         #[arg(long, value_name = "deg", value_parser = finite, allow_negative_numbers = true)]
         direction: Option<f64>,
-        /// rms height of the added isotropic noise in µm (0: none)
+        /// rms height of the added isotropic noise in µm (0: none) [default: 0.01]
         #[arg(long, value_name = "µm", value_parser = non_negative, allow_negative_numbers = true)]
         noise_rms: Option<f64>,
-        /// Correlation length of the added noise in µm
+        /// Correlation length of the added noise in µm [default: 1]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         noise_correlation: Option<f64>,
     },
@@ -181,19 +181,19 @@ pub enum Kind {
         /// Number of scratches [default: 200 per 1024 × 1024 µm of tile, at least 1]
         #[arg(long)]
         count: Option<usize>,
-        /// Typical scratch depth in µm
+        /// Typical scratch depth in µm [default: 0.2]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         depth: Option<f64>,
-        /// Typical scratch width in µm
+        /// Typical scratch width in µm [default: 1]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         width: Option<f64>,
-        /// Typical scratch length in µm
+        /// Typical scratch length in µm [default: 300]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         length: Option<f64>,
-        /// rms height of the isotropic noise underneath in µm (0: none)
+        /// rms height of the isotropic noise underneath in µm (0: none) [default: 0.01]
         #[arg(long, value_name = "µm", value_parser = non_negative, allow_negative_numbers = true)]
         noise_rms: Option<f64>,
-        /// Correlation length of the noise in µm
+        /// Correlation length of the noise in µm [default: 1]
         #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
         noise_correlation: Option<f64>,
     },

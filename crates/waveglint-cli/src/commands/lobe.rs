@@ -13,6 +13,7 @@ use crate::args::{exr_path, png_path, resolution, BrdfArgs, Evaluator, SurfaceAr
 
 /// Normals sampled by `--optics binning`.
 const BINNING_SAMPLES: usize = 4_000_000;
+use crate::failure::Failure;
 use crate::progress;
 
 #[derive(Args, Debug)]
@@ -63,7 +64,54 @@ fn window(s: &str) -> Result<([f64; 2], f64), String> {
     }
 }
 
-pub fn run(a: LobeArgs) -> waveglint::Result<()> {
+/// Bytes a lobe of `pixels` directions at `k` wavelengths holds at its peak
+/// (values, colours and the images written), measured with `--report-memory`
+/// at 1024² and 2048²: about 36 B a pixel at one wavelength, 120 at eight.
+fn lobe_bytes(pixels: usize, k: usize) -> f64 {
+    pixels as f64 * (24.0 + 12.0 * k as f64)
+}
+
+/// The memory the system can still give, from /proc/meminfo (Linux).
+fn memory_available() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb: f64 = info
+        .lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kb * 1024.0)
+}
+
+/// Says what a large lobe will cost before it starts, and refuses one that
+/// cannot fit in memory.
+fn check_cost(a: &LobeArgs) -> Result<(), Failure> {
+    let n = a.resolution;
+    let k = a.brdf.sampling().map_or(1, |s| s.bin_count());
+    let bytes = lobe_bytes(n * n, k);
+    let gb = bytes / 1e9;
+    if let Some(available) = memory_available() {
+        if bytes > available {
+            return Err(Failure::usage(format!(
+                "--resolution {n}: a {n}×{n} lobe at {k} wavelength(s) needs about {gb:.1} GB of memory and {:.1} GB are available; use a smaller --resolution, or a --window to zoom",
+                available / 1e9
+            )));
+        }
+    }
+    if n > 2048 {
+        eprintln!(
+            "a {n}×{n} lobe: {:.0} M directions at {k} wavelength(s), about {gb:.1} GB of memory",
+            (n * n) as f64 / 1e6
+        );
+    }
+    Ok(())
+}
+
+pub fn run(a: LobeArgs) -> Result<(), Failure> {
+    check_cost(&a)?;
+    a.brdf.note_wavelength();
     let t0 = Instant::now();
     let hf = a.surface.load()?;
     let t_load = t0.elapsed().as_secs_f64();
@@ -116,12 +164,15 @@ pub fn run(a: LobeArgs) -> waveglint::Result<()> {
         Some([r, g, b]) => format!("(R, G, B) = ({r:.5}, {g:.5}, {b:.5})"),
         None => format!("{:.5}", lobe.albedo()),
     };
+    let model = match evaluator {
+        Evaluator::Wave(_) => format!("{}, ", a.brdf.model),
+        _ => String::new(),
+    };
     println!(
-        "{}x{} lobe by {} ({}, {}) in {secs:.3} s (load {t_load:.3} s, hierarchy {t_tree:.3} s): peak f_r {peak:.4e} /sr, ∫ f_r cosθ_o dω_o over the window = {energy}",
+        "{}x{} lobe by {} ({model}{}) in {secs:.3} s (load {t_load:.3} s, hierarchy {t_tree:.3} s): peak f_r {peak:.4e} /sr, ∫ f_r cosθ_o dω_o over the window = {energy}",
         a.resolution,
         a.resolution,
         describe(evaluator),
-        a.brdf.model,
         match (evaluator, a.brdf.sampling()) {
             (Evaluator::Wave(_), Some(s)) => format!("{} wavelengths", s.bin_count()),
             (Evaluator::Wave(_), None) => format!("λ = {} µm", a.brdf.wavelength),

@@ -8,6 +8,7 @@ use waveglint::optics::{BinSpacing, SpectralSampling};
 use waveglint_render::{render, Crop, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths};
 
 use crate::args::{exr_path, png_path};
+use crate::failure::Failure;
 use crate::progress;
 
 #[derive(Args, Debug)]
@@ -30,8 +31,8 @@ pub struct RenderFlags {
     /// PNG exposure: linear values times this before sRGB encoding
     #[arg(long, default_value_t = 1.0, value_parser = crate::args::positive)]
     pub exposure: f64,
-    /// Render at this one wavelength in µm (grey image) instead of spectrally
-    #[arg(long, value_name = "λ", value_parser = crate::args::positive, conflicts_with = "samples")]
+    /// Render at this one wavelength in µm, within 0.36–0.83 (grey image) instead of spectrally
+    #[arg(long, value_name = "λ", value_parser = crate::args::visible_wavelength, conflicts_with = "samples")]
     pub wavelength: Option<f64>,
     /// Spectral samples over 0.36–0.83 µm (the default mode)
     #[arg(long, default_value_t = 8, value_parser = crate::args::samples)]
@@ -43,10 +44,10 @@ pub struct RenderFlags {
     #[arg(long, default_value = "wave", value_parser = surface_optics)]
     pub optics: SurfaceOptics,
     /// Samples per pixel of direct light from point lights, on the scene's sampler pattern [default: the scene's sampler]
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    #[arg(long, value_parser = crate::args::count(1, 65536, "a sample count"))]
     pub spp: Option<u32>,
     /// Samples per pixel of all other light (indirect, environment, area) [default: --spp]
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    #[arg(long, value_parser = crate::args::count(1, 65536, "a sample count"))]
     pub spp_indirect: Option<u32>,
     /// Seed of the sample positions and of every random number
     #[arg(long, default_value_t = 0)]
@@ -157,12 +158,24 @@ pub fn load_scene(
     })
 }
 
-pub fn run(a: RenderArgs) -> waveglint_render::Result<()> {
+/// The crop of `film` that the flags ask for (the whole frame by default);
+/// a usage error naming `--crop` when it does not fit.
+pub fn crop_of(flags: &RenderFlags, film: &waveglint_render::film::Film) -> Result<Crop, Failure> {
+    let crop = flags.crop.unwrap_or(film.full());
+    film.check(crop).map_err(|e| {
+        Failure::usage(format!(
+            "--crop {},{},{},{}: {e}",
+            crop.x, crop.y, crop.width, crop.height
+        ))
+    })?;
+    Ok(crop)
+}
+
+pub fn run(a: RenderArgs) -> Result<(), Failure> {
     let t0 = Instant::now();
     let scene = load_scene(&a.scene, &a.flags.define)?;
     let t_load = t0.elapsed().as_secs_f64();
-    let crop = a.flags.crop.unwrap_or(scene.film.full());
-    scene.film.check(crop)?;
+    let crop = crop_of(&a.flags, &scene.film)?;
     let bar = progress::bar(u64::from(crop.width) * u64::from(crop.height), "render");
     let t1 = Instant::now();
     let image = render(&scene, a.flags.settings()?, Some(crop), &|n| bar.inc(n))?;

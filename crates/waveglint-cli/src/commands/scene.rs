@@ -19,7 +19,7 @@ pub struct GenerateArgs {
     #[arg(value_parser = which)]
     pub scene: Which,
     /// The folder to write into (made if missing)
-    #[arg(long, short, value_name = "DIR", default_value = "scenes/assets")]
+    #[arg(long, short, value_name = "DIR", default_value = "scenes/assets", value_parser = crate::args::output_folder)]
     pub out: PathBuf,
 }
 

@@ -2,6 +2,7 @@
 //! `mod common;`).
 #![allow(dead_code)]
 
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// `waveglint ARGS`, run to completion.
@@ -18,4 +19,38 @@ pub fn stderr(o: &Output) -> String {
 
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Runs a command that must fail with `code`, one line on stderr mentioning
+/// `needle`, no panic, and no file at `out`.
+pub fn fails(args: &[&str], code: i32, needle: &str, out: Option<&str>) {
+    let o = waveglint(args);
+    let err = stderr(&o);
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "{args:?}: exit {:?}, stderr {err}",
+        o.status.code()
+    );
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: stderr is not one line: {err}"
+    );
+    assert!(
+        err.to_lowercase().contains(&needle.to_lowercase()),
+        "{args:?}: stderr {err:?} does not mention {needle:?}"
+    );
+    if let Some(out) = out {
+        assert!(!Path::new(out).exists(), "{args:?} left {out} behind");
+        let dir = Path::new(out).parent().unwrap();
+        for e in std::fs::read_dir(dir).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(
+                !name.ends_with(".tmp"),
+                "{args:?} left a temporary file {name}"
+            );
+        }
+    }
 }

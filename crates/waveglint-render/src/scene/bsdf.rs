@@ -27,6 +27,9 @@ impl Builder {
         }
         let material = if e.plugin == "twosided" {
             e.check_known(&[])?;
+            if let Some(c) = e.children.iter().find(|c| c.tag != "bsdf") {
+                return Err(c.error("is not allowed inside a twosided bsdf"));
+            }
             let mut inner = e.children_tagged("bsdf");
             let (Some(b), None) = (inner.next(), inner.next()) else {
                 return Err(e.error("needs exactly one nested bsdf"));
@@ -51,7 +54,7 @@ impl Builder {
         fn with_fresnel<'a>(names: &[&'a str]) -> Vec<&'a str> {
             names.iter().chain(FRESNEL.iter()).copied().collect()
         }
-        Ok(match e.plugin.as_str() {
+        let bsdf = match e.plugin.as_str() {
             "diffuse" => {
                 e.check_known(&["reflectance"])?;
                 Bsdf::Diffuse(Diffuse {
@@ -114,7 +117,7 @@ impl Builder {
                 };
                 let subdivide = e.integer_or("subdivide", 1)?;
                 if !(1..=8).contains(&subdivide) {
-                    return Err(e.error(format!("subdivide = {subdivide} is not within 1 to 8")));
+                    return Err(e.error_for("subdivide", format!("subdivide = {subdivide} is not within 1 to 8")));
                 }
                 Bsdf::Wave(Wave {
                     micro,
@@ -134,7 +137,7 @@ impl Builder {
                 ]))?;
                 let roughness = match e.float("roughness")? {
                     Some(r) if r >= 0.0 && r.is_finite() => Some(r),
-                    Some(r) => return Err(e.error(format!("roughness = {r} is not a non-negative number"))),
+                    Some(r) => return Err(e.error_for("roughness", format!("roughness = {r} is not a non-negative number"))),
                     None => None,
                 };
                 Bsdf::Glint(Glint {
@@ -151,7 +154,15 @@ impl Builder {
                     "unknown bsdf type \"{other}\"; expected diffuse, conductor, roughconductor, wave, glint or twosided"
                 )))
             }
-        })
+        };
+        // Nested objects: the heightfield of wave and glint (checked there),
+        // textures where a parameter takes one, and nothing else.
+        if !matches!(bsdf, Bsdf::Wave(_) | Bsdf::Glint(_)) {
+            if let Some(c) = e.children.iter().find(|c| c.tag != "texture") {
+                return Err(c.error(format!("is not allowed inside a {} bsdf", e.plugin)));
+            }
+        }
+        Ok(bsdf)
     }
 
     /// The heightfield of a `wave` or `glint` BSDF (a nested `<heightfield>`
@@ -232,7 +243,7 @@ fn fresnel(e: &Element, default_material: &str) -> Result<ConductorFresnel> {
 pub(super) fn colour(e: &Element, name: &str, default: f64) -> Result<DVec3> {
     let c = e.rgb(name)?.unwrap_or(DVec3::splat(default));
     if !(c.is_finite() && c.min_element() >= 0.0) {
-        return Err(e.error(format!("{name} = {c} is not a non-negative colour")));
+        return Err(e.error_for(name, format!("{name} = {c} is not a non-negative colour")));
     }
     Ok(c)
 }

@@ -30,7 +30,7 @@ pub(super) fn top_level(e: &Element, maps: &mut HashMap<PathBuf, Arc<LatLong>>) 
             e.check_known(&["to_world", "intensity", "cutoff_angle", "beam_width"])?;
             let cutoff = e.float_or("cutoff_angle", 20.0)?;
             if !(cutoff > 0.0 && cutoff <= 180.0) {
-                return Err(e.error(format!("cutoff_angle = {cutoff} is not within (0, 180] degrees")));
+                return Err(e.error_for("cutoff_angle", format!("cutoff_angle = {cutoff} is not within (0, 180] degrees")));
             }
             let beam = e.float_or("beam_width", cutoff * 0.75)?;
             if !(beam >= 0.0 && beam <= cutoff) {
@@ -83,7 +83,7 @@ pub(super) fn top_level(e: &Element, maps: &mut HashMap<PathBuf, Arc<LatLong>>) 
             };
             let scale = e.float_or("scale", 1.0)?;
             if !(scale.is_finite() && scale >= 0.0) {
-                return Err(e.error(format!("scale = {scale} is not a non-negative number")));
+                return Err(e.error_for("scale", format!("scale = {scale} is not a non-negative number")));
             }
             Emitter::Envmap(Envmap {
                 map,
@@ -130,7 +130,7 @@ fn no_children(e: &Element) -> Result<()> {
 fn colour(e: &Element, name: &str) -> Result<DVec3> {
     let c = e.rgb(name)?.unwrap_or(DVec3::ONE);
     if !(c.is_finite() && c.min_element() >= 0.0) {
-        return Err(e.error(format!("{name} = {c} is not a non-negative colour")));
+        return Err(e.error_for(name, format!("{name} = {c} is not a non-negative colour")));
     }
     Ok(c)
 }

@@ -37,7 +37,10 @@ pub fn build(e: &Element) -> Result<Heightfield> {
     };
     let size = e.integer_or("size", 1024)?;
     if !(4..=16384).contains(&size) {
-        return Err(e.error(format!("size = {size} is not within 4 to 16384 texels")));
+        return Err(e.error_for(
+            "size",
+            format!("size = {size} is not within 4 to 16384 texels"),
+        ));
     }
     let n = size as usize;
     let texel = e.float_or("texel", 1.0)?;
@@ -88,7 +91,7 @@ pub fn build(e: &Element) -> Result<Heightfield> {
             let default_count = (d.count as f64 * area / (1024.0 * 1024.0)).round() as i64;
             let count = e.integer_or("count", default_count.max(1))?;
             if count < 0 {
-                return Err(e.error(format!("count = {count} is negative")));
+                return Err(e.error_for("count", format!("count = {count} is negative")));
             }
             let g = Scratched {
                 count: count as usize,

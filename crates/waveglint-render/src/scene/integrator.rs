@@ -14,7 +14,7 @@ pub(super) fn build(e: &Element) -> Result<Integrator> {
         u32::try_from(v)
             .ok()
             .filter(|&v| v <= 1 << 16)
-            .ok_or_else(|| e.error(format!("{name} = {v} is not within 0 to 65536")))
+            .ok_or_else(|| e.error_for(name, format!("{name} = {v} is not within 0 to 65536")))
     };
     Ok(match e.plugin.as_str() {
         "direct" => {
@@ -47,7 +47,12 @@ pub(super) fn build(e: &Element) -> Result<Integrator> {
             let rr_depth = u32::try_from(rr_depth)
                 .ok()
                 .filter(|&r| r > 0)
-                .ok_or_else(|| e.error(format!("rr_depth = {rr_depth} is not a depth above 0")))?;
+                .ok_or_else(|| {
+                    e.error_for(
+                        "rr_depth",
+                        format!("rr_depth = {rr_depth} is not a depth above 0"),
+                    )
+                })?;
             Integrator::Path(Path {
                 max_depth,
                 rr_depth,

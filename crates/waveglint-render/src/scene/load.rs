@@ -212,6 +212,6 @@ pub(super) fn positive(e: &Element, name: &str, v: f64) -> Result<f64> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(e.error(format!("{name} = {v} is not a positive number")))
+        Err(e.error_for(name, format!("{name} = {v} is not a positive number")))
     }
 }

@@ -73,7 +73,10 @@ fn hdrfilm(e: &Element) -> Result<Film> {
     let side = |name: &str, default: i64| -> Result<u32> {
         let v = e.integer_or(name, default)?;
         if !(1..=65536).contains(&v) {
-            return Err(e.error(format!("{name} = {v} is not within 1 to 65536 pixels")));
+            return Err(e.error_for(
+                name,
+                format!("{name} = {v} is not within 1 to 65536 pixels"),
+            ));
         }
         Ok(v as u32)
     };
@@ -84,9 +87,15 @@ fn hdrfilm(e: &Element) -> Result<Film> {
 }
 
 fn sampler_of(e: &Element) -> Result<Sampler> {
+    if let Some(c) = e.children.first() {
+        return Err(c.error("is not allowed inside a sampler"));
+    }
     let count = e.integer_or("sample_count", 4)?;
     if !(1..=1 << 20).contains(&count) {
-        return Err(e.error(format!("sample_count = {count} is not within 1 to 2^20")));
+        return Err(e.error_for(
+            "sample_count",
+            format!("sample_count = {count} is not within 1 to 2^20"),
+        ));
     }
     let sample_count = count as u32;
     match e.plugin.as_str() {

@@ -86,6 +86,9 @@ pub struct Property {
     pub value: Value,
     /// 1-based line of the property's element.
     pub line: u32,
+    /// `name=value` of the caller's define (`-D`) that its value came from
+    /// through a `$name`, if any, so that a bad value blames the flag.
+    pub define: Option<String>,
 }
 
 /// An object of the scene (or the `<scene>` root itself): its plugin, its
@@ -173,6 +176,8 @@ fn parse(
         // The top file need not exist on disk (parse_str); when it does, an
         // include of it is a cycle.
         include_stack: vec![std::fs::canonicalize(file).unwrap_or_else(|_| file.to_owned())],
+        given: defaults.iter().cloned().collect(),
+        used: Default::default(),
     };
     let vars = defaults.iter().cloned().collect();
     let file = Arc::new(file.to_owned());
@@ -194,6 +199,23 @@ fn parse(
         root = Some(element);
         result
     })?;
+    // A define that names nothing in the scene is a typo (`-D widht=32`).
+    for (name, value) in defaults {
+        if !parser.declared.contains(name) && !parser.used.borrow().contains(name) {
+            let known: Vec<&str> = parser.declared.iter().map(String::as_str).collect();
+            return Err(Error::Define {
+                define: format!("{name}={value}"),
+                source: Box::new(Error::Invalid(if known.is_empty() {
+                    format!("the scene has no <default name=\"{name}\"> and no \"${name}\"; it declares no defaults")
+                } else {
+                    format!(
+                        "the scene has no <default name=\"{name}\"> and no \"${name}\"; its defaults are {}",
+                        known.join(", ")
+                    )
+                })),
+            });
+        }
+    }
     Ok((
         root.expect("parse_document calls back on success"),
         parser.declared,
@@ -205,6 +227,13 @@ impl Element {
     /// with `<tag type="plugin">: `.
     pub fn error(&self, message: impl fmt::Display) -> Error {
         self.error_at(self.line, message)
+    }
+
+    /// [`Element::error`] about the property `name`; when its value came
+    /// from a caller's define (`-D name=value`), an [`Error::Define`] that
+    /// names the define first.
+    pub fn error_for(&self, name: &str, message: impl fmt::Display) -> Error {
+        blame(self.property(name), self.error(message))
     }
 
     /// Like [`Element::error`] but at `line` (that of one of its properties).
@@ -223,14 +252,15 @@ impl Element {
 
     /// An error at `property`'s line saying it is not of the `expected` kind.
     fn wrong_type(&self, property: &Property, expected: &str) -> Error {
-        self.error_at(
+        let error = self.error_at(
             property.line,
             format_args!(
                 "parameter \"{}\" must be {expected}, found {}",
                 property.name,
                 describe(&property.value)
             ),
-        )
+        );
+        blame(Some(property), error)
     }
 
     /// The property called `name`, if any.
@@ -394,6 +424,18 @@ impl Element {
     }
 }
 
+/// `error`, or, when `property`'s value came from a caller's define, an
+/// [`Error::Define`] naming the define and holding `error`.
+fn blame(property: Option<&Property>, error: Error) -> Error {
+    match property.and_then(|p| p.define.clone()) {
+        Some(define) => Error::Define {
+            define,
+            source: Box::new(error),
+        },
+        None => error,
+    }
+}
+
 /// A value as an error message quotes it: its kind and, where short, itself.
 fn describe(value: &Value) -> String {
     match value {
@@ -437,6 +479,10 @@ struct Parser {
     ids: HashMap<String, IdEntry>,
     /// Canonical paths of the files being parsed, outermost first.
     include_stack: Vec<PathBuf>,
+    /// The caller's defines (`-D`), which no `<default>` replaces.
+    given: HashMap<String, String>,
+    /// The names substituted for a `$name` anywhere.
+    used: std::cell::RefCell<std::collections::BTreeSet<String>>,
 }
 
 /// One file being parsed.
@@ -572,7 +618,10 @@ impl FileCtx<'_, '_, '_> {
                 out.push('$');
             } else {
                 match self.vars.get(name) {
-                    Some(value) => out.push_str(value),
+                    Some(value) => {
+                        self.parser.used.borrow_mut().insert(name.to_owned());
+                        out.push_str(value);
+                    }
                     None => {
                         return Err(self.error(
                             node,
@@ -593,6 +642,23 @@ impl FileCtx<'_, '_, '_> {
     fn required(&self, node: Node, key: &str) -> Result<String> {
         self.attribute(node, key)?
             .ok_or_else(|| self.error(node, format_args!("missing attribute \"{key}\"")))
+    }
+
+    /// `name=value` of the first caller's define that the raw attribute `key`
+    /// of `node` substitutes (`-D` values are never replaced by a
+    /// `<default>`, so a name the caller gave has the caller's value).
+    fn define_in(&self, node: Node, key: &str) -> Option<String> {
+        let raw = node.attribute(key)?;
+        raw.split('$').skip(1).find_map(|after| {
+            let end = after
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .unwrap_or(after.len());
+            let name = &after[..end];
+            self.parser
+                .given
+                .get(name)
+                .map(|value| format!("{name}={value}"))
+        })
     }
 
     /// Reads the `<default>`s among the root's children into `vars`. A
@@ -811,10 +877,14 @@ impl FileCtx<'_, '_, '_> {
         if vector_like {
             reject_children(self, node)?;
         }
+        let define = ["value", "x", "y", "z"]
+            .iter()
+            .find_map(|key| self.define_in(node, key));
         Ok(Property {
             name,
             value,
             line: self.line(node),
+            define,
         })
     }
 

@@ -35,7 +35,8 @@ impl Wavelengths {
     pub const REFERENCE: f64 = 0.5;
 
     /// Checks that a path can carry these wavelengths: at most
-    /// [`MAX_WAVELENGTHS`] bins, or one positive wavelength.
+    /// [`MAX_WAVELENGTHS`] bins, or one wavelength within the visible range
+    /// (0.36–0.83 µm, the CIE and metal tables').
     pub fn validate(&self) -> Result<()> {
         match self {
             Wavelengths::Spectral(s) if s.bin_count() > MAX_WAVELENGTHS => {
@@ -44,9 +45,15 @@ impl Wavelengths {
                     s.bin_count()
                 )))
             }
-            Wavelengths::Single(l) if !(l.is_finite() && *l > 0.0) => Err(Error::Invalid(format!(
-                "wavelength {l} µm is not a positive number"
-            ))),
+            Wavelengths::Single(l)
+                if !(SpectralSampling::LAMBDA_MIN..=SpectralSampling::LAMBDA_MAX).contains(l) =>
+            {
+                Err(Error::Invalid(format!(
+                    "wavelength {l} µm is outside the visible range {}–{} µm that colours and metals are tabulated over",
+                    SpectralSampling::LAMBDA_MIN,
+                    SpectralSampling::LAMBDA_MAX
+                )))
+            }
             _ => Ok(()),
         }
     }

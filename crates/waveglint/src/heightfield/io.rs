@@ -389,7 +389,8 @@ fn read_png(path: &Path) -> Result<Raster> {
         || !matches!(depth, png::BitDepth::Eight | png::BitDepth::Sixteen)
     {
         return Err(bad(format!(
-            "is a {depth:?}-bit {color:?} PNG; expected 16-bit (or 8-bit) greyscale"
+            "is {} PNG; expected a 16-bit (or 8-bit) greyscale one",
+            describe_png(color, depth)
         )));
     }
     check_size(path, width, height)?;
@@ -632,6 +633,26 @@ impl Parser<'_> {
             }
         }
     }
+}
+
+/// A PNG's pixel format as a message names it: "an 8-bit RGB".
+fn describe_png(color: png::ColorType, depth: png::BitDepth) -> String {
+    let bits = match depth {
+        png::BitDepth::One => 1,
+        png::BitDepth::Two => 2,
+        png::BitDepth::Four => 4,
+        png::BitDepth::Eight => 8,
+        png::BitDepth::Sixteen => 16,
+    };
+    let kind = match color {
+        png::ColorType::Grayscale => "greyscale",
+        png::ColorType::Rgb => "RGB",
+        png::ColorType::Indexed => "palette",
+        png::ColorType::GrayscaleAlpha => "greyscale-with-alpha",
+        png::ColorType::Rgba => "RGBA",
+    };
+    let article = if bits == 8 { "an" } else { "a" };
+    format!("{article} {bits}-bit {kind}")
 }
 
 #[cfg(test)]

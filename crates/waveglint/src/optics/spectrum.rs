@@ -237,7 +237,7 @@ impl SpectralSampling {
     pub fn with_spacing(bins: usize, spacing: BinSpacing) -> Result<Self> {
         if !(1..=Self::MAX_BINS).contains(&bins) {
             return Err(Error::invalid(format!(
-                "number of wavelength bins must be in 1..={}, got {bins}",
+                "{bins} wavelength bins: expected 1 to {}",
                 Self::MAX_BINS
             )));
         }

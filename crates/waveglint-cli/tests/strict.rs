@@ -1,0 +1,241 @@
+//! Input that used to be accepted silently, or refused only after the work
+//! (issue 19): each is now refused before any work, with one line naming
+//! what is wrong and exit code 2 (a bad flag or value), and nothing written.
+
+use std::path::Path;
+
+mod common;
+use common::{fails, stderr, stdout, waveglint};
+
+/// A tiny scene with `<default>`s width and height: a diffuse square under
+/// a point light.
+fn scene(dir: &Path) -> String {
+    let f = dir.join("tiny.xml");
+    std::fs::write(
+        &f,
+        r#"<scene version="3.0.0">
+    <default name="width" value="16"/>
+    <default name="height" value="12"/>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="$width"/><integer name="height" value="$height"/></film>
+    </sensor>
+    <shape type="rectangle"><bsdf type="diffuse"/></shape>
+    <emitter type="point"><point name="position" x="0" y="0" z="3"/><rgb name="intensity" value="5"/></emitter>
+</scene>
+"#,
+    )
+    .unwrap();
+    f.to_string_lossy().into_owned()
+}
+
+fn render_args<'a>(scene: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec!["render", scene, "-o", out, "--wavelength", "0.5"];
+    a.extend_from_slice(extra);
+    a
+}
+
+#[test]
+fn defines_that_name_nothing_or_hold_bad_values_blame_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = scene(dir.path());
+    let out = dir.path().join("o.exr").to_string_lossy().into_owned();
+    fails(
+        &render_args(&s, &out, &["-D", "widht=32"]),
+        2,
+        "-D widht=32: the scene has no <default name=\"widht\"> and no \"$widht\"; its defaults are height, width",
+        Some(&out),
+    );
+    fails(
+        &render_args(&s, &out, &["-D", "width=0"]),
+        2,
+        "-D width=0: ",
+        Some(&out),
+    );
+    fails(
+        &render_args(&s, &out, &["-D", "width=0"]),
+        2,
+        "width = 0 is not within 1 to 65536 pixels",
+        Some(&out),
+    );
+    // A good define still renders.
+    let o = waveglint(&render_args(&s, &out, &["-D", "width=8"]));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("8×12 pixels"), "{}", stderr(&o));
+}
+
+#[test]
+fn flags_checked_before_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = scene(dir.path());
+    let out = dir.path().join("o.exr").to_string_lossy().into_owned();
+    let missing = dir.path().join("no/such/folder/o.png");
+    let missing = missing.to_string_lossy();
+    // An output that cannot be written: refused before the EXR is written.
+    fails(
+        &render_args(&s, &out, &["--png", &missing]),
+        2,
+        "cannot be written: the folder",
+        Some(&out),
+    );
+    fails(
+        &render_args(&s, &out, &["--crop", "0,0,64,64"]),
+        2,
+        "--crop 0,0,64,64: the crop reaches column 64 and row 64, past the 16×12 frame",
+        Some(&out),
+    );
+    fails(
+        &render_args(&s, &out, &["--spp", "0"]),
+        2,
+        "'0' is not a sample count; expected a whole number from 1 to 65536",
+        Some(&out),
+    );
+    // Outside the visible range the metals' IOR and the colours are not
+    // tabulated: a render refuses it.
+    let mut far = render_args(&s, &out, &[]);
+    far[5] = "50";
+    fails(
+        &far,
+        2,
+        "outside the visible range 0.36–0.83 µm",
+        Some(&out),
+    );
+}
+
+#[test]
+fn lobe_refuses_before_the_work() {
+    fn as_strs(v: &[String]) -> Vec<&str> {
+        v.iter().map(String::as_str).collect()
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let hf = dir.path().join("hf.exr").to_string_lossy().into_owned();
+    let o = waveglint(&[
+        "heightfield",
+        "generate",
+        "isotropic",
+        "--size",
+        "64",
+        "--out",
+        &hf,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("l.exr").to_string_lossy().into_owned();
+    let lobe = |extra: &[&str]| {
+        let mut a = vec![
+            "lobe",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0.1,0",
+            "--out",
+            &out,
+        ];
+        a.extend_from_slice(extra);
+        a.into_iter().map(str::to_owned).collect::<Vec<_>>()
+    };
+    fails(
+        &as_strs(&lobe(&["--png", "/no/such/folder/l.png"])),
+        2,
+        "cannot be written",
+        Some(&out),
+    );
+    // 16384² directions at 64 wavelengths: about 212 GB, more than any
+    // machine running the tests has; said before anything is allocated.
+    fails(
+        &as_strs(&lobe(&[
+            "--resolution",
+            "16384",
+            "--spectral",
+            "--samples",
+            "64",
+        ])),
+        2,
+        "needs about 212.",
+        Some(&out),
+    );
+    // A geometric lobe's summary names no wave model.
+    let o = waveglint(&as_strs(&lobe(&[
+        "--optics",
+        "geometric",
+        "--resolution",
+        "8",
+    ])));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("by geometric"), "{}", stdout(&o));
+    assert!(!stdout(&o).contains("rohs"), "{}", stdout(&o));
+    // Outside the visible range a lobe is computed, with a note.
+    let o = waveglint(&as_strs(&lobe(&[
+        "--wavelength",
+        "1.5",
+        "--resolution",
+        "8",
+    ])));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("outside the visible range"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// A colour PNG given as a heightfield is named as people name it.
+#[test]
+fn a_colour_png_heightfield_is_described_plainly() {
+    let dir = tempfile::tempdir().unwrap();
+    let hf = dir.path().join("hf.exr").to_string_lossy().into_owned();
+    let rgb = dir.path().join("rgb.png").to_string_lossy().into_owned();
+    let o = waveglint(&[
+        "heightfield",
+        "generate",
+        "isotropic",
+        "--size",
+        "16",
+        "--out",
+        &hf,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = waveglint(&["heightfield", "preview", &hf, "--out", &rgb]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    fails(
+        &["heightfield", "info", &rgb],
+        1,
+        "is an 8-bit RGB PNG; expected a 16-bit (or 8-bit) greyscale one",
+        None,
+    );
+}
+
+/// `--help` of the generators shows the library's defaults.
+#[test]
+fn generator_help_shows_the_defaults() {
+    use waveglint::heightfield::{Brushed, Scratched};
+    let help = |kind: &str| {
+        let o = waveglint(&["heightfield", "generate", kind, "--help"]);
+        assert!(o.status.success());
+        stdout(&o)
+    };
+    let (b, s) = (Brushed::default(), Scratched::default());
+    let brushed = help("brushed");
+    for (flag, v) in [
+        ("--rms-height", b.rms_height),
+        ("--length-along", b.length_along),
+        ("--length-across", b.length_across),
+        ("--direction", b.direction_deg),
+        ("--noise-rms", b.noise_rms),
+        ("--noise-correlation", b.noise_correlation),
+    ] {
+        let line = brushed.lines().find(|l| l.contains(flag)).unwrap();
+        assert!(line.contains(&format!("[default: {v}")), "{line}");
+    }
+    let scratched = help("scratched");
+    for (flag, v) in [
+        ("--depth", s.depth),
+        ("--width", s.width),
+        ("--length", s.length),
+        ("--noise-rms", s.noise_rms),
+        ("--noise-correlation", s.noise_correlation),
+    ] {
+        let line = scratched.lines().find(|l| l.contains(flag)).unwrap();
+        assert!(line.contains(&format!("[default: {v}")), "{line}");
+    }
+}
