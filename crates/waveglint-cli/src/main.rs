@@ -84,13 +84,13 @@ fn main() -> ExitCode {
         Command::Heightfield { command } => {
             heightfield::run(command).map_err(failure::Failure::from)
         }
-        Command::Lobe(a) => lobe::run(a).map_err(failure::Failure::from),
+        Command::Lobe(a) => lobe::run(a),
         Command::Eval(a) => eval::run(a).map_err(failure::Failure::from),
         Command::Demo(a) => demo::run(a).map_err(failure::Failure::from),
         Command::Bench(a) => bench::run(a).map_err(failure::Failure::from),
         Command::Figures(a) => figures::run(a).map_err(failure::Failure::from),
-        Command::Render(a) => render::run(a).map_err(failure::Failure::from),
-        Command::Animate(a) => animate::run(a).map_err(failure::Failure::from),
+        Command::Render(a) => render::run(a),
+        Command::Animate(a) => animate::run(a),
         Command::Scene { command } => scene::run(command).map_err(failure::Failure::from),
         Command::Envmap { command } => envmap::run(command).map_err(failure::Failure::from),
     };

@@ -1419,11 +1419,9 @@ fn structural_errors() {
             "not allowed inside a twosided bsdf",
         ],
     );
-    let xml = format!(
-        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/>\n<sampler type=\"independent\">\n<rfilter type=\"box\"/>\n</sampler>\n</sensor>\n</scene>"
-    );
+    let xml = "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/>\n<sampler type=\"independent\">\n<rfilter type=\"box\"/>\n</sampler>\n</sensor>\n</scene>";
     fails_at(
-        &xml,
+        xml,
         "type=\"box\"",
         &["<rfilter type=\"box\">", "not allowed inside a sampler"],
     );
