@@ -84,7 +84,7 @@ impl Camera {
         self.to_world.transform_point3(DVec3::ZERO)
     }
 
-    /// The ray through film position `film` ∈ [0,1]², (0,0) the top-left
+    /// The ray through film position `film` ∈ \[0,1\]², (0,0) the top-left
     /// corner, with a unit direction.
     #[must_use]
     pub fn ray(&self, film: DVec2) -> Ray {
@@ -97,7 +97,7 @@ impl Camera {
         Ray::new(self.position(), d)
     }
 
-    /// Where a world point projects on the film ([0,1]², top-left origin),
+    /// Where a world point projects on the film (\[0,1\]², top-left origin),
     /// or `None` when it lies behind the camera. The inverse of [`Camera::ray`].
     #[must_use]
     pub fn project(&self, p: DVec3) -> Option<DVec2> {

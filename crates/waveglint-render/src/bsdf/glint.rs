@@ -99,7 +99,7 @@ impl GlintBsdf<'_> {
         fresnel * f
     }
 
-    /// ω_i from the kernel lobe ([`Kernels::sample_bsdf`]); the weight is F.
+    /// ω_i from the kernel lobe (`Kernels::sample_bsdf`); the weight is F.
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
         self.kernels

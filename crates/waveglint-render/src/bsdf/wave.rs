@@ -20,8 +20,8 @@
 //!   query of the pruned Gabor evaluator at the hit point's µm coordinates,
 //!   `f_r(λ) F(λ, θ_d)` at every wavelength of the render;
 //! - [`Lobe::Kernels`], for all other light: the Gaussian part of the
-//!   kernels ([`KernelLobe`]) at the render's lobe wavelength
-//!   ([`Wavelengths::lobe_wavelength`]), times F(λ, θ_d). It is what
+//!   kernels ([`KernelLobe`](waveglint::wave::KernelLobe)) at the render's lobe wavelength
+//!   ([`Wavelengths::lobe_wavelength`](crate::spectrum::Wavelengths::lobe_wavelength)), times F(λ, θ_d). It is what
 //!   [`WaveBsdf::sample`] draws from, with weight F: the paper's "sampling
 //!   weight 1" times Fresnel.
 //!
@@ -129,7 +129,7 @@ impl WaveBsdf<'_> {
         Ok(f * self.fresnel.eval(cos_d(wi, wo)))
     }
 
-    /// ω_i from the kernel lobe ([`Kernels::sample_bsdf`]); the weight is F.
+    /// ω_i from the kernel lobe (`Kernels::sample_bsdf`); the weight is F.
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
         self.kernels

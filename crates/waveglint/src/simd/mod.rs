@@ -3,10 +3,10 @@
 //! "SIMD dispatch").
 //!
 //! A hot loop is written once, as portable Rust over fixed-width arrays, in
-//! a [`Kernel`]; [`dispatch`] runs it inside a function compiled for the
+//! a `Kernel`; `dispatch` runs it inside a function compiled for the
 //! widest level this CPU runs, where the compiler vectorises it for that
 //! level. Code that needs intrinsics takes the level's proof token
-//! ([`Avx512`]), which only [`dispatch`] makes. The `unsafe` of entering code
+//! (`Avx512`), which only `dispatch` makes. The `unsafe` of entering code
 //! compiled for features the caller was not is written here, once a level.
 
 pub(crate) mod lanes;
