@@ -27,6 +27,17 @@ pub struct LobeGrid {
     pub half_width: f64,
 }
 
+impl Default for LobeGrid {
+    /// 128 pixels a side over the whole unit disc (the `lobe` command's).
+    fn default() -> Self {
+        Self {
+            resolution: 128,
+            center: [0.0, 0.0],
+            half_width: 1.0,
+        }
+    }
+}
+
 impl LobeGrid {
     /// The whole projected hemisphere at `resolution` pixels on a side.
     #[must_use]
@@ -108,11 +119,131 @@ pub struct Lobe {
     pub rgb: Option<Vec<[f64; 3]>>,
 }
 
+/// A wave-optics lobe to compute, with the `lobe` command's defaults; made
+/// by [`Lobe::of`], computed by [`LobeBuilder::compute`]:
+///
+/// ```no_run
+/// # use waveglint::{heightfield::Isotropic, lobe::Lobe, optics::Direction, wave::{WaveBrdf, WaveSettings}};
+/// let hf = Isotropic::default().tile(Default::default())?;
+/// let brdf = WaveBrdf::new(&hf, WaveSettings::default())?;
+/// let lobe = Lobe::of(&brdf, Direction::from_xy(0.2, 0.1)?)
+///     .resolution(256)
+///     .window([-0.2, -0.1], 0.3)
+///     .compute()?;
+/// # Ok::<(), waveglint::Error>(())
+/// ```
+///
+/// | setting      | default |
+/// |--------------|---------|
+/// | `center`     | x_c at the middle of the heightfield |
+/// | `wavelength` | 0.5 µm (or `spectral`: K wavelengths at once) |
+/// | `optics`     | [`Optics::Grid`] where the model and kernel allow it, else [`Optics::Wave`] |
+/// | `resolution`, `window` | 128 pixels over the whole disc ([`LobeGrid::default`]) |
+/// | `progress`   | none; called with the pixels finished since its last call |
+pub struct LobeBuilder<'b, 'h, 'p> {
+    brdf: &'b WaveBrdf<'h>,
+    incident: Direction,
+    center: Option<[f64; 2]>,
+    wavelength: f64,
+    spectral: Option<SpectralSampling>,
+    optics: Option<Optics>,
+    grid: LobeGrid,
+    progress: &'p (dyn Fn(u64) + Sync),
+}
+
+impl<'b, 'h, 'p> LobeBuilder<'b, 'h, 'p> {
+    /// The centre x_c of the coherence area in µm.
+    #[must_use]
+    pub fn center(mut self, center: [f64; 2]) -> Self {
+        self.center = Some(center);
+        self
+    }
+
+    /// One wavelength λ in µm.
+    #[must_use]
+    pub fn wavelength(mut self, wavelength: f64) -> Self {
+        self.wavelength = wavelength;
+        self.spectral = None;
+        self
+    }
+
+    /// K wavelengths from one traversal, and the lobe's linear sRGB.
+    #[must_use]
+    pub fn spectral(mut self, sampling: SpectralSampling) -> Self {
+        self.spectral = Some(sampling);
+        self
+    }
+
+    /// The evaluator.
+    #[must_use]
+    pub fn optics(mut self, optics: Optics) -> Self {
+        self.optics = Some(optics);
+        self
+    }
+
+    /// N, pixels on a side.
+    #[must_use]
+    pub fn resolution(mut self, resolution: usize) -> Self {
+        self.grid.resolution = resolution;
+        self
+    }
+
+    /// Only the square of ω_o.xy centred at `center` with half-width `half_width`.
+    #[must_use]
+    pub fn window(mut self, center: [f64; 2], half_width: f64) -> Self {
+        self.grid.center = center;
+        self.grid.half_width = half_width;
+        self
+    }
+
+    /// Called from worker threads with the pixels finished since its last call.
+    #[must_use]
+    pub fn progress(mut self, progress: &'p (dyn Fn(u64) + Sync)) -> Self {
+        self.progress = progress;
+        self
+    }
+
+    /// The lobe ([`Lobe::compute`] or [`Lobe::compute_spectral`]).
+    pub fn compute(self) -> Result<Lobe> {
+        let center = self.center.unwrap_or_else(|| {
+            let [ex, ey] = self.brdf.heightfield().extent();
+            [0.5 * ex, 0.5 * ey]
+        });
+        let optics = self.optics.unwrap_or(if self.brdf.evaluates_grids() {
+            Optics::Grid
+        } else {
+            Optics::Wave
+        });
+        let (brdf, wi, grid, progress) = (self.brdf, self.incident, self.grid, self.progress);
+        match &self.spectral {
+            Some(s) => Lobe::compute_spectral(brdf, optics, center, wi, s, grid, progress),
+            None => Lobe::compute(brdf, optics, center, wi, self.wavelength, grid, progress),
+        }
+    }
+}
+
 /// Rows of a grid lobe evaluated together ([`Lobe::compute`] with
 /// [`Optics::Grid`]).
 pub const GRID_BAND: usize = 512;
 
 impl Lobe {
+    /// The lobe of `brdf` for incident direction `incident`, to be set up and
+    /// computed ([`LobeBuilder`]; every setting has the `lobe` command's
+    /// default).
+    #[must_use]
+    pub fn of<'b, 'h>(brdf: &'b WaveBrdf<'h>, incident: Direction) -> LobeBuilder<'b, 'h, 'static> {
+        LobeBuilder {
+            brdf,
+            incident,
+            center: None,
+            wavelength: 0.5,
+            spectral: None,
+            optics: None,
+            grid: LobeGrid::default(),
+            progress: &|_| {},
+        }
+    }
+
     /// A lobe from any BRDF: `eval(ω_o)` gives f_r at each of `wavelengths`.
     /// Pixels are evaluated in parallel; `progress` is called with the number
     /// of pixels finished since its last call.

@@ -142,13 +142,17 @@ pub fn run(a: LobeArgs) -> Result<(), Failure> {
         }
         (Evaluator::Wave(o), sampling) => {
             let brdf = wave.as_ref().expect("built for the wave evaluators");
+            let lobe = Lobe::of(brdf, incident)
+                .center(center)
+                .optics(o)
+                .resolution(grid.resolution)
+                .window(grid.center, grid.half_width)
+                .progress(&progress);
             match sampling {
-                Some(s) => Lobe::compute_spectral(brdf, o, center, incident, &s, grid, &progress)?,
-                None => {
-                    let l = a.brdf.wavelength;
-                    Lobe::compute(brdf, o, center, incident, l, grid, &progress)?
-                }
+                Some(s) => lobe.spectral(s),
+                None => lobe.wavelength(a.brdf.wavelength),
             }
+            .compute()?
         }
     };
     bar.finish_and_clear();

@@ -22,6 +22,41 @@ use crate::error::{Error, Result};
 /// Largest side of a generated tile, in texels.
 const MAX_SIDE: usize = 8192;
 
+/// The tile a generator makes: its size in texels, the texel size and the
+/// seed (the `heightfield generate` command's defaults: 1024², 1 µm, seed 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tile {
+    pub width: usize,
+    pub height: usize,
+    /// Texel size l in µm.
+    pub texel: f64,
+    /// The same seed gives the same surface.
+    pub seed: u64,
+}
+
+impl Default for Tile {
+    fn default() -> Self {
+        Self {
+            width: 1024,
+            height: 1024,
+            texel: 1.0,
+            seed: 1,
+        }
+    }
+}
+
+impl Tile {
+    /// A square tile of `size`² texels, 1 µm each, seed 1.
+    #[must_use]
+    pub fn square(size: usize) -> Self {
+        Self {
+            width: size,
+            height: size,
+            ..Self::default()
+        }
+    }
+}
+
 /// Isotropic Gaussian bumps: a Gaussian random surface with autocorrelation
 /// `C(r) = h² exp(−r²/ℓ²)` (h = `rms_height`, ℓ = `correlation`).
 ///
@@ -50,6 +85,11 @@ impl Default for Isotropic {
 }
 
 impl Isotropic {
+    /// The surface over `tile` ([`Isotropic::generate`] with a [`Tile`]).
+    pub fn tile(&self, tile: Tile) -> Result<Heightfield> {
+        self.generate(tile.width, tile.height, tile.texel, tile.seed)
+    }
+
     /// A `width`×`height` tile of texels of `texel` µm, from `seed`.
     pub fn generate(
         &self,
@@ -117,6 +157,11 @@ impl Default for Brushed {
 }
 
 impl Brushed {
+    /// The surface over `tile` ([`Brushed::generate`] with a [`Tile`]).
+    pub fn tile(&self, tile: Tile) -> Result<Heightfield> {
+        self.generate(tile.width, tile.height, tile.texel, tile.seed)
+    }
+
     /// A `width`×`height` tile of texels of `texel` µm, from `seed`.
     pub fn generate(
         &self,
@@ -196,6 +241,11 @@ impl Default for Scratched {
 }
 
 impl Scratched {
+    /// The surface over `tile` ([`Scratched::generate`] with a [`Tile`]).
+    pub fn tile(&self, tile: Tile) -> Result<Heightfield> {
+        self.generate(tile.width, tile.height, tile.texel, tile.seed)
+    }
+
     /// A `width`×`height` tile of texels of `texel` µm, from `seed`.
     pub fn generate(
         &self,

@@ -17,7 +17,7 @@ pub(crate) mod slopes;
 mod stats;
 mod x3p;
 
-pub use generate::{Brushed, Isotropic, Scratched};
+pub use generate::{Brushed, Isotropic, Scratched, Tile};
 pub use io::HeightfieldFormat;
 pub use level::MAX_LEVEL_ORDER;
 pub use measured_like::MeasuredLike;
