@@ -17,6 +17,21 @@ use crate::scene::Scene;
 use crate::shape::SurfaceHit;
 use crate::spectrum::{Upsampler, Wavelengths};
 
+impl Shading<'_, '_> {
+    /// Whether light can go from direction `wi` (world) to ω_o here: the
+    /// geometric and the shading normal agree on whether it is reflected
+    /// (same side as ω_o) or transmitted, and transmitted only by a BSDF
+    /// that transmits. `wi_local` is `wi` in the shading frame.
+    #[must_use]
+    pub fn admits(&self, wi: DVec3, wi_local: DVec3) -> bool {
+        let reflected = wi.dot(self.ng) > 0.0;
+        let shading_reflected = wi_local.z * self.wo.z > 0.0;
+        reflected == shading_reflected
+            && wi_local.z != 0.0
+            && (reflected || self.bsdf.flags().contains(bsdf::BsdfFlags::TRANSMISSION))
+    }
+}
+
 /// A scene ready to trace.
 pub struct PreparedScene<'s> {
     pub scene: &'s Scene,
@@ -46,7 +61,9 @@ pub struct Shading<'p, 's> {
     pub hit: SurfaceHit,
     /// The geometric normal on the side the ray came from.
     pub ng: DVec3,
-    /// The shading frame on that side.
+    /// The shading frame on that side, or for a BSDF that tells its sides
+    /// apart ([`bsdf::Prepared::both_sides`]) the surface's own (ω_o.z < 0
+    /// from behind).
     pub frame: Frame,
     /// ω_o, towards where the ray came from, in the local frame.
     pub wo: DVec3,
@@ -150,11 +167,12 @@ impl<'s> PreparedScene<'s> {
         let towards = -d;
         let (mut ng, mut ns) = (hit.ng, hit.ns);
         if towards.dot(ng) < 0.0 {
-            if !two_sided {
+            if two_sided {
+                ns = -ns;
+            } else if !self.bsdfs[index].both_sides() {
                 return None;
             }
             ng = -ng;
-            ns = -ns;
         }
         let frame = Frame::new(ns, hit.dpdu);
         Some(Shading {

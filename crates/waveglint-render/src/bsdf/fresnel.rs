@@ -76,3 +76,76 @@ impl FresnelSpectrum {
         }) * self.tint
     }
 }
+
+/// The unpolarised Fresnel reflectance of a dielectric interface and the
+/// refracted direction's cosine and scale, for light arriving with cosine
+/// `cos_i` (signed: negative from the inside) at an interface of relative
+/// IOR `eta` = η_inside / η_outside.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DielectricFresnel {
+    /// F = ½ (r_s² + r_p²); 1 under total internal reflection.
+    pub r: f64,
+    /// cos θ_t, of the sign opposite to `cos_i` (0 under total internal
+    /// reflection).
+    pub cos_t: f64,
+    /// The relative IOR in the direction of travel, η_t / η_i.
+    pub eta_it: f64,
+    /// Its reciprocal η_i / η_t, which scales the tangential components on
+    /// refraction.
+    pub eta_ti: f64,
+}
+
+/// The Fresnel equations for a dielectric (Hecht, Optics, §4.6.2):
+/// `r_s = (cos_i − η cos_t)/(cos_i + η cos_t)`, `r_p = (cos_t − η cos_i)/(cos_t + η cos_i)`
+/// with η = η_t/η_i and `cos_t = √(1 − (1 − cos_i²)/η²)` by Snell's law; the
+/// side comes from the sign of `cos_i`, as in Mitsuba 3's `fresnel()`.
+#[must_use]
+pub fn dielectric_fresnel(cos_i: f64, eta: f64) -> DielectricFresnel {
+    let (eta_it, eta_ti) = if cos_i >= 0.0 {
+        (eta, 1.0 / eta)
+    } else {
+        (1.0 / eta, eta)
+    };
+    let cos_t2 = 1.0 - (1.0 - cos_i * cos_i) * eta_ti * eta_ti;
+    let ci = cos_i.abs();
+    let ct = cos_t2.max(0.0).sqrt();
+    let r = if eta == 1.0 {
+        0.0
+    } else if ci == 0.0 || cos_t2 <= 0.0 {
+        1.0
+    } else {
+        let rs = (ci - eta_it * ct) / (ci + eta_it * ct);
+        let rp = (ct - eta_it * ci) / (ct + eta_it * ci);
+        0.5 * (rs * rs + rp * rp)
+    };
+    DielectricFresnel {
+        r,
+        cos_t: if cos_i >= 0.0 { -ct } else { ct },
+        eta_it,
+        eta_ti,
+    }
+}
+
+/// ω refracted through a microfacet of normal `m` (unit): `m (ω·m η_ti +
+/// cos_t) − η_ti ω`, with `cos_t` and `η_ti` from [`dielectric_fresnel`] at
+/// `ω·m` (Walter et al. 2007, eq. 40).
+#[must_use]
+pub fn refract(w: DVec3, m: DVec3, cos_t: f64, eta_ti: f64) -> DVec3 {
+    m * (w.dot(m) * eta_ti + cos_t) - w * eta_ti
+}
+
+/// The diffuse Fresnel reflectance `F_dr(η) = ∫₀¹ 2 F(μ, η) μ dμ`: the share of
+/// uniform diffuse light arriving at an interface of relative IOR `eta` that
+/// it reflects, by the midpoint rule on 1024 nodes (Mitsuba 3 uses a fit of
+/// this integral, within 0.1% for η in 1–2).
+#[must_use]
+pub fn diffuse_fresnel_reflectance(eta: f64) -> f64 {
+    const N: usize = 1024;
+    (0..N)
+        .map(|i| {
+            let mu = (i as f64 + 0.5) / N as f64;
+            2.0 * dielectric_fresnel(mu, eta).r * mu
+        })
+        .sum::<f64>()
+        / N as f64
+}

@@ -11,24 +11,43 @@
 //! - [`Prepared::eval`]: f(ω_i, ω_o) per wavelength (not times cos θ_i);
 //! - [`Prepared::sample`]: ω_i drawn for a given ω_o, as a [`BsdfSample`];
 //! - [`Prepared::pdf`]: the density of that draw per solid angle of ω_i.
+//!
+//! Most BSDFs reflect from their front only (z > 0, the side the shading
+//! normal points to; `twosided` mirrors the back onto the front). Those
+//! that tell their sides apart ([`Prepared::both_sides`]: the dielectrics
+//! and `mask`) are given ω_o on either side, z < 0 from behind, and their ω_i
+//! may lie on the other side than ω_o: transmission.
 
 pub mod conductor;
+pub mod dielectric;
 pub mod diffuse;
 pub mod fresnel;
 pub mod glint;
+pub mod ior;
 mod kernels;
+pub mod mask;
 pub mod microfacet;
 pub mod microgeometry;
+pub mod plastic;
 pub mod roughconductor;
+pub mod roughdielectric;
+pub mod roughplastic;
+pub mod thindielectric;
 pub mod wave;
 
 pub use conductor::Conductor;
+pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use fresnel::{ConductorFresnel, FresnelSpectrum, Ior};
 pub use glint::Glint;
+pub use mask::Mask;
 pub use microfacet::{Distribution, Microfacet};
 pub use microgeometry::Microgeometry;
+pub use plastic::Plastic;
 pub use roughconductor::RoughConductor;
+pub use roughdielectric::RoughDielectric;
+pub use roughplastic::RoughPlastic;
+pub use thindielectric::ThinDielectric;
 pub use wave::Wave;
 
 use glam::{DVec2, DVec3};
@@ -50,6 +69,9 @@ impl BsdfFlags {
     pub const GLOSSY: Self = Self(2);
     /// A lobe over the whole hemisphere.
     pub const DIFFUSE: Self = Self(4);
+    /// Light that passes to the other side (refraction, a mask's or thin
+    /// pane's straight-through lobe); combined with the kind of lobe.
+    pub const TRANSMISSION: Self = Self(8);
 
     /// Whether every flag of `other` is set.
     #[must_use]
@@ -65,10 +87,20 @@ impl BsdfFlags {
     }
 }
 
+impl std::ops::BitOr for BsdfFlags {
+    type Output = Self;
+    fn bitor(self, rhs: Self) -> Self {
+        Self(self.0 | rhs.0)
+    }
+}
+
 /// A direction drawn from a BSDF (pbrt-v4's `BSDFSample`): ω_i, the value f
-/// there, the density of the draw per solid angle (for a delta, f carries
-/// the delta's weight divided by cos θ_i and pdf is 1, as in pbrt), and
-/// what kind of lobe it came from.
+/// there, the density of the draw per solid angle, and what kind of lobe it
+/// came from. For a delta lobe, as in pbrt, pdf is the probability of
+/// choosing that lobe (1 where it is the only one) and f the delta's weight
+/// divided by |cos θ_i|, so that [`BsdfSample::weight`] is the lobe's weight
+/// over its probability. On refraction the weight includes (η_i/η_t)²
+/// (radiance is transported, as in Mitsuba 3 and pbrt).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfSample {
     pub wi: DVec3,
@@ -78,10 +110,16 @@ pub struct BsdfSample {
 }
 
 impl BsdfSample {
-    /// The sample's weight `f cos θ_i / pdf` per wavelength.
+    /// The sample's weight `f |cos θ_i| / pdf` per wavelength.
     #[must_use]
     pub fn weight(&self) -> SampledSpectrum {
         self.f * (self.wi.z.abs() / self.pdf)
+    }
+
+    /// Whether it passes to the other side of the surface.
+    #[must_use]
+    pub fn is_transmission(&self) -> bool {
+        self.flags.contains(BsdfFlags::TRANSMISSION)
     }
 
     /// Whether it came from a delta lobe.
@@ -111,6 +149,12 @@ pub enum Bsdf {
     RoughConductor(RoughConductor),
     Wave(Wave),
     Glint(Glint),
+    Dielectric(Dielectric),
+    ThinDielectric(ThinDielectric),
+    RoughDielectric(RoughDielectric),
+    Plastic(Plastic),
+    RoughPlastic(RoughPlastic),
+    Mask(Mask),
 }
 
 /// A BSDF and whether it reflects from both sides (Mitsuba's `twosided`
@@ -142,6 +186,12 @@ impl Bsdf {
                 SurfaceOptics::Geometric => Prepared::Glint(w.as_glint().prepare(ctx)?),
             },
             Bsdf::Glint(g) => Prepared::Glint(g.prepare(ctx)?),
+            Bsdf::Dielectric(d) => Prepared::Dielectric(d.prepare(ctx)),
+            Bsdf::ThinDielectric(d) => Prepared::ThinDielectric(d.prepare(ctx)),
+            Bsdf::RoughDielectric(d) => Prepared::RoughDielectric(d.prepare(ctx)),
+            Bsdf::Plastic(p) => Prepared::Plastic(p.prepare(ctx)),
+            Bsdf::RoughPlastic(p) => Prepared::RoughPlastic(p.prepare(ctx)),
+            Bsdf::Mask(m) => Prepared::Mask(Box::new(m.prepare(ctx)?)),
         })
     }
 }
@@ -153,6 +203,12 @@ pub enum Prepared<'s> {
     RoughConductor(roughconductor::RoughConductorBsdf),
     Wave(wave::WaveBsdf<'s>),
     Glint(glint::GlintBsdf<'s>),
+    Dielectric(dielectric::DielectricBsdf),
+    ThinDielectric(thindielectric::ThinDielectricBsdf),
+    RoughDielectric(roughdielectric::RoughDielectricBsdf),
+    Plastic(plastic::PlasticBsdf),
+    RoughPlastic(roughplastic::RoughPlasticBsdf<'s>),
+    Mask(Box<mask::MaskBsdf<'s>>),
 }
 
 impl Prepared<'_> {
@@ -162,8 +218,30 @@ impl Prepared<'_> {
         match self {
             Prepared::Diffuse(_) => BsdfFlags::DIFFUSE,
             Prepared::Conductor(_) => BsdfFlags::DELTA,
-            _ => BsdfFlags::GLOSSY,
+            Prepared::Dielectric(_) | Prepared::ThinDielectric(_) => {
+                BsdfFlags::DELTA | BsdfFlags::TRANSMISSION
+            }
+            Prepared::RoughDielectric(_) => BsdfFlags::GLOSSY | BsdfFlags::TRANSMISSION,
+            Prepared::Plastic(_) => BsdfFlags::DELTA | BsdfFlags::DIFFUSE,
+            Prepared::RoughPlastic(_) => BsdfFlags::GLOSSY | BsdfFlags::DIFFUSE,
+            Prepared::Mask(m) => m.flags(),
+            Prepared::RoughConductor(_) | Prepared::Wave(_) | Prepared::Glint(_) => {
+                BsdfFlags::GLOSSY
+            }
         }
+    }
+
+    /// Whether it tells its two sides apart, and so is given ω_o from behind
+    /// too (z < 0) rather than black there or mirrored by `twosided`.
+    #[must_use]
+    pub fn both_sides(&self) -> bool {
+        matches!(
+            self,
+            Prepared::Dielectric(_)
+                | Prepared::ThinDielectric(_)
+                | Prepared::RoughDielectric(_)
+                | Prepared::Mask(_)
+        )
     }
 
     /// f(ω_i, ω_o) per wavelength at texture coordinates `uv`.
@@ -174,11 +252,18 @@ impl Prepared<'_> {
             Prepared::RoughConductor(r) => r.eval(wi, wo),
             Prepared::Wave(w) => w.eval(wi, wo, uv, lobe)?,
             Prepared::Glint(g) => g.eval(wi, wo, uv, lobe),
+            Prepared::Dielectric(d) => d.eval(),
+            Prepared::ThinDielectric(d) => d.eval(),
+            Prepared::RoughDielectric(d) => d.eval(wi, wo),
+            Prepared::Plastic(p) => p.eval(wi, wo),
+            Prepared::RoughPlastic(p) => p.eval(wi, wo),
+            Prepared::Mask(m) => m.eval(wi, wo, uv, lobe)?,
         })
     }
 
     /// ω_i drawn for ω_o from four uniform numbers (the first two choose a
-    /// kernel of a `wave` or `glint` surface, the last two a direction);
+    /// kernel of a `wave` or `glint` surface, the first a lobe of the others,
+    /// the last two a direction);
     /// None when the draw fails (below the horizon). `wave` and `glint`
     /// sample, and report, their kernels' Gaussian lobe.
     #[must_use]
@@ -189,6 +274,12 @@ impl Prepared<'_> {
             Prepared::RoughConductor(r) => r.sample(wo, [u[2], u[3]]),
             Prepared::Wave(w) => w.sample(wo, uv, u),
             Prepared::Glint(g) => g.sample(wo, uv, u),
+            Prepared::Dielectric(d) => d.sample(wo, u[0]),
+            Prepared::ThinDielectric(d) => d.sample(wo, u[0]),
+            Prepared::RoughDielectric(d) => d.sample(wo, u),
+            Prepared::Plastic(p) => p.sample(wo, u),
+            Prepared::RoughPlastic(p) => p.sample(wo, u),
+            Prepared::Mask(m) => m.sample(wo, uv, u),
         }
     }
 
@@ -197,10 +288,14 @@ impl Prepared<'_> {
     pub fn pdf(&self, wi: DVec3, wo: DVec3, uv: DVec2) -> f64 {
         match self {
             Prepared::Diffuse(d) => d.pdf(wi, wo),
-            Prepared::Conductor(_) => 0.0,
+            Prepared::Conductor(_) | Prepared::Dielectric(_) | Prepared::ThinDielectric(_) => 0.0,
             Prepared::RoughConductor(r) => r.pdf(wi, wo),
             Prepared::Wave(w) => w.pdf(wi, wo, uv),
             Prepared::Glint(g) => g.pdf(wi, wo, uv),
+            Prepared::RoughDielectric(d) => d.pdf(wi, wo),
+            Prepared::Plastic(p) => p.pdf(wi, wo),
+            Prepared::RoughPlastic(p) => p.pdf(wi, wo),
+            Prepared::Mask(m) => m.pdf(wi, wo, uv),
         }
     }
 }

@@ -85,8 +85,7 @@ impl Direct {
                 };
                 let wi = sh.frame.to_local(ds.wi);
                 let pdf = ds.pdf / n_other;
-                if ds.wi.dot(sh.ng) <= 0.0
-                    || wi.z <= 0.0
+                if !sh.admits(ds.wi, wi)
                     || pdf.is_nan()
                     || pdf <= 0.0
                     || ds.radiance.is_black()
@@ -99,7 +98,7 @@ impl Direct {
                 let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Kernels)?;
                 let bsdf_pdf = sh.bsdf.pdf(wi, sh.wo, sh.uv);
                 let w = power_heuristic(pdf * frac_e, bsdf_pdf * frac_b) / ne;
-                other += f * ds.radiance * (wi.z * w / pdf);
+                other += f * ds.radiance * (wi.z.abs() * w / pdf);
             }
         }
         for _ in 0..self.bsdf_samples {
@@ -108,7 +107,7 @@ impl Direct {
                 continue;
             };
             let wi = sh.frame.to_world(bs.wi);
-            if wi.dot(sh.ng) <= 0.0 {
+            if !sh.admits(wi, bs.wi) {
                 continue;
             }
             let next = ps.spawn(p, sh.ng, wi);

@@ -14,6 +14,14 @@
 //! vertex it is component 1, [`super::point`]), then a BSDF sample to go on.
 //! Russian roulette after `rr_depth` vertices continues with probability
 //! min(max_λ throughput, 0.95), as Mitsuba's.
+//!
+//! A sampled direction goes on to either side: reflected, or transmitted
+//! (refracted by a dielectric, or straight through a mask's or a thin
+//! pane's null lobe, which counts as a vertex as in Mitsuba) where the BSDF
+//! transmits and the geometric normal agrees ([`Shading::admits`]); emitter
+//! samples likewise.
+//!
+//! [`Shading::admits`]: crate::prepared::Shading::admits
 
 use crate::bsdf::Lobe;
 use crate::error::Result;
@@ -104,12 +112,12 @@ impl Path {
                             continue;
                         };
                         let wi = sh.frame.to_local(ds.wi);
-                        if ds.wi.dot(sh.ng) <= 0.0 || wi.z <= 0.0 {
+                        if !sh.admits(ds.wi, wi) {
                             continue;
                         }
                         if ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
                             let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Kernels)?;
-                            point += beta * f * ds.radiance * wi.z;
+                            point += beta * f * ds.radiance * wi.z.abs();
                         }
                     }
                 }
@@ -120,15 +128,14 @@ impl Path {
                     if let Some(ds) = ps.emitters[ps.other[pick]].sample_direction(p, u) {
                         let wi = sh.frame.to_local(ds.wi);
                         let pdf = ds.pdf / n_other;
-                        if ds.wi.dot(sh.ng) > 0.0
-                            && wi.z > 0.0
+                        if sh.admits(ds.wi, wi)
                             && pdf > 0.0
                             && !ds.radiance.is_black()
                             && ps.unoccluded(p, sh.ng, ds.wi, ds.distance)
                         {
                             let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Kernels)?;
                             let w = power_heuristic(pdf, sh.bsdf.pdf(wi, sh.wo, sh.uv));
-                            other += beta * f * ds.radiance * (wi.z * w / pdf);
+                            other += beta * f * ds.radiance * (wi.z.abs() * w / pdf);
                         }
                     }
                 }
@@ -139,7 +146,7 @@ impl Path {
                 break;
             };
             let wi = sh.frame.to_world(bs.wi);
-            if wi.dot(sh.ng) <= 0.0 {
+            if !sh.admits(wi, bs.wi) {
                 break;
             }
             beta *= bs.weight();

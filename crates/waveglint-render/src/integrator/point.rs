@@ -35,15 +35,12 @@ pub(crate) fn point_direct(
         let Some(ds) = ps.emitters[i].sample_direction(sh.hit.p, [0.5, 0.5]) else {
             continue;
         };
-        if ds.wi.dot(sh.ng) <= 0.0 {
-            continue;
-        }
         let wi = sh.frame.to_local(ds.wi);
-        if wi.z <= 0.0 || !ps.unoccluded(sh.hit.p, sh.ng, ds.wi, ds.distance) {
+        if !sh.admits(ds.wi, wi) || !ps.unoccluded(sh.hit.p, sh.ng, ds.wi, ds.distance) {
             continue;
         }
         let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Full)?;
-        sum += f * ds.radiance * wi.z;
+        sum += f * ds.radiance * wi.z.abs();
     }
     Ok(sum)
 }

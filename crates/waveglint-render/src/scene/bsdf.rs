@@ -8,14 +8,16 @@ use glam::DVec3;
 use waveglint::optics::{Metal, Model};
 use waveglint::wave::{GaborKernel, WaveSettings};
 
+use crate::bsdf::ior::named_ior;
 use crate::bsdf::{
-    Bsdf, Conductor, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Material, Microfacet,
-    Microgeometry, RoughConductor, Wave,
+    Bsdf, Conductor, ConductorFresnel, Dielectric, Diffuse, Distribution, Glint, Ior, Mask,
+    Material, Microfacet, Microgeometry, Plastic, RoughConductor, RoughDielectric, RoughPlastic,
+    ThinDielectric, Wave,
 };
 use crate::error::Result;
 use crate::scene::heightfield;
 use crate::scene::load::{positive, Builder, Key};
-use crate::scene::xml::{Element, Spectrum};
+use crate::scene::xml::{Element, Spectrum, Value};
 
 impl Builder {
     /// The index of the material that `e` (a `bsdf`) describes, built once
@@ -25,7 +27,15 @@ impl Builder {
         if let Some(&i) = self.material_of.get(&key) {
             return Ok(i);
         }
-        let material = if e.plugin == "twosided" {
+        let material = self.material_value(e)?;
+        self.materials.push(material);
+        self.material_of.insert(key, self.materials.len() - 1);
+        Ok(self.materials.len() - 1)
+    }
+
+    /// The material `e` (a `bsdf`, maybe `twosided`) describes.
+    fn material_value(&mut self, e: &Arc<Element>) -> Result<Material> {
+        Ok(if e.plugin == "twosided" {
             e.check_known(&[])?;
             let mut inner = e.children_tagged("bsdf");
             let (Some(b), None) = (inner.next(), inner.next()) else {
@@ -40,10 +50,7 @@ impl Builder {
                 bsdf: self.bsdf(e)?,
                 two_sided: false,
             }
-        };
-        self.materials.push(material);
-        self.material_of.insert(key, self.materials.len() - 1);
-        Ok(self.materials.len() - 1)
+        })
     }
 
     fn bsdf(&mut self, e: &Arc<Element>) -> Result<Bsdf> {
@@ -145,10 +152,81 @@ impl Builder {
                     lobe_model: Model::Rohs,
                 })
             }
-            "twosided" => return Err(e.error("twosided cannot nest inside another bsdf")),
+            "dielectric" | "thindielectric" => {
+                e.check_known(&DIELECTRIC)?;
+                let eta = relative_ior(e, "bk7", false)?;
+                let specular_reflectance = colour(e, "specular_reflectance", 1.0)?;
+                let specular_transmittance = colour(e, "specular_transmittance", 1.0)?;
+                if e.plugin == "dielectric" {
+                    Bsdf::Dielectric(Dielectric {
+                        eta,
+                        specular_reflectance,
+                        specular_transmittance,
+                    })
+                } else {
+                    Bsdf::ThinDielectric(ThinDielectric {
+                        eta,
+                        specular_reflectance,
+                        specular_transmittance,
+                    })
+                }
+            }
+            "roughdielectric" => {
+                e.check_known(&[&DIELECTRIC[..], &MICROFACET[..]].concat())?;
+                Bsdf::RoughDielectric(RoughDielectric {
+                    microfacet: microfacet(e)?,
+                    eta: relative_ior(e, "bk7", true)?,
+                    specular_reflectance: colour(e, "specular_reflectance", 1.0)?,
+                    specular_transmittance: colour(e, "specular_transmittance", 1.0)?,
+                })
+            }
+            "plastic" => {
+                e.check_known(&PLASTIC)?;
+                Bsdf::Plastic(Plastic {
+                    diffuse_reflectance: colour(e, "diffuse_reflectance", 0.5)?,
+                    specular_reflectance: colour(e, "specular_reflectance", 1.0)?,
+                    eta: relative_ior(e, "polypropylene", false)?,
+                    nonlinear: e.boolean_or("nonlinear", false)?,
+                })
+            }
+            "roughplastic" => {
+                e.check_known(&[&PLASTIC[..], &MICROFACET[..]].concat())?;
+                let m = microfacet(e)?;
+                if m.alpha_u != m.alpha_v {
+                    return Err(e.error(
+                        "roughplastic is isotropic (as in Mitsuba): give \"alpha\", not alpha_u and alpha_v that differ",
+                    ));
+                }
+                Bsdf::RoughPlastic(RoughPlastic::new(
+                    m,
+                    colour(e, "diffuse_reflectance", 0.5)?,
+                    colour(e, "specular_reflectance", 1.0)?,
+                    relative_ior(e, "polypropylene", true)?,
+                    e.boolean_or("nonlinear", false)?,
+                ))
+            }
+            "mask" => {
+                e.check_known(&["opacity"])?;
+                let opacity = e.float_or("opacity", 0.5)?;
+                if !(0.0..=1.0).contains(&opacity) {
+                    return Err(e.error(format!("opacity = {opacity} is not within 0 to 1")));
+                }
+                if let Some(c) = e.children.iter().find(|c| c.tag != "bsdf") {
+                    return Err(c.error("is not allowed inside a mask; it takes one nested bsdf"));
+                }
+                let mut inner = e.children_tagged("bsdf");
+                let (Some(b), None) = (inner.next(), inner.next()) else {
+                    return Err(e.error("needs exactly one nested bsdf"));
+                };
+                Bsdf::Mask(Mask {
+                    opacity,
+                    nested: Box::new(self.material_value(b)?),
+                })
+            }
+            "twosided" => return Err(e.error("twosided cannot nest inside another bsdf (except mask)")),
             other => {
                 return Err(e.error(format!(
-                    "unknown bsdf type \"{other}\"; expected diffuse, conductor, roughconductor, wave, glint or twosided"
+                    "unknown bsdf type \"{other}\"; expected diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, mask, wave, glint or twosided"
                 )))
             }
         })
@@ -202,6 +280,71 @@ impl Builder {
             uv_scale: positive(e, "uv_scale", e.float_or("uv_scale", 10_000.0)?)?,
         })
     }
+}
+
+/// The parameters of `dielectric` and `thindielectric`.
+const DIELECTRIC: [&str; 4] = [
+    "int_ior",
+    "ext_ior",
+    "specular_reflectance",
+    "specular_transmittance",
+];
+/// The parameters of `plastic`.
+const PLASTIC: [&str; 5] = [
+    "diffuse_reflectance",
+    "specular_reflectance",
+    "int_ior",
+    "ext_ior",
+    "nonlinear",
+];
+/// The microfacet parameters of the rough BSDFs.
+const MICROFACET: [&str; 5] = ["distribution", "alpha", "alpha_u", "alpha_v", "sample_visible"];
+
+/// A microfacet distribution from `distribution` (beckmann), `alpha` (0.1)
+/// and `alpha_u`, `alpha_v` (alpha); `sample_visible` is accepted and must
+/// be a boolean.
+fn microfacet(e: &Element) -> Result<Microfacet> {
+    let distribution = match e.string_or("distribution", "beckmann")? {
+        "beckmann" => Distribution::Beckmann,
+        "ggx" => Distribution::Ggx,
+        other => {
+            return Err(e.error(format!(
+                "unknown distribution \"{other}\"; expected beckmann or ggx"
+            )))
+        }
+    };
+    e.boolean_or("sample_visible", true)?;
+    let alpha = e.float_or("alpha", 0.1)?;
+    Ok(Microfacet {
+        distribution,
+        alpha_u: positive(e, "alpha_u", e.float_or("alpha_u", alpha)?)?,
+        alpha_v: positive(e, "alpha_v", e.float_or("alpha_v", alpha)?)?,
+    })
+}
+
+/// An index of refraction: a number, or a name from Mitsuba's table
+/// ([`named_ior`]), or the named `default`.
+fn ior(e: &Element, name: &str, default: &str) -> Result<f64> {
+    let v = match e.property(name).map(|p| &p.value) {
+        Some(Value::String(s)) => named_ior(s).map_err(|m| e.error(format!("{name}: {m}")))?,
+        Some(_) => e.float(name)?.unwrap_or(f64::NAN),
+        None => named_ior(default).map_err(|m| e.error(m))?,
+    };
+    positive(e, name, v)
+}
+
+/// `int_ior / ext_ior` (ext_ior defaults to air); with `must_differ`, an
+/// error where they are equal (the rough BSDFs' microfacet refraction has
+/// no half vector then, as Mitsuba says).
+fn relative_ior(e: &Element, default_int: &str, must_differ: bool) -> Result<f64> {
+    let (int, ext) = (ior(e, "int_ior", default_int)?, ior(e, "ext_ior", "air")?);
+    if must_differ && int == ext {
+        return Err(e.error(format!(
+            "int_ior and ext_ior are both {int}; {} needs them to differ",
+            e.plugin
+        )));
+    }
+    Ok(int / ext)
 }
 
 /// A conductor's Fresnel term from `material` or `eta` and `k`.
