@@ -196,3 +196,105 @@ fn sphere_light_coloured_surfaces_hidden_emitters() {
         4,
     );
 }
+
+/// A floor, a diffuse sphere to be seen through the others, and `objects`,
+/// under the studio map and an area light, rendered by `path` of `depth`.
+fn glass_scene(depth: i64, light: &str, objects: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="{depth}"/></integrator>
+    {CAMERA}
+    <emitter type="envmap"><string name="filename" value="studio.exr"/><float name="scale" value="0.5"/>
+        <transform name="to_world"><rotate x="1" angle="90"/></transform></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.8"/><rotate x="1" angle="180"/><translate x="1" y="-1" z="3.5"/></transform>
+        <emitter type="area"><rgb name="radiance" value="{light}"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="0" y="2" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.7"/></bsdf>
+    </shape>
+    {objects}
+</scene>"#
+    )
+}
+
+#[test]
+fn glass_and_rough_glass_spheres_path() {
+    let xml = glass_scene(
+        8,
+        "6, 5, 4",
+        r#"<shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="dielectric"/></shape>
+        <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.25"/>
+                <string name="int_ior" value="water"/></bsdf></shape>"#,
+    );
+    compare("dielectric and roughdielectric spheres, path", &xml, 64, 64, 4);
+}
+
+#[test]
+fn thin_pane_and_masks_path() {
+    let xml = glass_scene(
+        8,
+        "6, 5, 4",
+        r#"<shape type="rectangle">
+            <transform name="to_world"><scale x="0.8" y="0.6"/><rotate x="1" angle="90"/><translate x="-0.9" y="0" z="0.7"/></transform>
+            <bsdf type="thindielectric"><float name="int_ior" value="1.7"/></bsdf></shape>
+        <shape type="rectangle">
+            <transform name="to_world"><scale x="0.8" y="0.6"/><rotate x="1" angle="90"/><translate x="0.9" y="0" z="0.7"/></transform>
+            <bsdf type="mask"><float name="opacity" value="0.4"/>
+                <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf></bsdf></bsdf></shape>
+        <shape type="sphere"><point name="center" x="0" y="-1.2" z="0.35"/><float name="radius" value="0.35"/>
+            <bsdf type="mask"><bsdf type="roughconductor"><float name="alpha" value="0.3"/></bsdf></bsdf></shape>"#,
+    );
+    compare("thindielectric pane, masks, path", &xml, 64, 64, 4);
+}
+
+#[test]
+fn plastic_and_roughplastic_spheres_path() {
+    let xml = glass_scene(
+        6,
+        "6",
+        r#"<shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.2, 0.4, 0.8"/></bsdf></shape>
+        <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="roughplastic"><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/>
+                <rgb name="diffuse_reflectance" value="0.6"/><boolean name="nonlinear" value="true"/></bsdf></shape>
+        <shape type="sphere"><point name="center" x="0" y="-1.2" z="0.35"/><float name="radius" value="0.35"/>
+            <bsdf type="roughplastic"><float name="int_ior" value="1.8"/></bsdf></shape>"#,
+    );
+    compare("plastic and roughplastic spheres, path", &xml, 64, 64, 4);
+}
+
+#[test]
+fn point_light_through_rough_glass_and_on_plastic_direct() {
+    let xml = format!(
+        r#"<scene version="3.0.0">
+    <integrator type="direct"/>
+    {CAMERA}
+    <emitter type="point"><point name="position" x="1" y="-3" z="4"/><rgb name="intensity" value="30"/></emitter>
+    <emitter type="point"><point name="position" x="0" y="3" z="1.5"/><rgb name="intensity" value="10"/></emitter>
+    <emitter type="constant"><rgb name="radiance" value="0.3"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+    </shape>
+    <shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="roughdielectric"><float name="alpha" value="0.3"/></bsdf></shape>
+    <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.7, 0.5, 0.2"/></bsdf></shape>
+</scene>"#
+    );
+    compare(
+        "point lights through roughdielectric, on roughplastic, direct",
+        &xml,
+        64,
+        16,
+        4,
+    );
+}

@@ -12,8 +12,8 @@ use waveglint::optics::Model;
 use waveglint::wave::WaveSettings;
 use waveglint::Heightfield;
 use waveglint_render::bsdf::{
-    Bsdf, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Lobe, Microfacet, Microgeometry,
-    PrepareContext, RoughConductor, Wave,
+    Bsdf, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Lobe, Mask, Material, Microfacet,
+    Microgeometry, Plastic, PrepareContext, RoughConductor, RoughDielectric, RoughPlastic, Wave,
 };
 use waveglint_render::emitter::envmap::LatLong;
 use waveglint_render::emitter::studio::studio;
@@ -304,6 +304,197 @@ fn area_emitters_sample_their_shapes() {
         assert!(
             (r.integral - 1.0).abs() < 5e-3 && r.outside == 0.0,
             "shape {k}: {r:?}"
+        );
+    }
+}
+
+/// χ²-tests a BSDF that may transmit and may have delta lobes, for ω_o =
+/// `wo` (either side) over the sphere: the smooth draws against pdf, their
+/// pdf and weight `f |cos θ_i| / pdf` against pdf() and eval() on the first
+/// 20 000, and the delta draws' share against `1 − ∫ pdf − lost`. Returns
+/// (∫ pdf, the delta draws' share).
+fn check_transmitting(name: &str, bsdf: &Bsdf, wo: DVec3, samples: usize) -> (f64, f64) {
+    let wl = Wavelengths::Single(0.5);
+    let up = Upsampler::new(&wl);
+    let ctx = PrepareContext {
+        wavelengths: &wl,
+        upsampler: &up,
+        optics: SurfaceOptics::Wave,
+        surfaces: &[],
+    };
+    let p = bsdf.prepare(&ctx).unwrap();
+    let uv = DVec2::new(0.37, 0.61);
+    let mut rng = common::chi2::SplitMix(7);
+    let n = 20_000;
+    let mut delta = 0usize;
+    for _ in 0..n {
+        let u = [rng.next(), rng.next(), rng.next(), rng.next()];
+        let Some(s) = p.sample(wo, uv, u) else {
+            continue;
+        };
+        assert!(s.weight().is_finite(), "{name}: weight {:?}", s.weight());
+        assert_eq!(
+            s.is_transmission(),
+            s.wi.z * wo.z < 0.0,
+            "{name}: flags {:?} for ω_i {}",
+            s.flags,
+            s.wi
+        );
+        if s.is_delta() {
+            delta += 1;
+            continue;
+        }
+        let pdf = p.pdf(s.wi, wo, uv);
+        assert!(
+            (s.pdf - pdf).abs() <= 1e-9 * pdf,
+            "{name}: sample pdf {} vs pdf {pdf}",
+            s.pdf
+        );
+        let f = p.eval(s.wi, wo, uv, Lobe::Kernels).unwrap();
+        let want = f.get(0) * s.wi.z.abs() / pdf;
+        let got = s.weight().get(0);
+        assert!(
+            (got - want).abs() <= 1e-6 * want.max(1e-3),
+            "{name}: weight {got} vs f |cos|/pdf {want}"
+        );
+    }
+    let result = chi2(
+        Domain::Sphere { n: 24, sub: 40 },
+        samples,
+        17,
+        |u| p.sample(wo, uv, u).filter(|s| !s.is_delta()).map(|s| s.wi),
+        |wi| p.pdf(wi, wo, uv),
+    );
+    assert!(
+        result.p_value > P_MIN,
+        "{name}: χ² = {:.1} on {} dof, p = {:.2e}; worst bin {} observed {} expected {:.1}",
+        result.statistic,
+        result.dof,
+        result.p_value,
+        result.worst.0,
+        result.worst.1,
+        result.worst.2
+    );
+    (result.integral, delta as f64 / n as f64)
+}
+
+fn dir_below(x: f64, y: f64) -> DVec3 {
+    let d = dir(x, y);
+    DVec3::new(d.x, d.y, -d.z)
+}
+
+#[test]
+fn rough_dielectrics_sample_reflection_and_refraction_from_both_sides() {
+    for distribution in [Distribution::Ggx, Distribution::Beckmann] {
+        for (au, av, eta, wo) in [
+            (0.3, 0.3, 1.5, dir(0.0, 0.0)),
+            (0.2, 0.45, 1.33, dir(0.5, -0.3)),
+            (0.4, 0.4, 1.5, dir_below(0.3, 0.2)),
+            (0.5, 0.15, 2.4, dir_below(-0.8, 0.1)),
+        ] {
+            let b = Bsdf::RoughDielectric(RoughDielectric {
+                microfacet: Microfacet {
+                    distribution,
+                    alpha_u: au,
+                    alpha_v: av,
+                },
+                eta,
+                specular_reflectance: DVec3::ONE,
+                specular_transmittance: DVec3::ONE,
+            });
+            let name = format!("roughdielectric {distribution:?} α = ({au}, {av}), η = {eta}, ω_o = {wo}");
+            let (integral, delta) = check_transmitting(&name, &b, wo, 400_000);
+            assert_eq!(delta, 0.0, "{name}");
+            // Draws that land on the wrong side are lost: ∫ pdf ≤ 1.
+            assert!(integral <= 1.0 + 3e-3 && integral > 0.6, "{name}: ∫pdf = {integral}");
+        }
+    }
+}
+
+#[test]
+fn plastics_sample_their_coating_and_base() {
+    for (name, b, wo) in [
+        (
+            "plastic",
+            Bsdf::Plastic(Plastic {
+                diffuse_reflectance: DVec3::new(0.2, 0.5, 0.8),
+                specular_reflectance: DVec3::ONE,
+                eta: 1.49,
+                nonlinear: false,
+            }),
+            dir(0.6, 0.3),
+        ),
+        (
+            "roughplastic ggx",
+            Bsdf::RoughPlastic(RoughPlastic::new(
+                Microfacet {
+                    distribution: Distribution::Ggx,
+                    alpha_u: 0.3,
+                    alpha_v: 0.3,
+                },
+                DVec3::splat(0.5),
+                DVec3::ONE,
+                1.49,
+                true,
+            )),
+            dir(0.5, -0.2),
+        ),
+        (
+            "roughplastic beckmann",
+            Bsdf::RoughPlastic(RoughPlastic::new(
+                Microfacet {
+                    distribution: Distribution::Beckmann,
+                    alpha_u: 0.1,
+                    alpha_v: 0.1,
+                },
+                DVec3::splat(0.8),
+                DVec3::splat(0.5),
+                1.8,
+                false,
+            )),
+            dir(-0.2, 0.1),
+        ),
+    ] {
+        let (integral, delta) = check_transmitting(name, &b, wo, 400_000);
+        // The smooth coating's delta takes the rest; the rough coating's
+        // glossy lobe loses a little below the horizon.
+        if name == "plastic" {
+            assert!(delta > 0.01 && (integral + delta - 1.0).abs() < 5e-3, "{name}: ∫pdf {integral} + delta {delta}");
+        } else {
+            assert!(delta == 0.0 && integral > 0.95 && integral < 1.0 + 2e-3, "{name}: ∫pdf {integral}");
+        }
+    }
+}
+
+#[test]
+fn masks_sample_nested_lobes_and_pass_the_rest() {
+    let nested = |bsdf, two_sided| {
+        Box::new(Material {
+            bsdf,
+            two_sided,
+        })
+    };
+    let rough = Bsdf::RoughConductor(RoughConductor {
+        microfacet: Microfacet {
+            distribution: Distribution::Ggx,
+            alpha_u: 0.3,
+            alpha_v: 0.3,
+        },
+        fresnel: perfect(),
+    });
+    let diffuse = Bsdf::Diffuse(Diffuse {
+        reflectance: DVec3::splat(0.6),
+    });
+    for (name, m, wo, nested_share) in [
+        ("mask(roughconductor)", Mask { opacity: 0.3, nested: nested(rough, false) }, dir(0.4, 0.1), 0.3),
+        ("mask(twosided(diffuse)) from behind", Mask { opacity: 0.7, nested: nested(diffuse, true) }, dir_below(0.2, 0.5), 0.7),
+    ] {
+        let (integral, delta) = check_transmitting(name, &Bsdf::Mask(m), wo, 300_000);
+        let null = 1.0 - nested_share;
+        assert!((delta - null).abs() < 0.015, "{name}: null share {delta}, want {null}");
+        assert!(
+            integral <= nested_share + 3e-3 && integral > nested_share * 0.9 - 1e-9,
+            "{name}: ∫pdf = {integral}, want about {nested_share}"
         );
     }
 }

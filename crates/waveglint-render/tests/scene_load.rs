@@ -957,9 +957,9 @@ fn unknown_plugin_types() {
         &["<shape type=\"cube\">", "unknown shape type \"cube\""],
     );
     fails_at(
-        &scene(&rect(r#"<bsdf type="plastic"/>"#)),
-        "plastic",
-        &["<bsdf type=\"plastic\">", "unknown bsdf type \"plastic\""],
+        &scene(&rect(r#"<bsdf type="velvet"/>"#)),
+        "velvet",
+        &["<bsdf type=\"velvet\">", "unknown bsdf type \"velvet\""],
     );
     fails_at(
         &scene(r#"<emitter type="sunsky"/>"#),
@@ -1513,5 +1513,164 @@ fn bad_emitters_and_integrators_are_errors_at_their_line() {
         &scene("<integrator type=\"path\">\n<sampler type=\"independent\"/>\n</integrator>"),
         "<sampler",
         &["not allowed inside an integrator"],
+    );
+}
+
+/// The dielectric and plastic BSDFs with Mitsuba 3's defaults (values from
+/// its `ior.h` table: bk7 1.5046, polypropylene 1.49, air 1.000277, water
+/// 1.3330, diamond 2.419), given numbers and names, and `mask`.
+#[test]
+fn dielectrics_plastics_and_masks_take_mitsubas_defaults() {
+    let s = load(&scene(&[
+        rect(r#"<bsdf type="dielectric"/>"#),
+        rect(r#"<bsdf type="thindielectric"><string name="int_ior" value="Water"/><float name="ext_ior" value="1"/><rgb name="specular_transmittance" value="0.5, 0.6, 0.7"/></bsdf>"#),
+        rect(r#"<bsdf type="roughdielectric"><string name="int_ior" value="diamond"/><string name="ext_ior" value="water"/><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/></bsdf>"#),
+        rect(r#"<bsdf type="plastic"/>"#),
+        rect(r#"<bsdf type="roughplastic"><boolean name="nonlinear" value="true"/></bsdf>"#),
+        rect(r#"<bsdf type="mask"><bsdf type="twosided"><bsdf type="diffuse"/></bsdf></bsdf>"#),
+    ]
+    .join("\n")));
+    let m = |i| &material(&s, i).bsdf;
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    match m(0) {
+        Bsdf::Dielectric(d) => {
+            assert!(close(d.eta, 1.5046 / 1.000277), "{}", d.eta);
+            assert_eq!(d.specular_reflectance, DVec3::ONE);
+            assert_eq!(d.specular_transmittance, DVec3::ONE);
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(1) {
+        Bsdf::ThinDielectric(d) => {
+            assert!(close(d.eta, 1.3330), "{}", d.eta);
+            assert_eq!(d.specular_transmittance, DVec3::new(0.5, 0.6, 0.7));
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(2) {
+        Bsdf::RoughDielectric(d) => {
+            assert!(close(d.eta, 2.419 / 1.3330), "{}", d.eta);
+            assert_eq!(d.microfacet.distribution, Distribution::Ggx);
+            assert_eq!((d.microfacet.alpha_u, d.microfacet.alpha_v), (0.3, 0.3));
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(3) {
+        Bsdf::Plastic(p) => {
+            assert!(close(p.eta, 1.49 / 1.000277), "{}", p.eta);
+            assert_eq!(p.diffuse_reflectance, DVec3::splat(0.5));
+            assert_eq!(p.specular_reflectance, DVec3::ONE);
+            assert!(!p.nonlinear);
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(4) {
+        Bsdf::RoughPlastic(p) => {
+            assert!(close(p.eta, 1.49 / 1.000277), "{}", p.eta);
+            assert_eq!(p.microfacet.distribution, Distribution::Beckmann);
+            assert_eq!(p.microfacet.alpha_u, 0.1);
+            assert!(p.nonlinear);
+        }
+        other => panic!("{other:?}"),
+    }
+    match m(5) {
+        Bsdf::Mask(k) => {
+            assert_eq!(k.opacity, 0.5);
+            assert!(k.nested.two_sided);
+            assert!(matches!(k.nested.bsdf, Bsdf::Diffuse(_)));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// An rgb η, κ on a conductor: grey is the number itself; coloured is kept
+/// as its colours.
+#[test]
+fn conductors_take_rgb_eta_and_k() {
+    let s = load(&scene(&[
+        rect(r#"<bsdf type="conductor"><rgb name="eta" value="0.3"/><rgb name="k" value="2.5"/></bsdf>"#),
+        rect(r#"<bsdf type="roughconductor"><rgb name="eta" value="0.2, 0.9, 1.1"/><rgb name="k" value="3.9, 2.4, 2.2"/></bsdf>"#),
+        rect(r#"<bsdf type="conductor"><rgb name="eta" value="0.2, 0.9, 1.1"/><float name="k" value="2"/></bsdf>"#),
+    ]
+    .join("\n")));
+    match &material(&s, 0).bsdf {
+        Bsdf::Conductor(c) => assert_eq!(
+            c.fresnel.ior,
+            Ior::Given {
+                eta: Spectrum::Constant(0.3),
+                k: Spectrum::Constant(2.5)
+            }
+        ),
+        other => panic!("{other:?}"),
+    }
+    match &material(&s, 1).bsdf {
+        Bsdf::RoughConductor(c) => assert_eq!(
+            c.fresnel.ior,
+            Ior::Rgb {
+                eta: DVec3::new(0.2, 0.9, 1.1),
+                k: DVec3::new(3.9, 2.4, 2.2)
+            }
+        ),
+        other => panic!("{other:?}"),
+    }
+    match &material(&s, 2).bsdf {
+        Bsdf::Conductor(c) => assert_eq!(
+            c.fresnel.ior,
+            Ior::Rgb {
+                eta: DVec3::new(0.2, 0.9, 1.1),
+                k: DVec3::splat(2.0)
+            }
+        ),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn dielectric_and_mask_errors_name_the_element() {
+    let one = |bsdf: &str| scene(&rect(bsdf));
+    fails_at(
+        &one("<bsdf type=\"dielectric\">\n<string name=\"int_ior\" value=\"glas\"/>\n</bsdf>"),
+        "type=\"dielectric\"",
+        &["int_ior", "unknown IOR \"glas\"", "bk7", "diamond"],
+    );
+    fails_at(
+        &one("<bsdf type=\"plastic\">\n<float name=\"int_ior\" value=\"0\"/>\n</bsdf>"),
+        "type=\"plastic\"",
+        &["int_ior = 0 is not a positive number"],
+    );
+    fails_at(
+        &one("<bsdf type=\"thindielectric\">\n<float name=\"ext_ior\" value=\"-1.2\"/>\n</bsdf>"),
+        "type=\"thindielectric\"",
+        &["ext_ior = -1.2 is not a positive number"],
+    );
+    fails_at(
+        &one("<bsdf type=\"roughdielectric\">\n<float name=\"int_ior\" value=\"1.000277\"/>\n</bsdf>"),
+        "type=\"roughdielectric\"",
+        &["int_ior and ext_ior", "differ"],
+    );
+    fails_at(
+        &one("<bsdf type=\"mask\">\n<float name=\"opacity\" value=\"0.3\"/>\n</bsdf>"),
+        "type=\"mask\"",
+        &["needs exactly one nested bsdf"],
+    );
+    fails_at(
+        &one("<bsdf type=\"mask\">\n<float name=\"opacity\" value=\"1.5\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>"),
+        "type=\"mask\"",
+        &["opacity = 1.5 is not within 0 to 1"],
+    );
+    fails_at(
+        &one("<bsdf type=\"roughplastic\">\n<float name=\"alpha_u\" value=\"0.1\"/>\n<float name=\"alpha_v\" value=\"0.3\"/>\n</bsdf>"),
+        "type=\"roughplastic\"",
+        &["isotropic"],
+    );
+    fails_at(
+        &one("<bsdf type=\"dielectric\">\n<float name=\"intior\" value=\"1.5\"/>\n</bsdf>"),
+        "intior",
+        &["unknown parameter \"intior\"", "int_ior"],
+    );
+    fails_at(
+        &one("<bsdf type=\"conductor\">\n<rgb name=\"eta\" value=\"0.2, 0.3, 0.4\"/>\n<spectrum name=\"k\" value=\"400:2, 700:3\"/>\n</bsdf>"),
+        "type=\"conductor\"",
+        &["both as rgb", "both as spectra"],
     );
 }

@@ -3,7 +3,7 @@
 //! | parameter            | type             | default | meaning                                           |
 //! |----------------------|------------------|---------|---------------------------------------------------|
 //! | material             | string           | none    | Al, Ag, Au, Cu, Fe (published tables) or none (F = 1) |
-//! | eta, k               | float, spectrum  | —       | complex IOR η + iκ instead of `material`          |
+//! | eta, k               | float, spectrum, rgb | —   | complex IOR η + iκ instead of `material` (an rgb: [`Ior::Rgb`]) |
 //! | specular_reflectance | rgb, float       | 1       | a factor on F                                     |
 //!
 //! Its BRDF is a Dirac delta: it has no value for a given pair of
@@ -12,6 +12,9 @@
 //! other light through it by sampling its mirror direction.
 
 use glam::DVec3;
+
+#[cfg(doc)]
+use super::Ior;
 
 use super::{BsdfFlags, BsdfSample, FresnelSpectrum, PrepareContext};
 use crate::bsdf::fresnel::ConductorFresnel;

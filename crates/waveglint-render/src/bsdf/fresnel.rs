@@ -17,6 +17,16 @@ pub enum Ior {
     Metal(Metal),
     /// Given η and κ, each a constant or a spectrum in nm.
     Given { eta: Spectrum, k: Spectrum },
+    /// Given η and κ as RGB colours (not both grey: a grey one is
+    /// [`Ior::Given`] with that constant). Each becomes the spectrum of an
+    /// unbounded colour, `2 max(rgb) · s(λ)` with s the smooth spectrum
+    /// fitted to `rgb / (2 max)`, the upsampling of an emitter's colour
+    /// ([`Upsampler::illuminant`]; η and κ are not reflectances and exceed
+    /// 1): a spectrum whose colour is the given rgb. Mitsuba's RGB variants
+    /// instead evaluate the Fresnel equations once per channel with that
+    /// channel's η + iκ, so a coloured IOR renders differently there, by
+    /// design (F is not linear in η and κ); a grey one renders the same.
+    Rgb { eta: DVec3, k: DVec3 },
 }
 
 /// A conductor's Fresnel term times `specular_reflectance`.
@@ -27,11 +37,13 @@ pub struct ConductorFresnel {
 }
 
 impl ConductorFresnel {
-    /// The complex IOR at λ (µm), or None for a perfect mirror.
+    /// The complex IOR at λ (µm), or None for a perfect mirror (and for an
+    /// [`Ior::Rgb`], which only has values at a render's wavelengths: see
+    /// [`ConductorFresnel::prepare`]).
     #[must_use]
     pub fn ior_at(&self, wavelength: f64) -> Option<Complex64> {
         match &self.ior {
-            Ior::Perfect => None,
+            Ior::Perfect | Ior::Rgb { .. } => None,
             Ior::Metal(m) => Some(m.ior(wavelength)),
             Ior::Given { eta, k } => {
                 let nm = wavelength * 1000.0;
@@ -47,6 +59,12 @@ impl ConductorFresnel {
         let mut ior = [None; MAX_WAVELENGTHS];
         for (slot, &l) in ior.iter_mut().zip(wavelengths.values()) {
             *slot = self.ior_at(l);
+        }
+        if let Ior::Rgb { eta, k } = &self.ior {
+            let (eta, k) = (up.illuminant(*eta), up.illuminant(*k));
+            for (j, slot) in ior.iter_mut().take(wavelengths.len()).enumerate() {
+                *slot = Some(Complex64::new(eta.get(j), k.get(j)));
+            }
         }
         FresnelSpectrum {
             ior,

@@ -350,14 +350,11 @@ fn relative_ior(e: &Element, default_int: &str, must_differ: bool) -> Result<f64
 /// A conductor's Fresnel term from `material` or `eta` and `k`.
 fn fresnel(e: &Element, default_material: &str) -> Result<ConductorFresnel> {
     let specular_reflectance = colour(e, "specular_reflectance", 1.0)?;
-    let eta = e.spectrum("eta")?;
-    let k = e.spectrum("k")?;
+    let eta = ior_value(e, "eta")?;
+    let k = ior_value(e, "k")?;
     let ior = match (eta, k, e.string("material")?) {
-        (Some(eta), Some(k), None) => Ior::Given { eta, k },
-        (Some(eta), None, None) => Ior::Given {
-            eta,
-            k: Spectrum::Constant(0.0),
-        },
+        (Some(eta), Some(k), None) => given_ior(e, eta, k)?,
+        (Some(eta), None, None) => given_ior(e, eta, IorValue::Spectrum(Spectrum::Constant(0.0)))?,
         (None, None, material) => match material.unwrap_or(default_material) {
             "none" => Ior::Perfect,
             name => Ior::Metal(name.parse::<Metal>().map_err(|err| e.error(err))?),
@@ -368,6 +365,51 @@ fn fresnel(e: &Element, default_material: &str) -> Result<ConductorFresnel> {
     Ok(ConductorFresnel {
         ior,
         specular_reflectance,
+    })
+}
+
+/// A conductor's η or κ as written: a spectrum (or number), or a coloured rgb.
+enum IorValue {
+    Spectrum(Spectrum),
+    Rgb(DVec3),
+}
+
+/// `eta` or `k`: a `<spectrum>`, a number, or an `<rgb>` (a grey one is
+/// that number).
+fn ior_value(e: &Element, name: &str) -> Result<Option<IorValue>> {
+    match e.property(name).map(|p| &p.value) {
+        Some(Value::Rgb(c)) if c.x == c.y && c.y == c.z => {
+            Ok(Some(IorValue::Spectrum(Spectrum::Constant(c.x))))
+        }
+        Some(Value::Rgb(c)) => Ok(Some(IorValue::Rgb(*c))),
+        _ => Ok(e.spectrum(name)?.map(IorValue::Spectrum)),
+    }
+}
+
+/// η + iκ from the two values: spectra, or colours where either is one (a
+/// constant beside a colour is grey); a sampled spectrum beside a colour is
+/// an error.
+fn given_ior(e: &Element, eta: IorValue, k: IorValue) -> Result<Ior> {
+    let grey = |v: &IorValue| match v {
+        IorValue::Rgb(c) => Some(*c),
+        IorValue::Spectrum(Spectrum::Constant(c)) => Some(DVec3::splat(*c)),
+        IorValue::Spectrum(Spectrum::Samples(_)) => None,
+    };
+    Ok(match (eta, k) {
+        (IorValue::Spectrum(eta), IorValue::Spectrum(k)) => Ior::Given { eta, k },
+        (eta, k) => match (grey(&eta), grey(&k)) {
+            (Some(eta), Some(k)) => {
+                if !(eta.is_finite() && k.is_finite() && eta.min_element() > 0.0 && k.min_element() >= 0.0) {
+                    return Err(e.error(format!("eta = {eta} and k = {k} must be positive and non-negative")));
+                }
+                Ior::Rgb { eta, k }
+            }
+            _ => {
+                return Err(e.error(
+                    "give \"eta\" and \"k\" both as rgb (or numbers) or both as spectra",
+                ))
+            }
+        },
     })
 }
 
