@@ -234,7 +234,13 @@ fn glass_and_rough_glass_spheres_path() {
             <bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.25"/>
                 <string name="int_ior" value="water"/></bsdf></shape>"#,
     );
-    compare("dielectric and roughdielectric spheres, path", &xml, 64, 64, 4);
+    compare(
+        "dielectric and roughdielectric spheres, path",
+        &xml,
+        64,
+        64,
+        4,
+    );
 }
 
 #[test]
@@ -272,29 +278,118 @@ fn plastic_and_roughplastic_spheres_path() {
 }
 
 #[test]
-fn point_light_through_rough_glass_and_on_plastic_direct() {
+fn point_light_through_a_rough_pane_and_on_plastic_direct() {
     let xml = format!(
         r#"<scene version="3.0.0">
     <integrator type="direct"/>
     {CAMERA}
     <emitter type="point"><point name="position" x="1" y="-3" z="4"/><rgb name="intensity" value="30"/></emitter>
-    <emitter type="point"><point name="position" x="0" y="3" z="1.5"/><rgb name="intensity" value="10"/></emitter>
+    <emitter type="point"><point name="position" x="-1" y="2" z="1.2"/><rgb name="intensity" value="10"/></emitter>
     <emitter type="constant"><rgb name="radiance" value="0.3"/></emitter>
     <shape type="rectangle">
         <transform name="to_world"><scale value="4"/></transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
     </shape>
-    <shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
-        <bsdf type="roughdielectric"><float name="alpha" value="0.3"/></bsdf></shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale x="0.8" y="0.7"/><rotate x="1" angle="90"/><translate x="-0.9" y="0" z="0.8"/></transform>
+        <bsdf type="roughdielectric"><float name="alpha" value="0.6"/></bsdf></shape>
     <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
         <bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.7, 0.5, 0.2"/></bsdf></shape>
 </scene>"#
     );
     compare(
-        "point lights through roughdielectric, on roughplastic, direct",
+        "point lights through a roughdielectric pane, on roughplastic, direct",
         &xml,
         64,
-        16,
+        64,
         4,
     );
+}
+
+/// Conductor spheres under a white environment and an area light, with
+/// `eta` and `k` as written.
+fn conductor_scene(eta: &str, k: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    {CAMERA}
+    <emitter type="constant"><rgb name="radiance" value="0.6"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.8"/><rotate x="1" angle="180"/><translate x="1" y="-1" z="3.5"/></transform>
+        <emitter type="area"><rgb name="radiance" value="6"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+    </shape>
+    <shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="conductor">{eta}{k}</bsdf></shape>
+    <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="roughconductor"><float name="alpha" value="0.2"/>{eta}{k}</bsdf></shape>
+</scene>"#
+    )
+}
+
+#[test]
+fn conductors_with_grey_rgb_eta_and_k() {
+    let xml = conductor_scene(
+        r#"<rgb name="eta" value="0.4"/>"#,
+        r#"<rgb name="k" value="2.8, 2.8, 2.8"/>"#,
+    );
+    compare("conductors, grey rgb eta and k, path", &xml, 64, 64, 4);
+}
+
+/// A coloured η, κ (gold's at the sRGB primaries, roughly) becomes one
+/// spectrum here and three Fresnel evaluations in Mitsuba's RGB variant:
+/// the images differ by design, but only by F's curvature in η and κ
+/// between the channels' values — each channel's mean within 4% of
+/// Mitsuba's, and the same ordering of the channels (gold's R > G > B).
+#[test]
+fn conductors_with_coloured_rgb_eta_and_k_stay_near_mitsubas_rgb() {
+    if !mitsuba_available() {
+        return;
+    }
+    let xml = conductor_scene(
+        r#"<rgb name="eta" value="0.143, 0.374, 1.442"/>"#,
+        r#"<rgb name="k" value="3.983, 2.385, 1.603"/>"#,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("scene.xml");
+    std::fs::write(&file, &xml).unwrap();
+    let scene = Scene::load(&file, &[]).unwrap();
+    let spp = 32;
+    let ours = render(
+        &scene,
+        RenderSettings {
+            sample_count: Some(spp),
+            seed: 1,
+            ..RenderSettings::default()
+        },
+        None,
+        &|_| {},
+    )
+    .unwrap()
+    .rgb;
+    let theirs = mitsuba(&file, spp, 1);
+    // The two spheres' half of the frame (rows 10..40 of 48), per channel.
+    let mean = |img: &[[f32; 3]], c: usize| {
+        let rows = 10..40;
+        let n = (rows.len() * 64) as f64;
+        rows.flat_map(|y| (0..64).map(move |x| y * 64 + x))
+            .map(|i| f64::from(img[i][c]))
+            .sum::<f64>()
+            / n
+    };
+    let o: Vec<f64> = (0..3).map(|c| mean(&ours, c)).collect();
+    let m: Vec<f64> = (0..3).map(|c| mean(&theirs, c)).collect();
+    eprintln!("coloured eta, k: ours {o:?}, Mitsuba RGB {m:?}");
+    for c in 0..3 {
+        assert!(
+            (o[c] / m[c] - 1.0).abs() < 0.04,
+            "channel {c}: {} vs {}",
+            o[c],
+            m[c]
+        );
+    }
+    assert!(o[0] > o[1] && o[1] > o[2], "{o:?}");
 }

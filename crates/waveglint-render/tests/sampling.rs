@@ -402,11 +402,15 @@ fn rough_dielectrics_sample_reflection_and_refraction_from_both_sides() {
                 specular_reflectance: DVec3::ONE,
                 specular_transmittance: DVec3::ONE,
             });
-            let name = format!("roughdielectric {distribution:?} α = ({au}, {av}), η = {eta}, ω_o = {wo}");
+            let name =
+                format!("roughdielectric {distribution:?} α = ({au}, {av}), η = {eta}, ω_o = {wo}");
             let (integral, delta) = check_transmitting(&name, &b, wo, 400_000);
             assert_eq!(delta, 0.0, "{name}");
             // Draws that land on the wrong side are lost: ∫ pdf ≤ 1.
-            assert!(integral <= 1.0 + 3e-3 && integral > 0.6, "{name}: ∫pdf = {integral}");
+            assert!(
+                integral <= 1.0 + 3e-3 && integral > 0.6,
+                "{name}: ∫pdf = {integral}"
+            );
         }
     }
 }
@@ -459,21 +463,22 @@ fn plastics_sample_their_coating_and_base() {
         // The smooth coating's delta takes the rest; the rough coating's
         // glossy lobe loses a little below the horizon.
         if name == "plastic" {
-            assert!(delta > 0.01 && (integral + delta - 1.0).abs() < 5e-3, "{name}: ∫pdf {integral} + delta {delta}");
+            assert!(
+                delta > 0.01 && (integral + delta - 1.0).abs() < 5e-3,
+                "{name}: ∫pdf {integral} + delta {delta}"
+            );
         } else {
-            assert!(delta == 0.0 && integral > 0.95 && integral < 1.0 + 2e-3, "{name}: ∫pdf {integral}");
+            assert!(
+                delta == 0.0 && integral > 0.95 && integral < 1.0 + 2e-3,
+                "{name}: ∫pdf {integral}"
+            );
         }
     }
 }
 
 #[test]
 fn masks_sample_nested_lobes_and_pass_the_rest() {
-    let nested = |bsdf, two_sided| {
-        Box::new(Material {
-            bsdf,
-            two_sided,
-        })
-    };
+    let nested = |bsdf, two_sided| Box::new(Material { bsdf, two_sided });
     let rough = Bsdf::RoughConductor(RoughConductor {
         microfacet: Microfacet {
             distribution: Distribution::Ggx,
@@ -486,12 +491,31 @@ fn masks_sample_nested_lobes_and_pass_the_rest() {
         reflectance: DVec3::splat(0.6),
     });
     for (name, m, wo, nested_share) in [
-        ("mask(roughconductor)", Mask { opacity: 0.3, nested: nested(rough, false) }, dir(0.4, 0.1), 0.3),
-        ("mask(twosided(diffuse)) from behind", Mask { opacity: 0.7, nested: nested(diffuse, true) }, dir_below(0.2, 0.5), 0.7),
+        (
+            "mask(roughconductor)",
+            Mask {
+                opacity: 0.3,
+                nested: nested(rough, false),
+            },
+            dir(0.4, 0.1),
+            0.3,
+        ),
+        (
+            "mask(twosided(diffuse)) from behind",
+            Mask {
+                opacity: 0.7,
+                nested: nested(diffuse, true),
+            },
+            dir_below(0.2, 0.5),
+            0.7,
+        ),
     ] {
         let (integral, delta) = check_transmitting(name, &Bsdf::Mask(m), wo, 300_000);
         let null = 1.0 - nested_share;
-        assert!((delta - null).abs() < 0.015, "{name}: null share {delta}, want {null}");
+        assert!(
+            (delta - null).abs() < 0.015,
+            "{name}: null share {delta}, want {null}"
+        );
         assert!(
             integral <= nested_share + 3e-3 && integral > nested_share * 0.9 - 1e-9,
             "{name}: ∫pdf = {integral}, want about {nested_share}"

@@ -29,7 +29,11 @@ fn prepared(b: &Bsdf) -> Prepared<'_> {
 const UV: DVec2 = DVec2::new(0.5, 0.5);
 
 fn dir(theta: f64, phi: f64) -> DVec3 {
-    DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+    DVec3::new(
+        theta.sin() * phi.cos(),
+        theta.sin() * phi.sin(),
+        theta.cos(),
+    )
 }
 
 /// Mean sample weight over `n` stratified lobe choices, with the radiance
@@ -39,7 +43,9 @@ fn albedo(p: &Prepared, wo: DVec3, n: usize, undo: f64) -> (f64, f64) {
     let (mut sum, mut transmitted) = (0.0, 0usize);
     let mut state = 12345u64;
     let mut next = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     for i in 0..n {
@@ -68,7 +74,16 @@ fn smooth_dielectric_conserves_energy_and_follows_snell_and_fresnel() {
     let p = prepared(&b);
     // Normal incidence: F = ((η − 1)/(η + 1))² = 0.04, from outside and inside.
     for wo in [DVec3::Z, -DVec3::Z] {
-        let (a, t) = albedo(&p, wo, 100_000, if wo.z > 0.0 { eta * eta } else { 1.0 / (eta * eta) });
+        let (a, t) = albedo(
+            &p,
+            wo,
+            100_000,
+            if wo.z > 0.0 {
+                eta * eta
+            } else {
+                1.0 / (eta * eta)
+            },
+        );
         assert!((t - 0.96).abs() < 1e-3, "{wo}: transmitted share {t}");
         assert!((a - 1.0).abs() < 1e-6, "{wo}: albedo {a}");
     }
@@ -78,7 +93,10 @@ fn smooth_dielectric_conserves_energy_and_follows_snell_and_fresnel() {
     assert!(s.is_transmission() && s.wi.z < 0.0);
     let sin_t = (s.wi.x * s.wi.x + s.wi.y * s.wi.y).sqrt();
     assert!((sin_t - 0.7f64.sin() / eta).abs() < 1e-12, "{sin_t}");
-    assert!((s.wi.x / s.wi.y - wo.x / wo.y).abs() < 1e-12, "not in the plane of incidence");
+    assert!(
+        (s.wi.x / s.wi.y - wo.x / wo.y).abs() < 1e-12,
+        "not in the plane of incidence"
+    );
     assert!((s.weight().get(0) - 1.0 / (eta * eta)).abs() < 1e-6);
     // Beyond the critical angle from inside, everything reflects.
     let inside = -dir(0.8, 0.0); // sin 0.8 = 0.72 > 1/1.5
@@ -102,7 +120,11 @@ fn thin_pane_conserves_energy_from_both_sides() {
         assert!((a - 1.0).abs() < 1e-6, "{wo}: albedo {a}");
         if wo == DVec3::Z {
             // R = 2F/(1 + F) with F = 0.04.
-            assert!((1.0 - t - 0.08 / 1.04).abs() < 1e-3, "reflected share {}", 1.0 - t);
+            assert!(
+                (1.0 - t - 0.08 / 1.04).abs() < 1e-3,
+                "reflected share {}",
+                1.0 - t
+            );
         }
         // Straight through, unbent.
         let s = p.sample(wo, UV, [0.9999, 0.0, 0.0, 0.0]).unwrap();
@@ -129,9 +151,16 @@ fn rough_dielectric_nearly_conserves_energy() {
         });
         let p = prepared(&b);
         for wo in [dir(0.3, 0.0), -dir(0.3, 1.0)] {
-            let undo = if wo.z > 0.0 { eta * eta } else { 1.0 / (eta * eta) };
+            let undo = if wo.z > 0.0 {
+                eta * eta
+            } else {
+                1.0 / (eta * eta)
+            };
             let (a, t) = albedo(&p, wo, 200_000, undo);
-            assert!(a < 1.0 + 1e-3 && a > 0.98, "{distribution:?} {wo}: albedo {a}");
+            assert!(
+                a < 1.0 + 1e-3 && a > 0.98,
+                "{distribution:?} {wo}: albedo {a}"
+            );
             assert!(t > 0.9, "{distribution:?} {wo}: transmitted share {t}");
         }
     }
@@ -178,7 +207,10 @@ fn reciprocity() {
         }),
     });
     let f = |p: &Prepared, wi, wo| p.eval(wi, wo, UV, Lobe::Kernels).unwrap().get(0);
-    let pairs = [(dir(0.4, 0.3), dir(1.0, 2.5)), (dir(0.1, 1.0), dir(0.7, 1.1))];
+    let pairs = [
+        (dir(0.4, 0.3), dir(1.0, 2.5)),
+        (dir(0.1, 1.0), dir(0.7, 1.1)),
+    ];
     for b in [&rough, &plastic, &roughplastic, &mask] {
         let p = prepared(b);
         for (a, c) in pairs {
@@ -188,10 +220,16 @@ fn reciprocity() {
     }
     let p = prepared(&rough);
     // a outside (η = 1), c inside (η = 1.5), near the refracted direction.
-    for (a, c) in [(dir(0.4, 0.3), -dir(0.3, 0.5)), (dir(1.0, 2.0), -dir(0.5, 1.7))] {
+    for (a, c) in [
+        (dir(0.4, 0.3), -dir(0.3, 0.5)),
+        (dir(1.0, 2.0), -dir(0.5, 1.7)),
+    ] {
         let (x, y) = (f(&p, a, c), f(&p, c, a));
         // f(a ← c) with ω_o = c inside: / η_c²; with ω_o = a outside: / 1.
-        assert!(x > 0.0 && (x / (eta * eta) - y).abs() <= 1e-6 * y, "{x} vs {y}");
+        assert!(
+            x > 0.0 && (x / (eta * eta) - y).abs() <= 1e-6 * y,
+            "{x} vs {y}"
+        );
     }
 }
 
@@ -229,7 +267,11 @@ fn white_furnace_through_glass_pane_and_mask() {
         &|_| {},
     )
     .unwrap();
-    let grey: Vec<f64> = img.rgb.iter().map(|p| f64::from(p[0] + p[1] + p[2]) / 3.0).collect();
+    let grey: Vec<f64> = img
+        .rgb
+        .iter()
+        .map(|p| f64::from(p[0] + p[1] + p[2]) / 3.0)
+        .collect();
     let mean = grey.iter().sum::<f64>() / grey.len() as f64;
     let worst = grey.iter().map(|v| (v - 1.0).abs()).fold(0.0, f64::max);
     eprintln!("furnace: mean {mean}, worst pixel off by {worst}");

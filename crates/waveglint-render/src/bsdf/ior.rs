@@ -39,6 +39,9 @@ pub fn named_ior(name: &str) -> Result<f64, String> {
         .map(|&(_, v)| v)
         .ok_or_else(|| {
             let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
-            format!("unknown IOR \"{name}\"; expected a number or one of {}", names.join(", "))
+            format!(
+                "unknown IOR \"{name}\"; expected a number or one of {}",
+                names.join(", ")
+            )
         })
 }

@@ -85,11 +85,7 @@ impl Direct {
                 };
                 let wi = sh.frame.to_local(ds.wi);
                 let pdf = ds.pdf / n_other;
-                if !sh.admits(ds.wi, wi)
-                    || pdf.is_nan()
-                    || pdf <= 0.0
-                    || ds.radiance.is_black()
-                {
+                if !sh.admits(ds.wi, wi) || pdf.is_nan() || pdf <= 0.0 || ds.radiance.is_black() {
                     continue;
                 }
                 if !ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {

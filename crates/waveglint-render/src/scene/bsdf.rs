@@ -298,7 +298,13 @@ const PLASTIC: [&str; 5] = [
     "nonlinear",
 ];
 /// The microfacet parameters of the rough BSDFs.
-const MICROFACET: [&str; 5] = ["distribution", "alpha", "alpha_u", "alpha_v", "sample_visible"];
+const MICROFACET: [&str; 5] = [
+    "distribution",
+    "alpha",
+    "alpha_u",
+    "alpha_v",
+    "sample_visible",
+];
 
 /// A microfacet distribution from `distribution` (beckmann), `alpha` (0.1)
 /// and `alpha_u`, `alpha_v` (alpha); `sample_visible` is accepted and must
@@ -399,15 +405,21 @@ fn given_ior(e: &Element, eta: IorValue, k: IorValue) -> Result<Ior> {
         (IorValue::Spectrum(eta), IorValue::Spectrum(k)) => Ior::Given { eta, k },
         (eta, k) => match (grey(&eta), grey(&k)) {
             (Some(eta), Some(k)) => {
-                if !(eta.is_finite() && k.is_finite() && eta.min_element() > 0.0 && k.min_element() >= 0.0) {
-                    return Err(e.error(format!("eta = {eta} and k = {k} must be positive and non-negative")));
+                if !(eta.is_finite()
+                    && k.is_finite()
+                    && eta.min_element() > 0.0
+                    && k.min_element() >= 0.0)
+                {
+                    return Err(e.error(format!(
+                        "eta = {eta} and k = {k} must be positive and non-negative"
+                    )));
                 }
                 Ior::Rgb { eta, k }
             }
             _ => {
-                return Err(e.error(
-                    "give \"eta\" and \"k\" both as rgb (or numbers) or both as spectra",
-                ))
+                return Err(
+                    e.error("give \"eta\" and \"k\" both as rgb (or numbers) or both as spectra")
+                )
             }
         },
     })
