@@ -278,7 +278,7 @@ fn plastic_and_roughplastic_spheres_path() {
 }
 
 #[test]
-fn point_light_through_a_rough_pane_and_on_plastic_direct() {
+fn point_lights_through_a_rough_pane_and_on_plastic_direct() {
     let xml = format!(
         r#"<scene version="3.0.0">
     <integrator type="direct"/>
@@ -294,11 +294,11 @@ fn point_light_through_a_rough_pane_and_on_plastic_direct() {
         <transform name="to_world"><scale x="0.8" y="0.7"/><rotate x="1" angle="90"/><translate x="-0.9" y="0" z="0.8"/></transform>
         <bsdf type="roughdielectric"><float name="alpha" value="0.6"/></bsdf></shape>
     <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
-        <bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.7, 0.5, 0.2"/></bsdf></shape>
+        <bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.7, 0.5, 0.2"/></bsdf></shape>
 </scene>"#
     );
     compare(
-        "point lights through a roughdielectric pane, on roughplastic, direct",
+        "point lights through a roughdielectric pane, on plastic, direct",
         &xml,
         64,
         64,

@@ -94,7 +94,7 @@ impl MaskBsdf<'_> {
             if flipped {
                 s.wi = flip(s.wi);
             }
-            s.f = s.f * self.opacity;
+            s.f *= self.opacity;
             s.pdf *= self.opacity;
             return Some(s);
         }

@@ -91,7 +91,12 @@ impl PlasticBsdf {
     /// The probability of choosing the specular lobe, at F(θ_o) = `f`.
     fn specular_probability(&self, f: f64) -> f64 {
         let (s, d) = (f * self.share, (1.0 - f) * (1.0 - self.share));
-        s / (s + d)
+        // Both zero only where neither lobe carries light: either will do.
+        if s + d > 0.0 {
+            s / (s + d)
+        } else {
+            0.5
+        }
     }
 
     /// f_d(ω_i, ω_o) (the delta lobe has no value here).

@@ -24,7 +24,12 @@
 //!
 //! T is tabulated at 64 cosines and interpolated linearly, as Mitsuba
 //! does; both integrals are midpoint rules over the visible-normal
-//! sampler's unit square. A sample chooses the specular lobe with
+//! sampler's unit square, and R_int's over μ a midpoint rule too. Mitsuba
+//! 3 takes R_int as the mean of `2 μ R(μ)` at 64 evenly spaced μ *including
+//! both ends*, about (63/64) of the integral: its R_int is ≈ 1.5 % lower
+//! (0.575 against 0.583 for Beckmann α = 0.1, η = 1.49), so its diffuse
+//! part is ≈ 2 % darker than this one (1.3 % for GGX α = 0.3), measured by
+//! evaluating both at fixed directions. A sample chooses the specular lobe with
 //! probability `(1 − T(θ_o)) s / ((1 − T) s + T (1 − s))` (s as for
 //! `plastic`), the cosine-weighted hemisphere otherwise; its density is the
 //! mixture of both.
@@ -176,7 +181,12 @@ impl RoughPlasticBsdf<'_> {
     fn specular_probability(&self, wo: DVec3) -> f64 {
         let t = self.params.transmittance(wo.z);
         let (s, d) = ((1.0 - t) * self.share, t * (1.0 - self.share));
-        s / (s + d)
+        // Both zero only where neither lobe carries light: either will do.
+        if s + d > 0.0 {
+            s / (s + d)
+        } else {
+            0.5
+        }
     }
 
     /// f(ω_i, ω_o) = f_spec + f_d per wavelength.

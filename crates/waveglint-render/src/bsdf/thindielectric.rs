@@ -58,7 +58,7 @@ impl ThinDielectricBsdf {
 
     /// The pane's reflectance `R = 2F/(1 + F)` at incidence cosine `cos`.
     #[must_use]
-    pub fn reflectance(&self, cos: f64) -> f64 {
+    pub fn pane_reflectance(&self, cos: f64) -> f64 {
         let f = dielectric_fresnel(cos.abs(), self.eta).r;
         2.0 * f / (1.0 + f)
     }
@@ -69,7 +69,7 @@ impl ThinDielectricBsdf {
         if wo.z == 0.0 {
             return None;
         }
-        let r = self.reflectance(wo.z);
+        let r = self.pane_reflectance(wo.z);
         if u < r {
             let wi = DVec3::new(-wo.x, -wo.y, wo.z);
             Some(BsdfSample {
