@@ -277,6 +277,11 @@ fn plastic_and_roughplastic_spheres_path() {
     compare("plastic and roughplastic spheres, path", &xml, 64, 64, 4);
 }
 
+/// Mitsuba's `direct` picks one of the three emitters per sample where this
+/// renderer evaluates every point light, so Mitsuba's noise here is
+/// heavier-tailed than the pooled estimate says: z_mean is −2.5 with its
+/// seeds 1 and 2, and its image mean moves by up to 0.7 % between seeds 3–6
+/// (0.999, 1.0075, 1.0055, 1.0013 of this renderer's at 128 spp).
 #[test]
 fn point_lights_through_a_rough_pane_and_on_plastic_direct() {
     let xml = format!(

@@ -278,3 +278,47 @@ fn white_furnace_through_glass_pane_and_mask() {
     assert!((mean - 1.0).abs() < 5e-3, "mean {mean}");
     assert!(worst < 0.25, "a pixel is off by {worst}");
 }
+
+/// A mask over a one-sided BSDF seen from behind shows only its null lobe:
+/// −ω_o with weight 1 in a share 1 − α of the draws, nothing else.
+#[test]
+fn mask_over_a_one_sided_bsdf_from_behind_only_passes_light() {
+    let b = Bsdf::Mask(Mask {
+        opacity: 0.7,
+        nested: Box::new(Material {
+            bsdf: Bsdf::Plastic(Plastic {
+                diffuse_reflectance: DVec3::splat(0.5),
+                specular_reflectance: DVec3::ONE,
+                eta: 1.5,
+                nonlinear: false,
+            }),
+            two_sided: false,
+        }),
+    });
+    let p = prepared(&b);
+    let wo = -dir(0.5, 1.0);
+    let (mut null, n) = (0, 10_000);
+    for i in 0..n {
+        let u = [(i as f64 + 0.5) / n as f64, 0.3, 0.6, 0.2];
+        if let Some(s) = p.sample(wo, UV, u) {
+            assert!(s.is_delta() && s.is_transmission() && !s.is_refraction());
+            assert!((s.wi + wo).length() < 1e-15 && (s.weight().get(0) - 1.0).abs() < 1e-6);
+            null += 1;
+        }
+    }
+    assert_eq!(null, 3000);
+    let wi = -dir(0.3, 2.0);
+    assert_eq!(p.eval(wi, wo, UV, Lobe::Kernels).unwrap().get(0), 0.0);
+    assert_eq!(p.pdf(wi, wo, UV), 0.0);
+    // From the front the nested plastic shows, scaled by α.
+    let plastic = Bsdf::Plastic(Plastic {
+        diffuse_reflectance: DVec3::splat(0.5),
+        specular_reflectance: DVec3::ONE,
+        eta: 1.5,
+        nonlinear: false,
+    });
+    let nested = prepared(&plastic);
+    let (a, c) = (dir(0.3, 2.0), dir(0.5, 1.0));
+    let f = |p: &Prepared| p.eval(a, c, UV, Lobe::Kernels).unwrap().get(0);
+    assert!((f(&p) - 0.7 * f(&nested)).abs() < 1e-7 && f(&nested) > 0.0);
+}

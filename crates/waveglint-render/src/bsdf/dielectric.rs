@@ -50,6 +50,12 @@ pub struct DielectricBsdf {
 }
 
 impl DielectricBsdf {
+    /// int_ior / ext_ior.
+    #[must_use]
+    pub fn eta(&self) -> f64 {
+        self.eta
+    }
+
     /// Zero: delta lobes have no value at given directions.
     #[must_use]
     pub fn eval(&self) -> SampledSpectrum {

@@ -55,7 +55,17 @@ impl MaskBsdf<'_> {
     /// The nested BSDF's flags, with the null lobe's.
     #[must_use]
     pub fn flags(&self) -> BsdfFlags {
-        self.nested.flags() | BsdfFlags::DELTA | BsdfFlags::TRANSMISSION
+        self.nested.flags() | BsdfFlags::DELTA | BsdfFlags::TRANSMISSION | BsdfFlags::NULL
+    }
+
+    /// The nested BSDF's η_t/η_i from ω_o's side (the null lobe's is 1).
+    #[must_use]
+    pub fn eta(&self, wo: DVec3) -> f64 {
+        match self.nested_side(wo) {
+            Some(false) => self.nested.eta(wo),
+            Some(true) => self.nested.eta(flip(wo)),
+            None => 1.0,
+        }
     }
 
     /// How the nested BSDF sees ω_o: as is, mirrored (a `twosided` one seen
@@ -103,7 +113,7 @@ impl MaskBsdf<'_> {
             wi: -wo,
             f: SampledSpectrum::splat(self.len, t / wo.z.abs()),
             pdf: t,
-            flags: BsdfFlags::DELTA | BsdfFlags::TRANSMISSION,
+            flags: BsdfFlags::DELTA | BsdfFlags::TRANSMISSION | BsdfFlags::NULL,
         })
     }
 

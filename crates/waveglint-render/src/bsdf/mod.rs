@@ -72,6 +72,10 @@ impl BsdfFlags {
     /// Light that passes to the other side (refraction, a mask's or thin
     /// pane's straight-through lobe); combined with the kind of lobe.
     pub const TRANSMISSION: Self = Self(8);
+    /// Light passing straight through, unbent (Mitsuba's `Null`: a mask's
+    /// transparent part, a thin pane's transmission); with `DELTA` and
+    /// `TRANSMISSION`.
+    pub const NULL: Self = Self(16);
 
     /// Whether every flag of `other` is set.
     #[must_use]
@@ -120,6 +124,12 @@ impl BsdfSample {
     #[must_use]
     pub fn is_transmission(&self) -> bool {
         self.flags.contains(BsdfFlags::TRANSMISSION)
+    }
+
+    /// Whether it refracts: transmitted, and not by a null lobe.
+    #[must_use]
+    pub fn is_refraction(&self) -> bool {
+        self.is_transmission() && !self.flags.contains(BsdfFlags::NULL)
     }
 
     /// Whether it came from a delta lobe.
@@ -218,8 +228,9 @@ impl Prepared<'_> {
         match self {
             Prepared::Diffuse(_) => BsdfFlags::DIFFUSE,
             Prepared::Conductor(_) => BsdfFlags::DELTA,
-            Prepared::Dielectric(_) | Prepared::ThinDielectric(_) => {
-                BsdfFlags::DELTA | BsdfFlags::TRANSMISSION
+            Prepared::Dielectric(_) => BsdfFlags::DELTA | BsdfFlags::TRANSMISSION,
+            Prepared::ThinDielectric(_) => {
+                BsdfFlags::DELTA | BsdfFlags::TRANSMISSION | BsdfFlags::NULL
             }
             Prepared::RoughDielectric(_) => BsdfFlags::GLOSSY | BsdfFlags::TRANSMISSION,
             Prepared::Plastic(_) => BsdfFlags::DELTA | BsdfFlags::DIFFUSE,
@@ -228,6 +239,21 @@ impl Prepared<'_> {
             Prepared::RoughConductor(_) | Prepared::Wave(_) | Prepared::Glint(_) => {
                 BsdfFlags::GLOSSY
             }
+        }
+    }
+
+    /// η_t/η_i for light refracted from ω_o's side into the other (Mitsuba's
+    /// `BSDFSample::eta`): int/ext from outside, its inverse from inside; 1
+    /// for BSDFs that do not refract. Paths multiply it up for Russian
+    /// roulette, as Mitsuba's `path` does.
+    #[must_use]
+    pub fn eta(&self, wo: DVec3) -> f64 {
+        let relative = |eta: f64| if wo.z >= 0.0 { eta } else { 1.0 / eta };
+        match self {
+            Prepared::Dielectric(d) => relative(d.eta()),
+            Prepared::RoughDielectric(d) => relative(d.eta()),
+            Prepared::Mask(m) => m.eta(wo),
+            _ => 1.0,
         }
     }
 

@@ -71,6 +71,12 @@ struct Pair {
 }
 
 impl RoughDielectricBsdf {
+    /// int_ior / ext_ior.
+    #[must_use]
+    pub fn eta(&self) -> f64 {
+        self.eta
+    }
+
     fn pair(&self, wi: DVec3, wo: DVec3) -> Option<Pair> {
         if wo.z == 0.0 || wi.z == 0.0 {
             return None;

@@ -84,7 +84,7 @@ impl ThinDielectricBsdf {
                 wi: -wo,
                 f: self.transmittance * (t / wo.z.abs()),
                 pdf: t,
-                flags: BsdfFlags::DELTA | BsdfFlags::TRANSMISSION,
+                flags: BsdfFlags::DELTA | BsdfFlags::TRANSMISSION | BsdfFlags::NULL,
             })
         }
     }

@@ -13,7 +13,9 @@
 //! delta emitter from the second vertex on (component 2; at the first
 //! vertex it is component 1, [`super::point`]), then a BSDF sample to go on.
 //! Russian roulette after `rr_depth` vertices continues with probability
-//! min(max_λ throughput, 0.95), as Mitsuba's.
+//! min(max_λ throughput · η², 0.95), as Mitsuba's, η the product of the
+//! relative IORs the path has refracted into (so that the 1/η² of radiance
+//! entering glass does not end paths there early).
 //!
 //! A sampled direction goes on to either side: reflected, or transmitted
 //! (refracted by a dielectric, or straight through a mask's or a thin
@@ -72,6 +74,8 @@ impl Path {
         // (None for a delta lobe, or the camera).
         let mut prev: Option<(glam::DVec3, f64)> = None;
         let mut depth: u64 = 0;
+        // η_t/η_i multiplied along the path's refractions.
+        let mut eta = 1.0;
         loop {
             let hit = ps.intersect(&ray, depth == 0 && self.hide_emitters);
             let mis = |emitter_pdf: f64| match prev {
@@ -150,11 +154,14 @@ impl Path {
                 break;
             }
             beta *= bs.weight();
+            if bs.is_refraction() {
+                eta *= sh.bsdf.eta(sh.wo);
+            }
             prev = (!bs.is_delta()).then_some((p, bs.pdf));
             ray = ps.spawn(p, sh.ng, wi);
             depth += 1;
             if depth >= u64::from(self.rr_depth) {
-                let q = beta.max().min(0.95);
+                let q = (beta.max() * eta * eta).min(0.95);
                 if s.next_1d() >= q {
                     break;
                 }
