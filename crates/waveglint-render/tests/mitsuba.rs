@@ -196,3 +196,205 @@ fn sphere_light_coloured_surfaces_hidden_emitters() {
         4,
     );
 }
+
+/// A floor, a diffuse sphere to be seen through the others, and `objects`,
+/// under the studio map and an area light, rendered by `path` of `depth`.
+fn glass_scene(depth: i64, light: &str, objects: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="{depth}"/></integrator>
+    {CAMERA}
+    <emitter type="envmap"><string name="filename" value="studio.exr"/><float name="scale" value="0.5"/>
+        <transform name="to_world"><rotate x="1" angle="90"/></transform></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.8"/><rotate x="1" angle="180"/><translate x="1" y="-1" z="3.5"/></transform>
+        <emitter type="area"><rgb name="radiance" value="{light}"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="0" y="2" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.7"/></bsdf>
+    </shape>
+    {objects}
+</scene>"#
+    )
+}
+
+#[test]
+fn glass_and_rough_glass_spheres_path() {
+    let xml = glass_scene(
+        8,
+        "6, 5, 4",
+        r#"<shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="dielectric"/></shape>
+        <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.25"/>
+                <string name="int_ior" value="water"/></bsdf></shape>"#,
+    );
+    compare(
+        "dielectric and roughdielectric spheres, path",
+        &xml,
+        64,
+        64,
+        4,
+    );
+}
+
+#[test]
+fn thin_pane_and_masks_path() {
+    let xml = glass_scene(
+        8,
+        "6, 5, 4",
+        r#"<shape type="rectangle">
+            <transform name="to_world"><scale x="0.8" y="0.6"/><rotate x="1" angle="90"/><translate x="-0.9" y="0" z="0.7"/></transform>
+            <bsdf type="thindielectric"><float name="int_ior" value="1.7"/></bsdf></shape>
+        <shape type="rectangle">
+            <transform name="to_world"><scale x="0.8" y="0.6"/><rotate x="1" angle="90"/><translate x="0.9" y="0" z="0.7"/></transform>
+            <bsdf type="mask"><float name="opacity" value="0.4"/>
+                <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf></bsdf></bsdf></shape>
+        <shape type="sphere"><point name="center" x="0" y="-1.2" z="0.35"/><float name="radius" value="0.35"/>
+            <bsdf type="mask"><bsdf type="roughconductor"><float name="alpha" value="0.3"/></bsdf></bsdf></shape>"#,
+    );
+    compare("thindielectric pane, masks, path", &xml, 64, 64, 4);
+}
+
+#[test]
+fn plastic_and_roughplastic_spheres_path() {
+    let xml = glass_scene(
+        6,
+        "6",
+        r#"<shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.2, 0.4, 0.8"/></bsdf></shape>
+        <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+            <bsdf type="roughplastic"><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/>
+                <rgb name="diffuse_reflectance" value="0.6"/><boolean name="nonlinear" value="true"/></bsdf></shape>
+        <shape type="sphere"><point name="center" x="0" y="-1.2" z="0.35"/><float name="radius" value="0.35"/>
+            <bsdf type="roughplastic"><float name="int_ior" value="1.8"/></bsdf></shape>"#,
+    );
+    compare("plastic and roughplastic spheres, path", &xml, 64, 64, 4);
+}
+
+/// Mitsuba's `direct` picks one of the three emitters per sample where this
+/// renderer evaluates every point light, so Mitsuba's noise here is
+/// heavier-tailed than the pooled estimate says: z_mean is −2.5 with its
+/// seeds 1 and 2, and its image mean moves by up to 0.7 % between seeds 3–6
+/// (0.999, 1.0075, 1.0055, 1.0013 of this renderer's at 128 spp).
+#[test]
+fn point_lights_through_a_rough_pane_and_on_plastic_direct() {
+    let xml = format!(
+        r#"<scene version="3.0.0">
+    <integrator type="direct"/>
+    {CAMERA}
+    <emitter type="point"><point name="position" x="1" y="-3" z="4"/><rgb name="intensity" value="30"/></emitter>
+    <emitter type="point"><point name="position" x="-1" y="2" z="1.2"/><rgb name="intensity" value="10"/></emitter>
+    <emitter type="constant"><rgb name="radiance" value="0.3"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale x="0.8" y="0.7"/><rotate x="1" angle="90"/><translate x="-0.9" y="0" z="0.8"/></transform>
+        <bsdf type="roughdielectric"><float name="alpha" value="0.6"/></bsdf></shape>
+    <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.7, 0.5, 0.2"/></bsdf></shape>
+</scene>"#
+    );
+    compare(
+        "point lights through a roughdielectric pane, on plastic, direct",
+        &xml,
+        64,
+        64,
+        4,
+    );
+}
+
+/// Conductor spheres under a white environment and an area light, with
+/// `eta` and `k` as written.
+fn conductor_scene(eta: &str, k: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    {CAMERA}
+    <emitter type="constant"><rgb name="radiance" value="0.6"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.8"/><rotate x="1" angle="180"/><translate x="1" y="-1" z="3.5"/></transform>
+        <emitter type="area"><rgb name="radiance" value="6"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+    </shape>
+    <shape type="sphere"><point name="center" x="-0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="conductor">{eta}{k}</bsdf></shape>
+    <shape type="sphere"><point name="center" x="0.9" y="0" z="0.7"/><float name="radius" value="0.7"/>
+        <bsdf type="roughconductor"><float name="alpha" value="0.2"/>{eta}{k}</bsdf></shape>
+</scene>"#
+    )
+}
+
+#[test]
+fn conductors_with_grey_rgb_eta_and_k() {
+    let xml = conductor_scene(
+        r#"<rgb name="eta" value="0.4"/>"#,
+        r#"<rgb name="k" value="2.8, 2.8, 2.8"/>"#,
+    );
+    compare("conductors, grey rgb eta and k, path", &xml, 64, 64, 4);
+}
+
+/// A coloured η, κ (gold's at the sRGB primaries, roughly) becomes one
+/// spectrum here and three Fresnel evaluations in Mitsuba's RGB variant:
+/// the images differ by design, but only by F's curvature in η and κ
+/// between the channels' values — each channel's mean within 4% of
+/// Mitsuba's, and the same ordering of the channels (gold's R > G > B).
+#[test]
+fn conductors_with_coloured_rgb_eta_and_k_stay_near_mitsubas_rgb() {
+    if !mitsuba_available() {
+        return;
+    }
+    let xml = conductor_scene(
+        r#"<rgb name="eta" value="0.143, 0.374, 1.442"/>"#,
+        r#"<rgb name="k" value="3.983, 2.385, 1.603"/>"#,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("scene.xml");
+    std::fs::write(&file, &xml).unwrap();
+    let scene = Scene::load(&file, &[]).unwrap();
+    let spp = 32;
+    let ours = render(
+        &scene,
+        RenderSettings {
+            sample_count: Some(spp),
+            seed: 1,
+            ..RenderSettings::default()
+        },
+        None,
+        &|_| {},
+    )
+    .unwrap()
+    .rgb;
+    let theirs = mitsuba(&file, spp, 1);
+    // The two spheres' half of the frame (rows 10..40 of 48), per channel.
+    let mean = |img: &[[f32; 3]], c: usize| {
+        let rows = 10..40;
+        let n = (rows.len() * 64) as f64;
+        rows.flat_map(|y| (0..64).map(move |x| y * 64 + x))
+            .map(|i| f64::from(img[i][c]))
+            .sum::<f64>()
+            / n
+    };
+    let o: Vec<f64> = (0..3).map(|c| mean(&ours, c)).collect();
+    let m: Vec<f64> = (0..3).map(|c| mean(&theirs, c)).collect();
+    eprintln!("coloured eta, k: ours {o:?}, Mitsuba RGB {m:?}");
+    for c in 0..3 {
+        assert!(
+            (o[c] / m[c] - 1.0).abs() < 0.04,
+            "channel {c}: {} vs {}",
+            o[c],
+            m[c]
+        );
+    }
+    assert!(o[0] > o[1] && o[1] > o[2], "{o:?}");
+}
