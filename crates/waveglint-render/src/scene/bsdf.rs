@@ -212,7 +212,7 @@ impl Builder {
                 e.check_known(&["opacity"])?;
                 let opacity = e.float_or("opacity", 0.5)?;
                 if !(0.0..=1.0).contains(&opacity) {
-                    return Err(e.error(format!("opacity = {opacity} is not within 0 to 1")));
+                    return Err(e.error_for("opacity", format!("opacity = {opacity} is not within 0 to 1")));
                 }
                 if let Some(c) = e.children.iter().find(|c| c.tag != "bsdf") {
                     return Err(c.error("is not allowed inside a mask; it takes one nested bsdf"));
@@ -233,9 +233,10 @@ impl Builder {
                 )))
             }
         };
-        // Nested objects: the heightfield of wave and glint (checked there),
-        // textures where a parameter takes one, and nothing else.
-        if !matches!(bsdf, Bsdf::Wave(_) | Bsdf::Glint(_)) {
+        // Nested objects: the heightfield of wave and glint and the bsdf of
+        // mask (checked there), textures where a parameter takes one, and
+        // nothing else.
+        if !matches!(bsdf, Bsdf::Wave(_) | Bsdf::Glint(_) | Bsdf::Mask(_)) {
             if let Some(c) = e.children.iter().find(|c| c.tag != "texture") {
                 return Err(c.error(format!("is not allowed inside a {} bsdf", e.plugin)));
             }
