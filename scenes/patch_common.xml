@@ -21,6 +21,9 @@
         <film type="hdrfilm">
             <integer name="width" value="$width"/>
             <integer name="height" value="$height"/>
+            <!-- Each pixel averages its own samples on the paper's grid
+                 (Mitsuba's default would be a gaussian). -->
+            <rfilter type="box"/>
         </film>
         <!-- The paper's regular sub-pixel grid. -->
         <sampler type="stratified">

@@ -18,6 +18,7 @@ pub mod distribution;
 pub mod emitter;
 pub mod error;
 pub mod film;
+pub mod filter;
 pub mod frame;
 pub mod integrator;
 pub mod mesh;

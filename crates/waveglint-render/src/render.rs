@@ -81,10 +81,14 @@ pub fn render_counted(
     let do_indirect = settings.passes != Passes::Direct
         && (!ps.other.is_empty()
             || (matches!(integrator, Integrator::Path(_)) && !ps.delta.is_empty()));
+    let filter = scene.filter.sampler();
+    // A camera ray of pixel (x, y) and its filter weight (crate::filter):
+    // the sub-pixel offset warped through the filter, axis by axis.
     let camera_ray = |sampler: &Sampler, salt: u64, x: u32, y: u32, i: u32| {
-        let film =
-            (DVec2::new(f64::from(x), f64::from(y)) + sampler.offset(seed ^ salt, x, y, i)) / size;
-        scene.camera.ray(film)
+        let u = sampler.offset(seed ^ salt, x, y, i);
+        let (fx, wx) = filter.sample(u.x, x, scene.film.width);
+        let (fy, wy) = filter.sample(u.y, y, scene.film.height);
+        (scene.camera.ray(DVec2::new(fx, fy) / size), wx * wy)
     };
 
     // One pixel: its three components in linear sRGB.
@@ -95,7 +99,10 @@ pub fn render_counted(
             let spp = direct.sample_count();
             let mut sum = DVec3::ZERO;
             for i in 0..spp {
-                sum += wl.rgb(&point_direct(&ps, &camera_ray(&direct, 0, x, y, i), hide)?);
+                let (ray, weight) = camera_ray(&direct, 0, x, y, i);
+                if weight != 0.0 {
+                    sum += wl.rgb(&point_direct(&ps, &ray, hide)?) * weight;
+                }
             }
             c[0] = sum / f64::from(spp);
         }
@@ -103,15 +110,20 @@ pub fn render_counted(
             let spp = indirect.sample_count();
             let (mut point, mut other) = (DVec3::ZERO, DVec3::ZERO);
             for i in 0..spp {
-                let ray = camera_ray(&indirect, INDIRECT_PASS, x, y, i);
+                let (ray, weight) = camera_ray(&indirect, INDIRECT_PASS, x, y, i);
+                if weight == 0.0 {
+                    continue;
+                }
                 let mut s = SampleStream::new(seed, INDIRECT_PASS, x, y, i);
                 match integrator {
                     Integrator::Path(p) => {
                         let (a, b) = p.trace(&ps, ray, &mut s)?;
-                        point += wl.rgb(&a);
-                        other += wl.rgb(&b);
+                        point += wl.rgb(&a) * weight;
+                        other += wl.rgb(&b) * weight;
                     }
-                    Integrator::Direct(d) => other += wl.rgb(&d.trace(&ps, ray, &mut s)?),
+                    Integrator::Direct(d) => {
+                        other += wl.rgb(&d.trace(&ps, ray, &mut s)?) * weight;
+                    }
                 }
             }
             c[1] = point / f64::from(spp);

@@ -1,5 +1,26 @@
-//! Sub-pixel sample positions (the `independent` and `stratified` samplers)
-//! and the random numbers of each camera sample ([`SampleStream`]).
+//! Sub-pixel sample positions (the `<sampler>`) and the random numbers of
+//! each camera sample ([`SampleStream`]).
+//!
+//! Mitsuba 3's samplers, with their sample counts rounded as Mitsuba
+//! rounds them, map onto two placements: independent uniform positions, or
+//! a jittered grid of cells (each sample uniform in its own cell). The grid
+//! gives the sub-pixel positions the stratification the stratified and
+//! low-discrepancy samplers are for; the numbers of the rest of a path
+//! (lights, BSDFs) are independent in every case ([`SampleStream`]).
+//!
+//! | type          | parameters (default)                             | samples a pixel        | positions |
+//! |---------------|--------------------------------------------------|------------------------|-----------|
+//! | `independent` | sample_count (4), seed                           | sample_count           | uniform |
+//! | `stratified`  | sample_count (4), seed, jitter (true)            | n², n = ⌈√count⌉       | n×n grid, jittered or at the cell centres |
+//! | `multijitter` | sample_count (4), seed, jitter (true)            | r_x·r_y, r_y = ⌊√count⌋, r_x = ⌈count / r_y⌉ | r_x×r_y grid, jittered or centred |
+//! | `orthogonal`  | sample_count (4), seed, jitter (true), strength (2) | p², p the least prime ≥ 2 with p² ≥ count | p×p grid, jittered or centred |
+//! | `ldsampler`   | sample_count (4), seed                           | 4^k ≥ count, k ≥ 1    | 2^k×2^k jittered grid |
+//!
+//! `seed` is accepted; the render's seed (`--seed`) decides the numbers.
+//! Multi-jitter's and orthogonal arrays' extra stratification of each axis
+//! alone, and the (0,2)-sequence of `ldsampler`, are not reproduced: each
+//! of them places one sample in each cell of its grid, as the jittered grid
+//! does.
 //!
 //! Every number is a pure function of (seed, pass, pixel, sample index,
 //! dimension), so a frame renders identically whatever the tiling, thread
@@ -16,17 +37,62 @@ pub enum Sampler {
     /// does), jittered within each cell or, with `jitter` false, at the cell
     /// centres: the paper's regular sub-pixel grid.
     Stratified { sample_count: u32, jitter: bool },
+    /// Mitsuba's `multijitter`: an r_x×r_y grid, jittered or centred.
+    MultiJitter { sample_count: u32, jitter: bool },
+    /// Mitsuba's `orthogonal`: a p×p grid with p prime, jittered or centred.
+    Orthogonal { sample_count: u32, jitter: bool },
+    /// Mitsuba's `ldsampler`: a 2^k×2^k jittered grid.
+    LowDiscrepancy { sample_count: u32 },
 }
 
 impl Sampler {
     /// Samples per pixel.
     #[must_use]
     pub fn sample_count(&self) -> u32 {
+        match self.grid() {
+            None => self.requested(),
+            Some((nx, ny, _)) => nx * ny,
+        }
+    }
+
+    /// The sample count as given, before rounding.
+    fn requested(&self) -> u32 {
         match *self {
-            Sampler::Independent { sample_count } => sample_count,
-            Sampler::Stratified { sample_count, .. } => {
-                let n = grid_side(sample_count);
-                n * n
+            Sampler::Independent { sample_count }
+            | Sampler::LowDiscrepancy { sample_count }
+            | Sampler::Stratified { sample_count, .. }
+            | Sampler::MultiJitter { sample_count, .. }
+            | Sampler::Orthogonal { sample_count, .. } => sample_count,
+        }
+    }
+
+    /// The grid of cells (columns, rows, whether jittered), None for
+    /// independent positions.
+    fn grid(&self) -> Option<(u32, u32, bool)> {
+        let count = self.requested().max(1);
+        match *self {
+            Sampler::Independent { .. } => None,
+            Sampler::Stratified { jitter, .. } => {
+                let n = grid_side(count);
+                Some((n, n, jitter))
+            }
+            Sampler::MultiJitter { jitter, .. } => {
+                let ry = (f64::from(count).sqrt() as u32).max(1);
+                Some((count.div_ceil(ry), ry, jitter))
+            }
+            Sampler::Orthogonal { jitter, .. } => {
+                let mut p = 2;
+                while p * p < count || !is_prime(p) {
+                    p += 1;
+                }
+                Some((p, p, jitter))
+            }
+            Sampler::LowDiscrepancy { .. } => {
+                let mut n = 2;
+                while n * n < count {
+                    n *= 2;
+                }
+                Some((n, n, true))
             }
         }
     }
@@ -40,6 +106,15 @@ impl Sampler {
                 sample_count: n,
                 jitter,
             },
+            Sampler::MultiJitter { jitter, .. } => Sampler::MultiJitter {
+                sample_count: n,
+                jitter,
+            },
+            Sampler::Orthogonal { jitter, .. } => Sampler::Orthogonal {
+                sample_count: n,
+                jitter,
+            },
+            Sampler::LowDiscrepancy { .. } => Sampler::LowDiscrepancy { sample_count: n },
         }
     }
 
@@ -48,16 +123,12 @@ impl Sampler {
     pub fn offset(&self, seed: u64, x: u32, y: u32, index: u32) -> DVec2 {
         let key = mix(seed ^ mix((u64::from(y) << 32 | u64::from(x)) ^ mix(u64::from(index))));
         let random = DVec2::new(unit(key), unit(mix(key)));
-        match *self {
-            Sampler::Independent { .. } => random,
-            Sampler::Stratified {
-                sample_count,
-                jitter,
-            } => {
-                let n = grid_side(sample_count);
-                let cell = DVec2::new(f64::from(index % n), f64::from(index / n));
+        match self.grid() {
+            None => random,
+            Some((nx, ny, jitter)) => {
+                let cell = DVec2::new(f64::from(index % nx), f64::from(index / nx % ny));
                 let within = if jitter { random } else { DVec2::splat(0.5) };
-                (cell + within) / f64::from(n)
+                (cell + within) / DVec2::new(f64::from(nx), f64::from(ny))
             }
         }
     }
@@ -104,6 +175,10 @@ fn grid_side(sample_count: u32) -> u32 {
     n.max(1)
 }
 
+fn is_prime(n: u32) -> bool {
+    n >= 2 && (2..).take_while(|d| d * d <= n).all(|d| n % d != 0)
+}
+
 /// SplitMix64's finaliser: a bijective 64-bit hash.
 fn mix(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
@@ -140,6 +215,43 @@ mod tests {
             .sample_count(),
             9
         );
+    }
+
+    /// Mitsuba's roundings of the sample count (multijitter.cpp,
+    /// orthogonal.cpp, ldsampler.cpp), and one sample in each cell.
+    #[test]
+    fn grids_round_as_mitsuba_and_fill_every_cell() {
+        let count = |s: Sampler| s.sample_count();
+        let mj = |n| Sampler::MultiJitter {
+            sample_count: n,
+            jitter: true,
+        };
+        let oa = |n| Sampler::Orthogonal {
+            sample_count: n,
+            jitter: true,
+        };
+        let ld = |n| Sampler::LowDiscrepancy { sample_count: n };
+        // multijitter: 10 → 3 rows of 4; 16 → 4×4; 2 → 1 row of 2.
+        assert_eq!([count(mj(10)), count(mj(16)), count(mj(2))], [12, 16, 2]);
+        // orthogonal: p prime, p² ≥ n: 4 → 2², 16 → 5², 50 → 11².
+        assert_eq!(
+            [count(oa(1)), count(oa(4)), count(oa(16)), count(oa(50))],
+            [4, 4, 25, 121]
+        );
+        // ldsampler: powers of four from 4: 1 → 4, 5 → 16, 64 → 64, 65 → 256.
+        assert_eq!(
+            [count(ld(1)), count(ld(5)), count(ld(64)), count(ld(65))],
+            [4, 16, 64, 256]
+        );
+        for (s, nx, ny) in [(mj(10), 4, 3), (oa(16), 5, 5), (ld(5), 4, 4)] {
+            let mut seen = vec![false; (nx * ny) as usize];
+            for i in 0..s.sample_count() {
+                let o = s.offset(3, 1, 2, i);
+                let (cx, cy) = ((o.x * f64::from(nx)) as u32, (o.y * f64::from(ny)) as u32);
+                seen[(cy * nx + cx) as usize] = true;
+            }
+            assert!(seen.iter().all(|&b| b), "{s:?}");
+        }
     }
 
     #[test]

@@ -13,7 +13,7 @@ use crate::emitter::envmap::LatLong;
 use crate::emitter::{Emitter, EmitterFlags};
 use crate::error::Result;
 use crate::mesh::{obj::load_obj, ply::load_ply};
-use crate::scene::sensor::perspective;
+use crate::scene::sensor;
 use crate::scene::xml::Element;
 use crate::scene::Scene;
 use crate::scene::{emitter, integrator};
@@ -69,11 +69,12 @@ pub(super) fn build(root: &Element) -> Result<Scene> {
         }
     }
     let sensor = sensor.ok_or_else(|| root.error("has no <sensor>"))?;
-    let (camera, film, sampler) = perspective(&sensor)?;
+    let sensor = sensor::sensor(&sensor)?;
     Ok(Scene {
-        camera,
-        film,
-        sampler,
+        camera: sensor.camera,
+        film: sensor.film,
+        filter: sensor.filter,
+        sampler: sensor.sampler,
         integrator: integrator.unwrap_or_default(),
         accel: Accel::new(shapes),
         shape_material,

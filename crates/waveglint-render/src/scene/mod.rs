@@ -24,6 +24,7 @@ use crate::camera::Camera;
 use crate::emitter::Emitter;
 use crate::error::Result;
 use crate::film::Film;
+use crate::filter::Filter;
 use crate::integrator::Integrator;
 use crate::sampler::Sampler;
 
@@ -31,6 +32,8 @@ use crate::sampler::Sampler;
 pub struct Scene {
     pub camera: Camera,
     pub film: Film,
+    /// The film's `<rfilter>`, or Mitsuba's default (`gaussian`).
+    pub filter: Filter,
     pub sampler: Sampler,
     /// The `<integrator>`, or Mitsuba's default (`path`).
     pub integrator: Integrator,

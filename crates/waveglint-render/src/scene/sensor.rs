@@ -1,62 +1,104 @@
-//! The `<sensor>` element: the camera, its `hdrfilm` and its sampler.
+//! The `<sensor>` element: the camera, its `hdrfilm` with its `<rfilter>`,
+//! and its sampler.
 
-use crate::camera::{Camera, FovAxis};
+use crate::camera::{focal_length_fov, Camera, FovAxis, Orthographic, Perspective};
 use crate::error::Result;
 use crate::film::Film;
+use crate::filter::Filter;
 use crate::sampler::Sampler;
+use crate::scene::load::positive;
 use crate::scene::xml::Element;
 
-/// `perspective` sensor with its `hdrfilm` and sampler.
+/// What a `<sensor>` describes.
+pub(super) struct Sensor {
+    pub camera: Camera,
+    pub film: Film,
+    pub filter: Filter,
+    pub sampler: Sampler,
+}
+
+/// A `perspective` or `orthographic` sensor (the parameter tables of
+/// [`crate::camera`]'s modules) with its film and sampler.
 ///
-/// | parameter  | type      | default     |
-/// |------------|-----------|-------------|
-/// | fov        | float     | (required)  |
-/// | fov_axis   | string    | x           |
-/// | to_world   | transform | identity    |
-/// | film: `hdrfilm` width, height | integer | 768, 576 |
-/// | sampler: `independent` or `stratified` sample_count (and jitter) | integer | 4 |
-pub(super) fn perspective(e: &Element) -> Result<(Camera, Film, Sampler)> {
-    if e.plugin != "perspective" {
-        return Err(e.error(format!(
-            "unknown sensor type \"{}\"; expected perspective",
-            e.plugin
-        )));
-    }
-    e.check_known(&[
-        "fov",
-        "fov_axis",
-        "to_world",
-        "near_clip",
-        "far_clip",
-        "focus_distance",
-    ])?;
+/// | element   | type | parameters | default |
+/// |-----------|------|------------|---------|
+/// | `<film>`  | `hdrfilm` | width, height (pixel_format, component_format, file_format accepted) | 768 × 576 |
+/// | `<rfilter>` in the film | `box`, `tent`, `gaussian` | see [`crate::filter`] | gaussian |
+/// | `<sampler>` | see [`crate::sampler`] | sample_count, seed, jitter, strength | independent, 4 |
+pub(super) fn sensor(e: &Element) -> Result<Sensor> {
     let mut film = Film {
         width: 768,
         height: 576,
     };
+    let mut filter = Filter::default();
     let mut sampler = Sampler::Independent { sample_count: 4 };
     for child in &e.children {
         match child.tag.as_str() {
-            "film" => film = hdrfilm(child)?,
+            "film" => (film, filter) = hdrfilm(child)?,
             "sampler" => sampler = sampler_of(child)?,
-            // Reconstruction filters: each pixel averages its own samples (box).
-            "rfilter" => {}
+            "rfilter" => return Err(child.error("belongs inside the sensor's <film>")),
             _ => return Err(child.error("is not allowed inside a sensor")),
         }
     }
-    let fov = e
-        .float("fov")?
-        .ok_or_else(|| e.error("needs a \"fov\" (degrees)"))?;
-    let axis: FovAxis = e
-        .string_or("fov_axis", "x")?
-        .parse()
-        .map_err(|m| e.error(m))?;
-    let camera = Camera::new(e.transform("to_world")?, fov, axis, film.width, film.height)
-        .map_err(|err| e.error(err))?;
-    Ok((camera, film, sampler))
+    let to_world = e.transform("to_world")?;
+    let camera = match e.plugin.as_str() {
+        "perspective" => {
+            e.check_known(&[
+                "fov",
+                "fov_axis",
+                "focal_length",
+                "to_world",
+                "near_clip",
+                "far_clip",
+                "focus_distance",
+            ])?;
+            let (fov, axis) = match (e.float("fov")?, e.string("focal_length")?) {
+                (Some(_), Some(_)) => {
+                    return Err(e.error("give either \"fov\" or \"focal_length\", not both"))
+                }
+                (Some(fov), None) => {
+                    let axis: FovAxis = e
+                        .string_or("fov_axis", "x")?
+                        .parse()
+                        .map_err(|m| e.error(m))?;
+                    (fov, axis)
+                }
+                (None, focal) => {
+                    if e.property("fov_axis").is_some() {
+                        return Err(e.error("\"fov_axis\" goes with \"fov\", not \"focal_length\""));
+                    }
+                    let fov = focal_length_fov(focal.unwrap_or("50mm")).map_err(|m| e.error(m))?;
+                    (fov, FovAxis::Diagonal)
+                }
+            };
+            Camera::Perspective(
+                Perspective::new(to_world, fov, axis, film.width, film.height)
+                    .map_err(|err| e.error(err))?,
+            )
+        }
+        "orthographic" => {
+            e.check_known(&["to_world", "near_clip", "far_clip"])?;
+            let near = e.float_or("near_clip", 0.01)?;
+            Camera::Orthographic(
+                Orthographic::new(to_world, near, film.width, film.height)
+                    .map_err(|err| e.error(err))?,
+            )
+        }
+        other => {
+            return Err(e.error(format!(
+                "unknown sensor type \"{other}\"; expected perspective or orthographic"
+            )))
+        }
+    };
+    Ok(Sensor {
+        camera,
+        film,
+        filter,
+        sampler,
+    })
 }
 
-fn hdrfilm(e: &Element) -> Result<Film> {
+fn hdrfilm(e: &Element) -> Result<(Film, Filter)> {
     if e.plugin != "hdrfilm" {
         return Err(e.error(format!(
             "unknown film type \"{}\"; expected hdrfilm",
@@ -77,10 +119,57 @@ fn hdrfilm(e: &Element) -> Result<Film> {
         }
         Ok(v as u32)
     };
-    Ok(Film {
-        width: side("width", 768)?,
-        height: side("height", 576)?,
-    })
+    let mut filter = None;
+    for child in &e.children {
+        match child.tag.as_str() {
+            "rfilter" if filter.is_none() => filter = Some(rfilter(child)?),
+            "rfilter" => return Err(child.error("a film takes one rfilter")),
+            _ => return Err(child.error("is not allowed inside a film")),
+        }
+    }
+    Ok((
+        Film {
+            width: side("width", 768)?,
+            height: side("height", 576)?,
+        },
+        filter.unwrap_or_default(),
+    ))
+}
+
+/// The largest filter radius accepted, in pixels.
+const MAX_FILTER_RADIUS: f64 = 64.0;
+
+fn rfilter(e: &Element) -> Result<Filter> {
+    let filter = match e.plugin.as_str() {
+        "box" => {
+            e.check_known(&[])?;
+            Filter::Box
+        }
+        "tent" => {
+            e.check_known(&["radius"])?;
+            Filter::Tent {
+                radius: positive(e, "radius", e.float_or("radius", 1.0)?)?,
+            }
+        }
+        "gaussian" => {
+            e.check_known(&["stddev"])?;
+            Filter::Gaussian {
+                stddev: positive(e, "stddev", e.float_or("stddev", 0.5)?)?,
+            }
+        }
+        other => {
+            return Err(e.error(format!(
+                "unknown rfilter type \"{other}\"; expected box, tent or gaussian"
+            )))
+        }
+    };
+    if filter.radius() > MAX_FILTER_RADIUS {
+        return Err(e.error(format!(
+            "its radius {} exceeds {MAX_FILTER_RADIUS} pixels",
+            filter.radius()
+        )));
+    }
+    Ok(filter)
 }
 
 fn sampler_of(e: &Element) -> Result<Sampler> {
@@ -89,20 +178,43 @@ fn sampler_of(e: &Element) -> Result<Sampler> {
         return Err(e.error(format!("sample_count = {count} is not within 1 to 2^20")));
     }
     let sample_count = count as u32;
+    let jitter = || e.boolean_or("jitter", true);
     match e.plugin.as_str() {
-        "independent" => {
+        "independent" | "ldsampler" => {
             e.check_known(&["sample_count", "seed"])?;
-            Ok(Sampler::Independent { sample_count })
+            Ok(if e.plugin == "independent" {
+                Sampler::Independent { sample_count }
+            } else {
+                Sampler::LowDiscrepancy { sample_count }
+            })
         }
-        "stratified" => {
+        "stratified" | "multijitter" => {
             e.check_known(&["sample_count", "seed", "jitter"])?;
-            Ok(Sampler::Stratified {
+            Ok(if e.plugin == "stratified" {
+                Sampler::Stratified {
+                    sample_count,
+                    jitter: jitter()?,
+                }
+            } else {
+                Sampler::MultiJitter {
+                    sample_count,
+                    jitter: jitter()?,
+                }
+            })
+        }
+        "orthogonal" => {
+            e.check_known(&["sample_count", "seed", "jitter", "strength"])?;
+            let strength = e.integer_or("strength", 2)?;
+            if strength < 1 {
+                return Err(e.error(format!("strength = {strength} is not a positive integer")));
+            }
+            Ok(Sampler::Orthogonal {
                 sample_count,
-                jitter: e.boolean_or("jitter", true)?,
+                jitter: jitter()?,
             })
         }
         other => Err(e.error(format!(
-            "unknown sampler type \"{other}\"; expected independent or stratified"
+            "unknown sampler type \"{other}\"; expected independent, stratified, multijitter, orthogonal or ldsampler"
         ))),
     }
 }

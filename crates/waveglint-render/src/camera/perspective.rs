@@ -1,4 +1,12 @@
 //! The `perspective` sensor: a pinhole camera in Mitsuba 3's conventions.
+//!
+//! | parameter    | type      | default  | meaning |
+//! |--------------|-----------|----------|---------|
+//! | fov          | float     | —        | field of view in degrees along `fov_axis` |
+//! | fov_axis     | string    | x        | x, y, diagonal, smaller or larger |
+//! | focal_length | string    | 50mm     | instead of `fov`: a 35 mm film equivalent (36 × 24 mm), as a diagonal field of view |
+//! | to_world     | transform | identity | camera to world |
+//! | near_clip, far_clip, focus_distance | float | | accepted, unused |
 
 use glam::{DMat4, DVec2, DVec3};
 
@@ -37,13 +45,13 @@ impl std::str::FromStr for FovAxis {
 /// image's left, as Mitsuba's `look_at` builds it, so a scene's `to_world`
 /// works unchanged.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Camera {
+pub struct Perspective {
     to_world: DMat4,
     /// tan of half the field of view along the image's x and y.
     tan_half: DVec2,
 }
 
-impl Camera {
+impl Perspective {
     /// A camera with field of view `fov_deg` along `axis` for a film of
     /// `width`×`height` pixels.
     pub fn new(
@@ -98,7 +106,7 @@ impl Camera {
     }
 
     /// Where a world point projects on the film ([0,1]², top-left origin),
-    /// or `None` when it lies behind the camera. The inverse of [`Camera::ray`].
+    /// or `None` when it lies behind the camera. The inverse of [`Perspective::ray`].
     #[must_use]
     pub fn project(&self, p: DVec3) -> Option<DVec2> {
         let local = self.to_world.inverse().transform_point3(p);
@@ -109,5 +117,23 @@ impl Camera {
             0.5 * (1.0 - local.x / (local.z * self.tan_half.x)),
             0.5 * (1.0 - local.y / (local.z * self.tan_half.y)),
         ))
+    }
+}
+
+/// The diagonal field of view (degrees) of a 35 mm film equivalent
+/// `focal_length` such as "50mm" (or "50"): `2 atan(√(36² + 24²) / 2f)`, as
+/// Mitsuba reads it (to go with [`FovAxis::Diagonal`]).
+pub fn focal_length_fov(focal_length: &str) -> std::result::Result<f64, String> {
+    let number = focal_length
+        .trim()
+        .strip_suffix("mm")
+        .unwrap_or(focal_length.trim());
+    match number.trim().parse::<f64>() {
+        Ok(f) if f.is_finite() && f > 0.0 => {
+            Ok(2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees())
+        }
+        _ => Err(format!(
+            "focal_length \"{focal_length}\" is not a positive length in millimetres such as \"50mm\""
+        )),
     }
 }
