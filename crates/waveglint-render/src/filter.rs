@@ -15,10 +15,13 @@
 //! ∫_D f(x − c) dx` over the film D. Here each pixel estimates the same from
 //! its own samples (pbrt-v4's approach), so that pixels stay independent:
 //! each coordinate of a sample's sub-pixel offset u ∈ [0, 1) is warped to
-//! x − c with density p ≈ f / ∫f (`tent` exactly, by its inverse CDF;
-//! `gaussian` by a tabulated inverse CDF), and the sample carries the weight
-//! `f(x − c) / (p(x − c) ∫_D f)` — 0 where x falls outside the film. The
-//! warp is monotone, so a stratified u stays stratified.
+//! x − c with density p = f / ∫f (`tent` by its inverse CDF in closed
+//! form; `gaussian` by a tabulated inverse CDF, refined by Newton's method
+//! on its closed-form CDF, erf), and the sample carries the weight
+//! `f(x − c) / (p(x − c) ∫_D f) = ∫f / ∫_D f` — 1 away from the film's
+//! edges, 0 where x falls outside the film. So a constant image stays
+//! exactly constant, and the weights add no noise. The warp is monotone,
+//! so a stratified u stays stratified.
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -148,6 +151,37 @@ pub struct FilterSampler {
 }
 
 impl FilterSampler {
+    /// The x in [lo, hi] (one bin of the table, holding the answer) where
+    /// the filter's normalised CDF reaches u, from `x` (the table's linear
+    /// guess) by Newton's method on the closed-form CDF, kept in the bin by
+    /// bisection: the draw then has density f/∫f exactly, so a sample's
+    /// weight is ∫f/∫_D f — 1 inside the film — and adds no noise.
+    fn invert(&self, u: f64, mut lo: f64, mut hi: f64, mut x: f64) -> f64 {
+        let target = u * self.total;
+        for _ in 0..40 {
+            let g = self.filter.cdf(x) - target;
+            if g.abs() <= 1e-15 * self.total {
+                break;
+            }
+            if g > 0.0 {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            let f = self.filter.eval(x);
+            let newton = x - g / f;
+            x = if f > 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= 1e-15 * (1.0 + x.abs()) {
+                break;
+            }
+        }
+        x
+    }
+
     /// The film position, along one axis in pixels, of the sample with
     /// sub-pixel offset `u` ∈ [0, 1) of pixel `index` on a film `size` pixels
     /// long, and its weight `f / (p ∫_D f)`: 0 outside the film, and 1 for
@@ -175,9 +209,9 @@ impl FilterSampler {
                 } else {
                     0.5
                 };
-                let x = -self.filter.radius() + t.width * (bin as f64 + within);
-                let pdf = mass / t.width;
-                (x, self.filter.eval(x) / pdf)
+                let lo = -self.filter.radius() + t.width * bin as f64;
+                let x = self.invert(u, lo, lo + t.width, lo + t.width * within);
+                (x, self.total)
             }
             (Filter::Gaussian { .. }, None) => unreachable!("a gaussian sampler has a table"),
         };
@@ -264,22 +298,29 @@ mod tests {
         (stat, bins)
     }
 
-    /// The tent's warp draws exactly f/∫f; the Gaussian's weighted draws
-    /// reproduce f/∫f (its table alone is close, not exact). A uniform
-    /// offset (the box's) is far from either, so the test can fail.
+    /// The warps draw exactly f/∫f (weights 1 inside the film), and the
+    /// weighted draws too. A uniform offset (the box's) is far from the
+    /// tent's shape, so the test can fail.
     #[test]
     fn warped_offsets_follow_the_filter() {
         let bound = |dof: usize| dof as f64 + 6.0 * (2.0 * dof as f64).sqrt();
-        for f in [Filter::Tent { radius: 1.0 }, Filter::Tent { radius: 2.5 }] {
-            let (stat, bins) = weighted_histogram_chi2(f, false);
-            assert!(stat < bound(bins - 1), "{f:?}: χ² = {stat}");
-        }
         for f in [
+            Filter::Tent { radius: 1.0 },
+            Filter::Tent { radius: 2.5 },
             Filter::Gaussian { stddev: 0.5 },
             Filter::Gaussian { stddev: 1.3 },
         ] {
-            let (stat, bins) = weighted_histogram_chi2(f, true);
-            assert!(stat < bound(bins - 1), "{f:?}: χ² = {stat}");
+            for weighted in [false, true] {
+                let (stat, bins) = weighted_histogram_chi2(f, weighted);
+                eprintln!("{f:?} weighted {weighted}: χ² = {stat:.3} over {bins} bins");
+                assert!(stat < bound(bins - 1), "{f:?}: χ² = {stat}");
+            }
+            // Interior weights are exactly 1.
+            let s = f.sampler();
+            assert!(
+                grid(1000).all(|u| (s.sample(u, 50, 100).1 - 1.0).abs() < 1e-12),
+                "{f:?}"
+            );
         }
         // The uniform offsets of a box filter against the tent's shape.
         let tent = Filter::Tent { radius: 0.5 };

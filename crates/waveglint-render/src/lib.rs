@@ -29,6 +29,7 @@ pub mod sampler;
 pub mod scene;
 pub mod shape;
 pub mod spectrum;
+pub mod texture;
 pub mod warp;
 
 pub use error::{Error, Result};

@@ -4,14 +4,14 @@
 //! |----------------------|------------------|---------|---------------------------------------------------|
 //! | material             | string           | none    | Al, Ag, Au, Cu, Fe (published tables) or none (F = 1) |
 //! | eta, k               | float, spectrum  | —       | complex IOR η + iκ instead of `material`          |
-//! | specular_reflectance | rgb, float       | 1       | a factor on F                                     |
+//! | specular_reflectance | rgb, float, texture | 1    | a factor on F                                     |
 //!
 //! Its BRDF is a Dirac delta: it has no value for a given pair of
 //! directions, so point lights, which are deltas too, never reach the camera
 //! through it (black in a direct-light render, by physics); paths find
 //! other light through it by sampling its mirror direction.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use super::{BsdfFlags, BsdfSample, FresnelSpectrum, PrepareContext};
 use crate::bsdf::fresnel::ConductorFresnel;
@@ -40,20 +40,20 @@ pub struct ConductorBsdf {
 impl ConductorBsdf {
     /// Zero: a delta lobe has no value at given directions.
     #[must_use]
-    pub fn eval(&self) -> SampledSpectrum {
-        self.fresnel.eval(1.0) * 0.0
+    pub fn eval(&self, uv: DVec2) -> SampledSpectrum {
+        self.fresnel.eval(1.0, uv) * 0.0
     }
 
     /// The mirror direction, with weight F(θ_o).
     #[must_use]
-    pub fn sample(&self, wo: DVec3) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: DVec3, uv: DVec2) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
         let wi = DVec3::new(-wo.x, -wo.y, wo.z);
         Some(BsdfSample {
             wi,
-            f: self.fresnel.eval(wo.z) / wi.z,
+            f: self.fresnel.eval(wo.z, uv) / wi.z,
             pdf: 1.0,
             flags: BsdfFlags::DELTA,
         })

@@ -2,28 +2,29 @@
 //!
 //! | parameter   | type       | default | meaning                  |
 //! |-------------|------------|---------|--------------------------|
-//! | reflectance | rgb, float | 0.5     | albedo ρ; f_r = ρ/π      |
+//! | reflectance | rgb, float, texture | 0.5 | albedo ρ; f_r = ρ/π      |
 //!
 //! Sampled by the cosine-weighted hemisphere, so a sample's weight is ρ.
 
 use std::f64::consts::FRAC_1_PI;
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use super::{BsdfFlags, BsdfSample, PrepareContext};
 use crate::spectrum::SampledSpectrum;
+use crate::texture::{SpectralTexture, Texture};
 use crate::warp;
 
 /// A Lambertian reflector of albedo ρ (per channel).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diffuse {
-    pub reflectance: DVec3,
+    pub reflectance: Texture,
 }
 
 impl Diffuse {
     pub(super) fn prepare(&self, ctx: &PrepareContext) -> DiffuseBsdf {
         DiffuseBsdf {
-            f: ctx.upsampler.reflectance(self.reflectance) * FRAC_1_PI,
+            reflectance: self.reflectance.prepare(ctx.upsampler),
         }
     }
 }
@@ -31,23 +32,24 @@ impl Diffuse {
 /// A diffuse BSDF at the render's wavelengths.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DiffuseBsdf {
-    /// ρ(λ)/π.
-    f: SampledSpectrum,
+    /// ρ(λ) over (u, v).
+    reflectance: SpectralTexture,
 }
 
 impl DiffuseBsdf {
-    /// f_r = ρ/π for directions above the surface (local z > 0).
+    /// f_r = ρ(uv)/π for directions above the surface (local z > 0).
     #[must_use]
-    pub fn eval(&self, wi: DVec3, wo: DVec3) -> SampledSpectrum {
+    pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2) -> SampledSpectrum {
+        let f = self.reflectance.eval(uv) * FRAC_1_PI;
         if wi.z <= 0.0 || wo.z <= 0.0 {
-            return self.f * 0.0;
+            return f * 0.0;
         }
-        self.f
+        f
     }
 
     /// ω_i from the cosine-weighted hemisphere.
     #[must_use]
-    pub fn sample(&self, wo: DVec3, u: [f64; 2]) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 2]) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
@@ -55,7 +57,7 @@ impl DiffuseBsdf {
         let pdf = warp::cosine_hemisphere_pdf(wi);
         (pdf > 0.0).then_some(BsdfSample {
             wi,
-            f: self.f,
+            f: self.reflectance.eval(uv) * FRAC_1_PI,
             pdf,
             flags: BsdfFlags::DIFFUSE,
         })

@@ -1,12 +1,13 @@
 //! A conductor's reflectance F(λ, θ_d): a named metal's table, a given
 //! complex IOR, or a perfect mirror, times a colour.
 
-use glam::DVec3;
+use glam::DVec2;
 use num_complex::Complex64;
 use waveglint::optics::{conductor_reflectance, Metal};
 
 use crate::scene::xml::Spectrum;
 use crate::spectrum::{SampledSpectrum, Upsampler, Wavelengths, MAX_WAVELENGTHS};
+use crate::texture::{SpectralTexture, Texture};
 
 /// Where a conductor's η + iκ comes from.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,7 +24,7 @@ pub enum Ior {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConductorFresnel {
     pub ior: Ior,
-    pub specular_reflectance: DVec3,
+    pub specular_reflectance: Texture,
 }
 
 impl ConductorFresnel {
@@ -51,7 +52,7 @@ impl ConductorFresnel {
         FresnelSpectrum {
             ior,
             len: wavelengths.len(),
-            tint: up.reflectance(self.specular_reflectance),
+            tint: self.specular_reflectance.prepare(up),
         }
     }
 }
@@ -61,18 +62,19 @@ impl ConductorFresnel {
 pub struct FresnelSpectrum {
     ior: [Option<Complex64>; MAX_WAVELENGTHS],
     len: usize,
-    tint: SampledSpectrum,
+    tint: SpectralTexture,
 }
 
 impl FresnelSpectrum {
-    /// `F(λ_j, θ_d) · specular_reflectance(λ_j)` at incidence cosine `cos_d`
-    /// (the unpolarised conductor Fresnel equations, [`conductor_reflectance`]).
+    /// `F(λ_j, θ_d) · specular_reflectance(λ_j, uv)` at incidence cosine
+    /// `cos_d` (the unpolarised conductor Fresnel equations,
+    /// [`conductor_reflectance`]).
     #[must_use]
-    pub fn eval(&self, cos_d: f64) -> SampledSpectrum {
+    pub fn eval(&self, cos_d: f64, uv: DVec2) -> SampledSpectrum {
         let cos_d = cos_d.clamp(0.0, 1.0);
         SampledSpectrum::from_fn(self.len, |j| match self.ior[j] {
             None => 1.0,
             Some(eta) => conductor_reflectance(cos_d, eta),
-        }) * self.tint
+        }) * self.tint.eval(uv)
     }
 }

@@ -84,7 +84,7 @@ impl GlintBsdf<'_> {
     /// `f(ω_i, ω_o) F(λ, θ_d)` of `lobe` at texture coordinates `uv`.
     #[must_use]
     pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> SampledSpectrum {
-        let fresnel = self.fresnel.eval(cos_d(wi, wo));
+        let fresnel = self.fresnel.eval(cos_d(wi, wo), uv);
         if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
             return fresnel * 0.0;
         }
@@ -103,7 +103,7 @@ impl GlintBsdf<'_> {
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
         self.kernels
-            .sample_bsdf(self.center(uv), wo, u, &self.fresnel)
+            .sample_bsdf(self.center(uv), wo, u, &self.fresnel, uv)
     }
 
     /// The kernel lobe's density of ω_i per solid angle.

@@ -3,7 +3,7 @@
 //! than direct point light sees on those surfaces, and what their samples
 //! are drawn from.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use waveglint::wave::{KernelLobe, WaveSettings};
 use waveglint::Heightfield;
 
@@ -58,11 +58,12 @@ impl<'s> Kernels<'s> {
         wo: DVec3,
         u: [f64; 4],
         fresnel: &FresnelSpectrum,
+        uv: DVec2,
     ) -> Option<BsdfSample> {
         let (wi, f) = self.sample(center, wo, u)?;
         Some(BsdfSample {
             wi,
-            f: fresnel.eval(cos_d(wi, wo)) * f,
+            f: fresnel.eval(cos_d(wi, wo), uv) * f,
             pdf: f * wi.z,
             flags: BsdfFlags::GLOSSY,
         })

@@ -169,9 +169,9 @@ impl Prepared<'_> {
     /// f(ω_i, ω_o) per wavelength at texture coordinates `uv`.
     pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> Result<SampledSpectrum> {
         Ok(match self {
-            Prepared::Diffuse(d) => d.eval(wi, wo),
-            Prepared::Conductor(c) => c.eval(),
-            Prepared::RoughConductor(r) => r.eval(wi, wo),
+            Prepared::Diffuse(d) => d.eval(wi, wo, uv),
+            Prepared::Conductor(c) => c.eval(uv),
+            Prepared::RoughConductor(r) => r.eval(wi, wo, uv),
             Prepared::Wave(w) => w.eval(wi, wo, uv, lobe)?,
             Prepared::Glint(g) => g.eval(wi, wo, uv, lobe),
         })
@@ -184,9 +184,9 @@ impl Prepared<'_> {
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
         match self {
-            Prepared::Diffuse(d) => d.sample(wo, [u[2], u[3]]),
-            Prepared::Conductor(c) => c.sample(wo),
-            Prepared::RoughConductor(r) => r.sample(wo, [u[2], u[3]]),
+            Prepared::Diffuse(d) => d.sample(wo, uv, [u[2], u[3]]),
+            Prepared::Conductor(c) => c.sample(wo, uv),
+            Prepared::RoughConductor(r) => r.sample(wo, uv, [u[2], u[3]]),
             Prepared::Wave(w) => w.sample(wo, uv, u),
             Prepared::Glint(g) => g.sample(wo, uv, u),
         }
@@ -198,7 +198,7 @@ impl Prepared<'_> {
         match self {
             Prepared::Diffuse(d) => d.pdf(wi, wo),
             Prepared::Conductor(_) => 0.0,
-            Prepared::RoughConductor(r) => r.pdf(wi, wo),
+            Prepared::RoughConductor(r) => r.pdf(wi, wo, uv),
             Prepared::Wave(w) => w.pdf(wi, wo, uv),
             Prepared::Glint(g) => g.pdf(wi, wo, uv),
         }

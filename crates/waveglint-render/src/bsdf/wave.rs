@@ -126,14 +126,14 @@ impl WaveBsdf<'_> {
             }
             Lobe::Kernels => SampledSpectrum::splat(n, self.kernels.f(center, wi, wo)),
         };
-        Ok(f * self.fresnel.eval(cos_d(wi, wo)))
+        Ok(f * self.fresnel.eval(cos_d(wi, wo), uv))
     }
 
     /// ω_i from the kernel lobe ([`Kernels::sample_bsdf`]); the weight is F.
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
         self.kernels
-            .sample_bsdf(self.center(uv), wo, u, &self.fresnel)
+            .sample_bsdf(self.center(uv), wo, u, &self.fresnel, uv)
     }
 
     /// The kernel lobe's density of ω_i per solid angle.

@@ -113,7 +113,9 @@ impl LatLong {
     }
 }
 
-fn read_exr(path: &Path) -> std::result::Result<LatLong, String> {
+/// Reads a float OpenEXR file's R, G, B (or its one channel) as linear RGB
+/// texels (also used by the `bitmap` texture).
+pub(crate) fn read_exr(path: &Path) -> std::result::Result<LatLong, String> {
     use exr::prelude::*;
     let unreadable = |e: exr::error::Error| format!("not a readable OpenEXR file ({e})");
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;

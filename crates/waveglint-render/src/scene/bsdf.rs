@@ -15,7 +15,9 @@ use crate::bsdf::{
 use crate::error::Result;
 use crate::scene::heightfield;
 use crate::scene::load::{positive, Builder, Key};
+use crate::scene::texture::check_textures;
 use crate::scene::xml::{Element, Spectrum};
+use crate::texture::Texture;
 
 impl Builder {
     /// The index of the material that `e` (a `bsdf`) describes, built once
@@ -54,14 +56,17 @@ impl Builder {
         Ok(match e.plugin.as_str() {
             "diffuse" => {
                 e.check_known(&["reflectance"])?;
+                check_textures(e, &["reflectance"])?;
                 Bsdf::Diffuse(Diffuse {
-                    reflectance: colour(e, "reflectance", 0.5)?,
+                    reflectance: self.colour_texture(e, "reflectance", 0.5)?,
                 })
             }
             "conductor" => {
                 e.check_known(&FRESNEL)?;
+                check_textures(e, &["specular_reflectance"])?;
+                let tint = self.colour_texture(e, "specular_reflectance", 1.0)?;
                 Bsdf::Conductor(Conductor {
-                    fresnel: fresnel(e, "none")?,
+                    fresnel: fresnel(e, "none", tint)?,
                 })
             }
             "roughconductor" => {
@@ -75,16 +80,25 @@ impl Builder {
                         )))
                     }
                 };
-                let alpha = e.float_or("alpha", 0.1)?;
-                let alpha_u = positive(e, "alpha_u", e.float_or("alpha_u", alpha)?)?;
-                let alpha_v = positive(e, "alpha_v", e.float_or("alpha_v", alpha)?)?;
+                check_textures(e, &["alpha", "alpha_u", "alpha_v", "specular_reflectance"])?;
+                let alpha = self.float_texture(e, "alpha")?.unwrap_or(DVec3::splat(0.1).into());
+                let alpha_u = self.float_texture(e, "alpha_u")?.unwrap_or(alpha.clone());
+                let alpha_v = self.float_texture(e, "alpha_v")?.unwrap_or(alpha);
+                // A constant α is checked here; a texture's is floored at 1e-4 where used.
+                let constant = |t: &crate::texture::Texture, name| match t.constant() {
+                    Some(c) => positive(e, name, c.x).map(Some),
+                    None => Ok(None),
+                };
+                let (u, v) = (constant(&alpha_u, "alpha_u")?, constant(&alpha_v, "alpha_v")?);
+                let tint = self.colour_texture(e, "specular_reflectance", 1.0)?;
                 Bsdf::RoughConductor(RoughConductor {
                     microfacet: Microfacet {
                         distribution,
-                        alpha_u,
-                        alpha_v,
+                        alpha_u: u.unwrap_or(0.1),
+                        alpha_v: v.unwrap_or(0.1),
                     },
-                    fresnel: fresnel(e, "none")?,
+                    alpha: (u.is_none() || v.is_none()).then_some([alpha_u, alpha_v]),
+                    fresnel: fresnel(e, "none", tint)?,
                 })
             }
             "wave" => {
@@ -120,7 +134,7 @@ impl Builder {
                     micro,
                     settings,
                     subdivide: subdivide as usize,
-                    fresnel: fresnel(e, "Al")?,
+                    fresnel: fresnel(e, "Al", colour(e, "specular_reflectance", 1.0)?.into())?,
                 })
             }
             "glint" => {
@@ -141,7 +155,7 @@ impl Builder {
                     micro: self.microgeometry(e)?,
                     coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
                     roughness,
-                    fresnel: fresnel(e, "Al")?,
+                    fresnel: fresnel(e, "Al", colour(e, "specular_reflectance", 1.0)?.into())?,
                     lobe_model: Model::Rohs,
                 })
             }
@@ -204,9 +218,13 @@ impl Builder {
     }
 }
 
-/// A conductor's Fresnel term from `material` or `eta` and `k`.
-fn fresnel(e: &Element, default_material: &str) -> Result<ConductorFresnel> {
-    let specular_reflectance = colour(e, "specular_reflectance", 1.0)?;
+/// A conductor's Fresnel term from `material` or `eta` and `k`, times
+/// `specular_reflectance`.
+fn fresnel(
+    e: &Element,
+    default_material: &str,
+    specular_reflectance: Texture,
+) -> Result<ConductorFresnel> {
     let eta = e.spectrum("eta")?;
     let k = e.spectrum("k")?;
     let ior = match (eta, k, e.string("material")?) {

@@ -96,6 +96,8 @@ pub(super) struct Builder {
     pub(super) emitters: Vec<Emitter>,
     /// Environment maps by file, read once.
     pub(super) maps: HashMap<PathBuf, std::sync::Arc<LatLong>>,
+    /// Bitmap textures by file and `raw`, read once.
+    pub(super) bitmaps: HashMap<(PathBuf, bool), std::sync::Arc<crate::texture::BitmapImage>>,
 }
 
 /// What identifies an element for sharing: its id, which is unique in a
@@ -198,7 +200,7 @@ impl Builder {
                 let albedo = if area.is_some() { 0.0 } else { 0.5 };
                 self.materials.push(Material {
                     bsdf: Bsdf::Diffuse(Diffuse {
-                        reflectance: DVec3::splat(albedo),
+                        reflectance: DVec3::splat(albedo).into(),
                     }),
                     two_sided: false,
                 });

@@ -11,6 +11,7 @@ pub mod heightfield;
 mod integrator;
 mod load;
 mod sensor;
+mod texture;
 pub mod transform;
 pub mod xml;
 
