@@ -13,15 +13,16 @@
 //! pixel within the filter's radius and divides each pixel by the sum of its
 //! weights, so a pixel centred at c estimates `∫_D f(x − c) L(x) dx /
 //! ∫_D f(x − c) dx` over the film D. Here each pixel estimates the same from
-//! its own samples (pbrt-v4's approach), so that pixels stay independent:
-//! each coordinate of a sample's sub-pixel offset u ∈ [0, 1) is warped to
-//! x − c with density p = f / ∫f (`tent` by its inverse CDF in closed
-//! form; `gaussian` by a tabulated inverse CDF, refined by Newton's method
-//! on its closed-form CDF, erf), and the sample carries the weight
-//! `f(x − c) / (p(x − c) ∫_D f) = ∫f / ∫_D f` — 1 away from the film's
-//! edges, 0 where x falls outside the film. So a constant image stays
-//! exactly constant, and the weights add no noise. The warp is monotone,
-//! so a stratified u stays stratified.
+//! its own samples (pbrt-v4's filter importance sampling), so that pixels
+//! stay independent: each coordinate of a sample's sub-pixel offset
+//! u ∈ [0, 1) is warped to an offset x − c drawn with density
+//! `p = f / ∫_D f` over the part of the support on the film — `tent` by
+//! its inverse CDF in closed form, `gaussian` by a tabulated inverse CDF
+//! refined by Newton's method on its closed-form CDF (erf). A sample's
+//! weight `f / (p ∫_D f)` is then exactly 1: a pixel is the plain mean of
+//! its samples, unbiased for the estimate above, a constant image stays
+//! exactly constant and the weights add no noise. The warp is monotone, so
+//! a stratified u stays stratified.
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -151,14 +152,40 @@ pub struct FilterSampler {
 }
 
 impl FilterSampler {
-    /// The x in [lo, hi] (one bin of the table, holding the answer) where
-    /// the filter's normalised CDF reaches u, from `x` (the table's linear
-    /// guess) by Newton's method on the closed-form CDF, kept in the bin by
-    /// bisection: the draw then has density f/∫f exactly, so a sample's
-    /// weight is ∫f/∫_D f — 1 inside the film — and adds no noise.
-    fn invert(&self, u: f64, mut lo: f64, mut hi: f64, mut x: f64) -> f64 {
-        let target = u * self.total;
-        for _ in 0..40 {
+    /// The offset x ∈ [−radius, radius] where the filter's normalised CDF
+    /// reaches v ∈ [0, 1].
+    fn inverse_cdf(&self, v: f64) -> f64 {
+        match (&self.filter, &self.table) {
+            (Filter::Box, _) => v - 0.5,
+            (Filter::Tent { radius }, _) => {
+                if v < 0.5 {
+                    radius * ((2.0 * v).sqrt() - 1.0)
+                } else {
+                    radius * (1.0 - (2.0 * (1.0 - v)).sqrt())
+                }
+            }
+            (Filter::Gaussian { .. }, Some(t)) => {
+                let n = t.cdf.len() - 1;
+                let bin = (t.cdf.partition_point(|&c| c <= v).max(1) - 1).min(n - 1);
+                let mass = t.cdf[bin + 1] - t.cdf[bin];
+                let within = if mass > 0.0 {
+                    ((v - t.cdf[bin]) / mass).clamp(0.0, 1.0)
+                } else {
+                    0.5
+                };
+                let lo = -self.filter.radius() + t.width * bin as f64;
+                self.refine(v, lo, lo + t.width, lo + t.width * within)
+            }
+            (Filter::Gaussian { .. }, None) => unreachable!("a gaussian sampler has a table"),
+        }
+    }
+
+    /// The x in [lo, hi] (the table's bin that holds it) where the
+    /// normalised CDF reaches v, from the table's linear guess `x`, by
+    /// Newton's method on the closed-form CDF kept in the bin by bisection.
+    fn refine(&self, v: f64, mut lo: f64, mut hi: f64, mut x: f64) -> f64 {
+        let target = v * self.total;
+        for _ in 0..60 {
             let g = self.filter.cdf(x) - target;
             if g.abs() <= 1e-15 * self.total {
                 break;
@@ -184,49 +211,25 @@ impl FilterSampler {
 
     /// The film position, along one axis in pixels, of the sample with
     /// sub-pixel offset `u` ∈ [0, 1) of pixel `index` on a film `size` pixels
-    /// long, and its weight `f / (p ∫_D f)`: 0 outside the film, and 1 for
-    /// `box` and for `tent` away from the film's edges.
+    /// long: drawn with density ∝ f(x − c) over the film (c the pixel's
+    /// centre), so that the sample's weight is 1.
     #[must_use]
-    pub fn sample(&self, u: f64, index: u32, size: u32) -> (f64, f64) {
-        let centre = f64::from(index) + 0.5;
-        let (x, f_over_p) = match (&self.filter, &self.table) {
+    pub fn sample(&self, u: f64, index: u32, size: u32) -> f64 {
+        if self.filter == Filter::Box {
             // The position as before filters existed, to the bit.
-            (Filter::Box, _) => return (f64::from(index) + u, 1.0),
-            (Filter::Tent { radius }, _) => {
-                let x = if u < 0.5 {
-                    radius * ((2.0 * u).sqrt() - 1.0)
-                } else {
-                    radius * (1.0 - (2.0 * (1.0 - u)).sqrt())
-                };
-                (x, self.total)
-            }
-            (Filter::Gaussian { .. }, Some(t)) => {
-                let n = t.cdf.len() - 1;
-                let bin = (t.cdf.partition_point(|&c| c <= u).max(1) - 1).min(n - 1);
-                let mass = t.cdf[bin + 1] - t.cdf[bin];
-                let within = if mass > 0.0 {
-                    ((u - t.cdf[bin]) / mass).clamp(0.0, 1.0)
-                } else {
-                    0.5
-                };
-                let lo = -self.filter.radius() + t.width * bin as f64;
-                let x = self.invert(u, lo, lo + t.width, lo + t.width * within);
-                (x, self.total)
-            }
-            (Filter::Gaussian { .. }, None) => unreachable!("a gaussian sampler has a table"),
-        };
-        let position = centre + x;
-        let end = f64::from(size);
-        if !(0.0..end).contains(&position) {
-            return (position, 0.0);
+            return f64::from(index) + u;
         }
+        let centre = f64::from(index) + 0.5;
         let r = self.filter.radius();
-        let inside = if centre - r < 0.0 || centre + r > end {
-            self.filter.cdf(end - centre) - self.filter.cdf(-centre)
+        // The part of the support that lies on the film.
+        let (lo, hi) = ((-centre).max(-r), (f64::from(size) - centre).min(r));
+        let v = if lo > -r || hi < r {
+            let (a, b) = (self.filter.cdf(lo), self.filter.cdf(hi));
+            (a + u * (b - a)) / self.total
         } else {
-            self.total
+            u
         };
-        (position, f_over_p / inside)
+        centre + self.inverse_cdf(v).clamp(lo, hi)
     }
 }
 
@@ -272,104 +275,73 @@ mod tests {
         (0..n).map(move |i| (f64::from(i) + 0.5) / f64::from(n))
     }
 
-    /// Pearson's statistic of the weighted histogram of warped offsets of
-    /// an interior pixel against each bin's exact share `∫_bin f / ∫ f`,
-    /// and the number of bins.
-    fn weighted_histogram_chi2(f: Filter, weighted: bool) -> (f64, usize) {
-        let s = f.sampler();
-        let r = f.radius();
+    /// Pearson's statistic of the histogram of the positions `sample` draws
+    /// for pixel `index` of a film `size` long (40 bins over the part of
+    /// its support on the film) against each bin's exact share of
+    /// `against`'s mass there, by its closed-form CDF.
+    fn chi2(sample: &FilterSampler, against: Filter, index: u32, size: u32) -> f64 {
+        let c = f64::from(index) + 0.5;
+        let r = sample.filter.radius();
+        let (lo, hi) = ((-c).max(-r), (f64::from(size) - c).min(r));
         let bins = 40;
         let n = 400_000;
         let mut observed = vec![0.0; bins];
         for u in grid(n) {
-            // Pixel 50 of 100: the filter lies inside the film.
-            let (pos, w) = s.sample(u, 50, 100);
-            let x = pos - 50.5;
-            let b = (((x + r) / (2.0 * r)) * bins as f64) as usize;
-            observed[b.min(bins - 1)] += if weighted { w } else { 1.0 };
+            let x = sample.sample(u, index, size) - c;
+            assert!((lo..=hi).contains(&x), "{x} outside [{lo}, {hi}]");
+            let b = ((x - lo) / (hi - lo) * bins as f64) as usize;
+            observed[b.min(bins - 1)] += 1.0;
         }
+        let mass = against.cdf(hi) - against.cdf(lo);
         let mut stat = 0.0;
         for (b, o) in observed.iter().enumerate() {
-            let lo = -r + 2.0 * r * b as f64 / bins as f64;
-            let hi = lo + 2.0 * r / bins as f64;
-            let expected = f64::from(n) * (f.cdf(hi) - f.cdf(lo)) / f.integral();
-            stat += (o - expected).powi(2) / expected.max(1e-9);
+            let a = lo + (hi - lo) * b as f64 / bins as f64;
+            let e =
+                f64::from(n) * (against.cdf(a + (hi - lo) / bins as f64) - against.cdf(a)) / mass;
+            stat += (o - e).powi(2) / e.max(1e-9);
         }
-        (stat, bins)
+        stat
     }
 
-    /// The warps draw exactly f/∫f (weights 1 inside the film), and the
-    /// weighted draws too. A uniform offset (the box's) is far from the
-    /// tent's shape, so the test can fail.
+    /// The warped positions follow f over the film, for pixels inside it
+    /// and at its edges (where the film truncates the filter, as Mitsuba's
+    /// normalisation by the summed weights does), so each sample's weight
+    /// is 1. 39 degrees of freedom: χ² < 39 + 6√78 ≈ 92. A filter of the
+    /// wrong width, or the box's uniform offsets, are far off, so the test
+    /// can fail.
     #[test]
-    fn warped_offsets_follow_the_filter() {
-        let bound = |dof: usize| dof as f64 + 6.0 * (2.0 * dof as f64).sqrt();
+    fn warped_positions_follow_the_filter_over_the_film() {
+        let bound = 39.0 + 6.0 * 78f64.sqrt();
         for f in [
             Filter::Tent { radius: 1.0 },
             Filter::Tent { radius: 2.5 },
             Filter::Gaussian { stddev: 0.5 },
             Filter::Gaussian { stddev: 1.3 },
         ] {
-            for weighted in [false, true] {
-                let (stat, bins) = weighted_histogram_chi2(f, weighted);
-                eprintln!("{f:?} weighted {weighted}: χ² = {stat:.3} over {bins} bins");
-                assert!(stat < bound(bins - 1), "{f:?}: χ² = {stat}");
-            }
-            // Interior weights are exactly 1.
-            let s = f.sampler();
-            assert!(
-                grid(1000).all(|u| (s.sample(u, 50, 100).1 - 1.0).abs() < 1e-12),
-                "{f:?}"
-            );
-        }
-        // The uniform offsets of a box filter against the tent's shape.
-        let tent = Filter::Tent { radius: 0.5 };
-        let mut stat = 0.0;
-        let bins = 10;
-        let n = 100_000;
-        let mut observed = vec![0.0; bins];
-        for u in grid(n) {
-            let (pos, _) = Filter::Box.sampler().sample(u, 50, 100);
-            observed[(((pos - 50.0) * bins as f64) as usize).min(bins - 1)] += 1.0;
-        }
-        for (b, o) in observed.iter().enumerate() {
-            let lo = -0.5 + b as f64 / bins as f64;
-            let e = f64::from(n) * (tent.cdf(lo + 0.1) - tent.cdf(lo)) / tent.integral();
-            stat += (o - e).powi(2) / e;
-        }
-        assert!(stat > 10.0 * bound(bins - 1), "χ² = {stat}");
-    }
-
-    /// Each pixel's weights average to 1 over its offsets — the estimate is
-    /// a weighted mean of the filter over the film — including the pixels
-    /// at the film's edges, whose filter the film truncates (as Mitsuba's
-    /// normalisation by the summed weights does).
-    #[test]
-    fn weights_average_to_one_at_the_edges_too() {
-        for f in [
-            Filter::Box,
-            Filter::Tent { radius: 1.0 },
-            Filter::Tent { radius: 3.0 },
-            Filter::Gaussian { stddev: 0.5 },
-        ] {
-            let s = f.sampler();
-            for (index, size) in [(0, 1), (0, 7), (1, 7), (6, 7), (3, 7)] {
-                let n = 200_000;
-                let mean: f64 =
-                    grid(n).map(|u| s.sample(u, index, size).1).sum::<f64>() / f64::from(n);
-                assert!(
-                    (mean - 1.0).abs() < 2e-3,
-                    "{f:?} pixel {index} of {size}: {mean}"
-                );
-                for u in grid(1000) {
-                    let (pos, w) = s.sample(u, index, size);
-                    assert!(w == 0.0 || (0.0..f64::from(size)).contains(&pos));
-                }
+            for (index, size) in [(50, 100), (0, 7), (1, 7), (6, 7), (0, 1)] {
+                let stat = chi2(&f.sampler(), f, index, size);
+                eprintln!("{f:?}, pixel {index} of {size}: χ² = {stat:.4}");
+                assert!(stat < bound, "{f:?} pixel {index} of {size}: χ² = {stat}");
             }
         }
+        let wrong = chi2(
+            &Filter::Gaussian { stddev: 0.5 }.sampler(),
+            Filter::Gaussian { stddev: 0.45 },
+            50,
+            100,
+        );
+        let uniform = chi2(
+            &Filter::Box.sampler(),
+            Filter::Tent { radius: 0.5 },
+            50,
+            100,
+        );
+        eprintln!("σ 0.5 against σ 0.45: χ² = {wrong:.0}; box against tent: χ² = {uniform:.0}");
+        assert!(wrong > 10.0 * bound && uniform > 10.0 * bound);
     }
 
-    /// The warp is monotone in u, so stratified offsets stay stratified.
+    /// The warp is monotone in u, so stratified offsets stay stratified,
+    /// and it spans the support.
     #[test]
     fn warps_are_monotone() {
         for f in [
@@ -378,10 +350,14 @@ mod tests {
             Filter::Gaussian { stddev: 0.5 },
         ] {
             let s = f.sampler();
-            let xs: Vec<f64> = grid(10_000).map(|u| s.sample(u, 50, 100).0).collect();
+            let xs: Vec<f64> = grid(10_000).map(|u| s.sample(u, 50, 100)).collect();
             assert!(xs.windows(2).all(|w| w[0] <= w[1]), "{f:?}");
             let r = f.radius();
             assert!(xs[0] >= 50.5 - r && xs[xs.len() - 1] <= 50.5 + r, "{f:?}");
+            assert!(
+                xs[0] < 50.5 - 0.9 * r && xs[xs.len() - 1] > 50.5 + 0.9 * r,
+                "{f:?}"
+            );
         }
     }
 }

@@ -82,13 +82,15 @@ pub fn render_counted(
         && (!ps.other.is_empty()
             || (matches!(integrator, Integrator::Path(_)) && !ps.delta.is_empty()));
     let filter = scene.filter.sampler();
-    // A camera ray of pixel (x, y) and its filter weight (crate::filter):
-    // the sub-pixel offset warped through the filter, axis by axis.
+    // A camera ray of pixel (x, y): its sub-pixel offset warped through the
+    // reconstruction filter axis by axis, so each has weight 1 (crate::filter).
     let camera_ray = |sampler: &Sampler, salt: u64, x: u32, y: u32, i: u32| {
         let u = sampler.offset(seed ^ salt, x, y, i);
-        let (fx, wx) = filter.sample(u.x, x, scene.film.width);
-        let (fy, wy) = filter.sample(u.y, y, scene.film.height);
-        (scene.camera.ray(DVec2::new(fx, fy) / size), wx * wy)
+        let film = DVec2::new(
+            filter.sample(u.x, x, scene.film.width),
+            filter.sample(u.y, y, scene.film.height),
+        );
+        scene.camera.ray(film / size)
     };
 
     // One pixel: its three components in linear sRGB.
@@ -99,10 +101,7 @@ pub fn render_counted(
             let spp = direct.sample_count();
             let mut sum = DVec3::ZERO;
             for i in 0..spp {
-                let (ray, weight) = camera_ray(&direct, 0, x, y, i);
-                if weight != 0.0 {
-                    sum += wl.rgb(&point_direct(&ps, &ray, hide)?) * weight;
-                }
+                sum += wl.rgb(&point_direct(&ps, &camera_ray(&direct, 0, x, y, i), hide)?);
             }
             c[0] = sum / f64::from(spp);
         }
@@ -110,20 +109,15 @@ pub fn render_counted(
             let spp = indirect.sample_count();
             let (mut point, mut other) = (DVec3::ZERO, DVec3::ZERO);
             for i in 0..spp {
-                let (ray, weight) = camera_ray(&indirect, INDIRECT_PASS, x, y, i);
-                if weight == 0.0 {
-                    continue;
-                }
+                let ray = camera_ray(&indirect, INDIRECT_PASS, x, y, i);
                 let mut s = SampleStream::new(seed, INDIRECT_PASS, x, y, i);
                 match integrator {
                     Integrator::Path(p) => {
                         let (a, b) = p.trace(&ps, ray, &mut s)?;
-                        point += wl.rgb(&a) * weight;
-                        other += wl.rgb(&b) * weight;
+                        point += wl.rgb(&a);
+                        other += wl.rgb(&b);
                     }
-                    Integrator::Direct(d) => {
-                        other += wl.rgb(&d.trace(&ps, ray, &mut s)?) * weight;
-                    }
+                    Integrator::Direct(d) => other += wl.rgb(&d.trace(&ps, ray, &mut s)?),
                 }
             }
             c[1] = point / f64::from(spp);

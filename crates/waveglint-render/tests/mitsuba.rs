@@ -85,10 +85,15 @@ fn compare(name: &str, xml: &str, width: usize, spp: u32, b: usize) {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
+    compare_in(dir.path(), name, xml, width, spp, b);
+}
+
+/// [`compare`] in `dir`, which may hold more files the scene reads.
+fn compare_in(dir: &Path, name: &str, xml: &str, width: usize, spp: u32, b: usize) {
     waveglint_render::emitter::studio::studio(128)
-        .write_exr(&dir.path().join("studio.exr"))
+        .write_exr(&dir.join("studio.exr"))
         .unwrap();
-    let file: PathBuf = dir.path().join("scene.xml");
+    let file: PathBuf = dir.join("scene.xml");
     std::fs::write(&file, xml).unwrap();
     let scene = Scene::load(&file, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
     let ours = |seed| {
@@ -191,6 +196,122 @@ fn sphere_light_coloured_surfaces_hidden_emitters() {
     compare(
         "sphere and disk lights, coloured wall, hide_emitters, depth 3",
         &xml,
+        64,
+        64,
+        4,
+    );
+}
+
+/// Writes a 16×16 8-bit RGB PNG of coloured stripes and a gradient at
+/// `path`, to be decoded from sRGB by both renderers.
+fn write_pattern_png(path: &Path) {
+    let (w, h) = (16u32, 16u32);
+    let mut data = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let stripe = (x / 4 + y / 4) % 2 == 0;
+            let r = if stripe { 230 } else { 40 };
+            let g = (x * 255 / (w - 1)) as u8;
+            let b = (y * 200 / (h - 1)) as u8 + 30;
+            data.extend_from_slice(&[r, g, b]);
+        }
+    }
+    let file = std::fs::File::create(path).unwrap();
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header().unwrap().write_image_data(&data).unwrap();
+}
+
+/// [`compare`] with a PNG pattern beside the scene as pattern.png.
+fn compare_with_pattern(name: &str, xml: &str, width: usize, spp: u32, b: usize) {
+    if !mitsuba_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    write_pattern_png(&dir.path().join("pattern.png"));
+    compare_in(dir.path(), name, xml, width, spp, b);
+}
+
+/// A bitmap-textured diffuse floor (bilinear, repeated twice by to_uv) and
+/// a nearest-filtered mirrored texture on a wall, and no `<rfilter>`: both
+/// renderers use their default, Mitsuba's gaussian.
+#[test]
+fn bitmap_textures_and_the_default_gaussian_filter() {
+    let xml = r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, -6, 2.5" target="0, 0, 0.7" up="0, 0, 1"/></transform>
+        <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="48"/></film>
+        <sampler type="independent"/>
+    </sensor>
+    <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    <texture type="bitmap" id="pattern">
+        <string name="filename" value="pattern.png"/>
+        <string name="wrap_mode" value="mirror"/>
+        <string name="filter_type" value="nearest"/>
+    </texture>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse">
+            <texture type="bitmap" name="reflectance">
+                <string name="filename" value="pattern.png"/>
+                <transform name="to_uv"><scale x="2" y="2"/></transform>
+            </texture>
+        </bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale x="1.5" y="1"/><rotate x="1" angle="90"/><translate x="0" y="1.5" z="1"/></transform>
+        <bsdf type="twosided"><bsdf type="diffuse"><ref name="reflectance" id="pattern"/></bsdf></bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="-1.2" y="-0.5" z="0.6"/><float name="radius" value="0.6"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf>
+    </shape>
+</scene>"#;
+    compare_with_pattern("bitmap textures, default gaussian filter", xml, 64, 64, 4);
+}
+
+/// A checkerboard floor seen by an orthographic camera through a tent
+/// filter, a roughconductor whose α is a checkerboard, and a multijitter
+/// sampler, under a point light and the studio map.
+#[test]
+fn checkerboard_tent_filter_orthographic_textured_alpha() {
+    let xml = r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    <sensor type="orthographic">
+        <transform name="to_world"><scale x="3" y="3"/><lookat origin="0, -6, 4" target="0, 0, 0.5" up="0, 0, 1"/></transform>
+        <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="48"/>
+            <rfilter type="tent"><float name="radius" value="1.5"/></rfilter></film>
+        <sampler type="multijitter"/>
+    </sensor>
+    <emitter type="envmap"><string name="filename" value="studio.exr"/><float name="scale" value="0.5"/>
+        <transform name="to_world"><rotate x="1" angle="90"/></transform></emitter>
+    <emitter type="point"><point name="position" x="2" y="-2" z="4"/><rgb name="intensity" value="20"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="diffuse">
+            <texture type="checkerboard" name="reflectance">
+                <rgb name="color0" value="0.7, 0.3, 0.2"/>
+                <transform name="to_uv"><scale x="4" y="4"/></transform>
+            </texture>
+        </bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="0.6" y="0" z="0.8"/><float name="radius" value="0.8"/>
+        <bsdf type="roughconductor">
+            <string name="distribution" value="ggx"/>
+            <texture type="checkerboard" name="alpha">
+                <float name="color0" value="0.05"/><float name="color1" value="0.5"/>
+                <transform name="to_uv"><scale x="6" y="3"/></transform>
+            </texture>
+        </bsdf>
+    </shape>
+</scene>"#;
+    compare(
+        "checkerboard, tent filter, orthographic, textured alpha",
+        xml,
         64,
         64,
         4,

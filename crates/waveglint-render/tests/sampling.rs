@@ -30,7 +30,7 @@ const P_MIN: f64 = 1e-3;
 fn perfect() -> ConductorFresnel {
     ConductorFresnel {
         ior: Ior::Perfect,
-        specular_reflectance: DVec3::ONE,
+        specular_reflectance: DVec3::ONE.into(),
     }
 }
 
@@ -110,7 +110,7 @@ fn check_bsdf(
 #[test]
 fn diffuse_samples_its_cosine_density() {
     let d = Bsdf::Diffuse(Diffuse {
-        reflectance: DVec3::splat(0.6),
+        reflectance: DVec3::splat(0.6).into(),
     });
     let integral = check_bsdf(
         "diffuse",
@@ -137,6 +137,7 @@ fn rough_conductors_sample_their_visible_normals() {
                     alpha_u: au,
                     alpha_v: av,
                 },
+                alpha: None,
                 fresnel: perfect(),
             });
             let name = format!("{distribution:?} α = ({au}, {av}), ω_o = {wo}");

@@ -10,6 +10,7 @@ use waveglint::Heightfield;
 use waveglint_render::bsdf::{Bsdf, Distribution, Ior, Material};
 use waveglint_render::camera::Camera;
 use waveglint_render::emitter::{Emitter, PointLight};
+use waveglint_render::filter::Filter;
 use waveglint_render::integrator::{Integrator, Path as PathTracer};
 use waveglint_render::sampler::Sampler;
 use waveglint_render::scene::xml::Spectrum;
@@ -303,6 +304,293 @@ fn film_and_sampler_values_and_defaults() {
     assert_eq!(load(&scene("")).integrator, Integrator::default());
 }
 
+/// A sensor `kind` with `params`, a 40×20 film holding `rfilter`, and
+/// `sampler`.
+fn film_scene(kind: &str, params: &str, rfilter: &str, sampler: &str) -> String {
+    format!(
+        "<scene version=\"3.0.0\">\n<sensor type=\"{kind}\">\n{params}\n<film type=\"hdrfilm\">\n<integer name=\"width\" value=\"40\"/><integer name=\"height\" value=\"20\"/>\n{rfilter}\n</film>\n{sampler}\n</sensor>\n</scene>"
+    )
+}
+
+#[test]
+fn rfilters_with_mitsubas_defaults() {
+    let filter = |rfilter: &str| load(&film_scene("perspective", "", rfilter, "")).filter;
+    // No <rfilter>: Mitsuba's default, a gaussian of stddev 0.5 (radius 2).
+    assert_eq!(filter(""), Filter::Gaussian { stddev: 0.5 });
+    assert_eq!(filter(r#"<rfilter type="box"/>"#), Filter::Box);
+    assert_eq!(
+        filter(r#"<rfilter type="tent"/>"#),
+        Filter::Tent { radius: 1.0 }
+    );
+    assert_eq!(
+        filter(r#"<rfilter type="tent"><float name="radius" value="1.5"/></rfilter>"#),
+        Filter::Tent { radius: 1.5 }
+    );
+    let g = filter(r#"<rfilter type="gaussian"><float name="stddev" value="0.25"/></rfilter>"#);
+    assert_eq!(g, Filter::Gaussian { stddev: 0.25 });
+    assert_eq!(g.radius(), 1.0);
+    let at = |rfilter: &str, needle: &str, parts: &[&str]| {
+        fails_at(&film_scene("perspective", "", rfilter, ""), needle, parts);
+    };
+    at(
+        r#"<rfilter type="lanczos"/>"#,
+        "lanczos",
+        &[
+            "<rfilter type=\"lanczos\">",
+            "unknown rfilter type \"lanczos\"; expected box, tent or gaussian",
+        ],
+    );
+    at(
+        "<rfilter type=\"gaussian\">\n<float name=\"radius\" value=\"2\"/></rfilter>",
+        "radius",
+        &[
+            "<rfilter type=\"gaussian\">",
+            "unknown parameter \"radius\"",
+        ],
+    );
+    at(
+        "<rfilter type=\"tent\">\n<float name=\"radius\" value=\"-1\"/></rfilter>",
+        "tent",
+        &["radius = -1 is not a positive number"],
+    );
+    at(
+        r#"<rfilter type="box"/><rfilter type="box"/>"#,
+        "rfilter",
+        &["a film takes one rfilter"],
+    );
+    // In the sensor rather than its film.
+    fails_at(
+        &film_scene("perspective", "<rfilter type=\"box\"/>", "", ""),
+        "<rfilter",
+        &[
+            "<rfilter type=\"box\">",
+            "belongs inside the sensor's <film>",
+        ],
+    );
+}
+
+#[test]
+fn perspective_focal_length_and_orthographic_sensors() {
+    // No fov: focal_length 50mm on 35 mm film, a diagonal field of view of
+    // 2 atan(43.2666 / 100) = 46.7930°. On a 2:1 film its x half-width is
+    // tan(23.3965°) / √(1 + 1/4).
+    let tan_x = |xml: &str| {
+        let s = load(xml);
+        let r = s.camera.ray(DVec2::new(0.0, 0.5));
+        r.d.x / r.d.z
+    };
+    let want = (46.793_0f64 / 2.0).to_radians().tan() / (1.25f64).sqrt();
+    let got = tan_x(&film_scene("perspective", "", "", ""));
+    assert!((got - want).abs() < 1e-5, "{got} vs {want}");
+    let got = tan_x(&film_scene(
+        "perspective",
+        r#"<string name="focal_length" value="25mm"/>"#,
+        "",
+        "",
+    ));
+    let want25 = (2.0 * (1872.0f64.sqrt() / 50.0).atan() / 2.0).tan() / (1.25f64).sqrt();
+    assert!((got - want25).abs() < 1e-12, "{got} vs {want25}");
+    fails_at(
+        &film_scene(
+            "perspective",
+            "<float name=\"fov\" value=\"40\"/><string name=\"focal_length\" value=\"30mm\"/>",
+            "",
+            "",
+        ),
+        "perspective",
+        &["either \"fov\" or \"focal_length\""],
+    );
+    fails_at(
+        &film_scene(
+            "perspective",
+            r#"<string name="focal_length" value="wide"/>"#,
+            "",
+            "",
+        ),
+        "perspective",
+        &["focal_length \"wide\" is not a positive length"],
+    );
+    // Orthographic: the film spans to_world's scale, ±3 along x and ±1.5
+    // along y on a 2:1 film; rays start at near_clip and run along +z.
+    let s = load(&film_scene(
+        "orthographic",
+        r#"<transform name="to_world"><scale x="3" y="3"/><translate z="-2"/></transform>"#,
+        "",
+        "",
+    ));
+    let top_left = s.camera.ray(DVec2::ZERO);
+    assert!(
+        close(top_left.o, DVec3::new(3.0, 1.5, -1.99)),
+        "{}",
+        top_left.o
+    );
+    assert!(close(top_left.d, DVec3::Z));
+    let centre = s.camera.ray(DVec2::splat(0.5));
+    assert!(close(centre.o, DVec3::new(0.0, 0.0, -1.99)), "{}", centre.o);
+    fails_at(
+        &film_scene("orthographic", r#"<float name="fov" value="40"/>"#, "", ""),
+        "fov",
+        &[
+            "<sensor type=\"orthographic\">",
+            "unknown parameter \"fov\"",
+        ],
+    );
+}
+
+#[test]
+fn mitsubas_other_samplers_map_onto_grids() {
+    let sampler = |s: &str| load(&film_scene("perspective", "", "", s)).sampler;
+    let s = sampler(
+        r#"<sampler type="multijitter"><integer name="sample_count" value="10"/><boolean name="jitter" value="false"/></sampler>"#,
+    );
+    assert_eq!(
+        s,
+        Sampler::MultiJitter {
+            sample_count: 10,
+            jitter: false
+        }
+    );
+    assert_eq!(s.sample_count(), 12);
+    let s = sampler(
+        r#"<sampler type="orthogonal"><integer name="sample_count" value="16"/><integer name="strength" value="2"/><integer name="seed" value="3"/></sampler>"#,
+    );
+    assert_eq!(
+        s,
+        Sampler::Orthogonal {
+            sample_count: 16,
+            jitter: true
+        }
+    );
+    assert_eq!(s.sample_count(), 25);
+    let s = sampler(r#"<sampler type="ldsampler"/>"#);
+    assert_eq!(s, Sampler::LowDiscrepancy { sample_count: 4 });
+    assert_eq!(s.sample_count(), 4);
+    fails_at(
+        &film_scene(
+            "perspective",
+            "",
+            "",
+            "<sampler type=\"ldsampler\">\n<boolean name=\"jitter\" value=\"true\"/></sampler>",
+        ),
+        "jitter",
+        &[
+            "<sampler type=\"ldsampler\">",
+            "unknown parameter \"jitter\"",
+        ],
+    );
+}
+
+/// A diffuse rectangle whose reflectance is `texture`.
+fn textured(texture: &str) -> String {
+    scene(&rect(&format!(
+        "<bsdf type=\"diffuse\">\n{texture}\n</bsdf>"
+    )))
+}
+
+#[test]
+fn textures_nested_referenced_and_their_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("t.png");
+    {
+        let file = std::fs::File::create(&png).unwrap();
+        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), 2, 1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.write_header()
+            .unwrap()
+            .write_image_data(&[255, 0, 0, 0, 0, 255])
+            .unwrap();
+    }
+    let name = png.display().to_string();
+    let reflectance = |s: &Scene| match &material(s, 0).bsdf {
+        Bsdf::Diffuse(d) => d.reflectance.clone(),
+        other => panic!("{other:?}"),
+    };
+    // A nested bitmap, nearest: the left texel red, the right blue.
+    let s = load(&textured(&format!(
+        r#"<texture type="bitmap" name="reflectance"><string name="filename" value="{name}"/><string name="filter_type" value="nearest"/></texture>"#
+    )));
+    let t = reflectance(&s);
+    assert_eq!(t.eval_rgb(DVec2::new(0.25, 0.5)), DVec3::X);
+    assert_eq!(t.eval_rgb(DVec2::new(0.75, 0.5)), DVec3::Z);
+    // A top-level checkerboard by <ref>, with its defaults 0.4 and 0.2.
+    let s = load(&scene(&format!(
+        "<texture type=\"checkerboard\" id=\"c\"/>\n{}",
+        rect("<bsdf type=\"diffuse\"><ref name=\"reflectance\" id=\"c\"/></bsdf>")
+    )));
+    let t = reflectance(&s);
+    assert_eq!(t.eval_rgb(DVec2::new(0.25, 0.25)), DVec3::splat(0.4));
+    assert_eq!(t.eval_rgb(DVec2::new(0.75, 0.25)), DVec3::splat(0.2));
+    // roughconductor: a textured alpha and specular_reflectance.
+    let s = load(&scene(&rect(
+        r#"<bsdf type="roughconductor"><texture type="checkerboard" name="alpha"/><texture type="checkerboard" name="specular_reflectance"/></bsdf>"#,
+    )));
+    match &material(&s, 0).bsdf {
+        Bsdf::RoughConductor(r) => {
+            let [u, v] = r.alpha.as_ref().expect("a textured alpha");
+            assert_eq!(u.eval_1(DVec2::new(0.25, 0.25)), 0.4);
+            assert_eq!(v.eval_1(DVec2::new(0.75, 0.25)), 0.2);
+        }
+        other => panic!("{other:?}"),
+    }
+    // Errors, each at its element.
+    let missing = dir.path().join("missing.png").display().to_string();
+    let xml = textured(&format!(
+        "<texture type=\"bitmap\" name=\"reflectance\">\n<string name=\"filename\" value=\"{missing}\"/></texture>"
+    ));
+    fails_at(
+        &xml,
+        "<texture",
+        &["<texture type=\"bitmap\">", "missing.png"],
+    );
+    let text = dir.path().join("text.png");
+    std::fs::write(&text, "hello").unwrap();
+    let xml = textured(&format!(
+        "<texture type=\"bitmap\" name=\"reflectance\">\n<string name=\"filename\" value=\"{}\"/></texture>",
+        text.display()
+    ));
+    fails_at(&xml, "<texture", &["text.png", "not a readable PNG"]);
+    fails_at(
+        &textured("<texture type=\"bitmap\" name=\"reflectance\">\n<string name=\"filename\" value=\"a.jpg\"/></texture>"),
+        "<texture",
+        &["a.jpg", "expected .png or .exr"],
+    );
+    fails_at(
+        &textured(&format!("<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"{name}\"/>\n<string name=\"wrap_mode\" value=\"wrap\"/></texture>")),
+        "<texture",
+        &["wrap_mode \"wrap\" is not one of repeat, mirror, clamp"],
+    );
+    fails_at(
+        &textured("<texture type=\"checkerboard\" name=\"reflectance\">\n<float name=\"colour0\" value=\"1\"/></texture>"),
+        "colour0",
+        &["<texture type=\"checkerboard\">", "unknown parameter \"colour0\""],
+    );
+    fails_at(
+        &textured("<texture type=\"noise\" name=\"reflectance\"/>"),
+        "noise",
+        &["unknown texture type \"noise\"; expected bitmap or checkerboard"],
+    );
+    fails_at(
+        &textured("<texture type=\"checkerboard\" name=\"albedo\"/>"),
+        "albedo",
+        &[
+            "<texture type=\"checkerboard\">",
+            "\"albedo\"",
+            "expected one of: reflectance",
+        ],
+    );
+    fails_at(
+        &textured("<rgb name=\"reflectance\" value=\"0.5\"/>\n<texture type=\"checkerboard\" name=\"reflectance\"/>"),
+        "<texture",
+        &["also given as a property"],
+    );
+    fails_at(
+        &scene(&rect(&format!("<bsdf type=\"wave\">\n<texture type=\"checkerboard\" name=\"specular_reflectance\"/>\n{}\n</bsdf>", flat(16)))),
+        "<texture",
+        &["not allowed inside a wave or glint bsdf"],
+    );
+}
+
 // ---- emitters -------------------------------------------------------------
 
 #[test]
@@ -353,7 +641,7 @@ fn analytic_shapes_are_hit_where_they_are() {
     assert_eq!(s.shape_material.len(), 6);
     for i in 0..6 {
         match &material(&s, i).bsdf {
-            Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::splat(0.5)),
+            Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::splat(0.5).into()),
             other => panic!("shape {i}: {other:?}"),
         }
         assert!(!material(&s, i).two_sided);
@@ -524,25 +812,25 @@ fn simple_bsdfs_and_their_defaults() {
     assert_eq!(s.materials.len(), 10);
     let m = |i| &material(&s, i).bsdf;
     match m(0) {
-        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::new(0.1, 0.2, 0.3)),
+        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::new(0.1, 0.2, 0.3).into()),
         other => panic!("{other:?}"),
     }
     match m(1) {
-        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::splat(0.5)),
+        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::splat(0.5).into()),
         other => panic!("{other:?}"),
     }
     // A conductor's default is Mitsuba's "none": F = 1.
     match m(2) {
         Bsdf::Conductor(c) => {
             assert_eq!(c.fresnel.ior, Ior::Perfect);
-            assert_eq!(c.fresnel.specular_reflectance, DVec3::ONE);
+            assert_eq!(c.fresnel.specular_reflectance, DVec3::ONE.into());
         }
         other => panic!("{other:?}"),
     }
     match m(3) {
         Bsdf::Conductor(c) => {
             assert_eq!(c.fresnel.ior, Ior::Metal(Metal::Au));
-            assert_eq!(c.fresnel.specular_reflectance, DVec3::splat(0.5));
+            assert_eq!(c.fresnel.specular_reflectance, DVec3::splat(0.5).into());
         }
         other => panic!("{other:?}"),
     }
@@ -630,7 +918,7 @@ fn wave_defaults_models_and_parameters() {
     assert_eq!(d.settings.kernel, GaborKernel::Linear);
     assert_eq!(d.micro.uv_scale, 10_000.0);
     assert_eq!(d.fresnel.ior, Ior::Metal(Metal::Al));
-    assert_eq!(d.fresnel.specular_reflectance, DVec3::ONE);
+    assert_eq!(d.fresnel.specular_reflectance, DVec3::ONE.into());
     assert_eq!(d.micro.surface, 0);
     let models = [
         Model::Ohs,
@@ -650,7 +938,10 @@ fn wave_defaults_models_and_parameters() {
     assert_eq!(g.subdivide, 3);
     assert_eq!(g.settings.kernel, GaborKernel::Curvature);
     assert_eq!(g.fresnel.ior, Ior::Metal(Metal::Ag));
-    assert_eq!(g.fresnel.specular_reflectance, DVec3::new(0.5, 0.6, 0.7));
+    assert_eq!(
+        g.fresnel.specular_reflectance,
+        DVec3::new(0.5, 0.6, 0.7).into()
+    );
     assert!(material(&s, 8).two_sided);
     assert_eq!(w(8).fresnel.ior, Ior::Perfect);
     assert_eq!(s.surfaces[0], Heightfield::flat(16, 16, 1.0).unwrap());
@@ -970,14 +1261,14 @@ fn unknown_plugin_types() {
         ],
     );
     let sensor = r#"<scene version="3.0.0">
-    <sensor type="orthographic">
+    <sensor type="thinlens">
         <float name="fov" value="40"/>
     </sensor>
 </scene>"#;
     fails_at(
         sensor,
-        "orthographic",
-        &["<sensor type=\"orthographic\">", "unknown sensor type"],
+        "thinlens",
+        &["<sensor type=\"thinlens\">", "unknown sensor type"],
     );
     let inner = |inside: &str| {
         format!(
@@ -985,9 +1276,9 @@ fn unknown_plugin_types() {
         )
     };
     fails_at(
-        &inner(r#"<sampler type="multijitter"/>"#),
-        "multijitter",
-        &["<sampler type=\"multijitter\">", "unknown sampler type"],
+        &inner(r#"<sampler type="halton"/>"#),
+        "halton",
+        &["<sampler type=\"halton\">", "unknown sampler type"],
     );
     fails_at(
         &inner(r#"<film type="specfilm"/>"#),
@@ -1427,7 +1718,7 @@ fn every_emitter_type_loads_with_mitsuba_defaults() {
     assert_eq!(s.shape_emitter, vec![Some(3)]);
     // An emitting shape without a bsdf is black, as in Mitsuba.
     match &s.materials[s.shape_material[0]].bsdf {
-        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::ZERO),
+        Bsdf::Diffuse(d) => assert_eq!(d.reflectance, DVec3::ZERO.into()),
         other => panic!("{other:?}"),
     }
 }

@@ -216,7 +216,13 @@ impl Bitmap {
         let (w, h) = (self.image.width, self.image.height);
         let at = |x: i64, y: i64| self.wrap.wrap(y, h) * w + self.wrap.wrap(x, w);
         // Far or non-finite coordinates read some texel, never overflow.
-        let bound = |t: f64| if t.is_finite() { t.clamp(-1e15, 1e15) } else { 0.0 };
+        let bound = |t: f64| {
+            if t.is_finite() {
+                t.clamp(-1e15, 1e15)
+            } else {
+                0.0
+            }
+        };
         let (px, py) = (bound(uv.x * w as f64), bound(uv.y * h as f64));
         let corners = match self.filter {
             FilterType::Nearest => [
