@@ -651,6 +651,8 @@ fn render_scene(dir: &Path) -> String {
         <film type="hdrfilm">
             <integer name="width" value="$width"/>
             <integer name="height" value="16"/>
+            <!-- One sample at each pixel's centre, the paper's grid. -->
+            <rfilter type="box"/>
         </film>
         <sampler type="stratified">
             <integer name="sample_count" value="1"/>

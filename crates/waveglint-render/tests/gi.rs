@@ -46,7 +46,7 @@ fn furnace(bsdf: &str) -> String {
     <sensor type="perspective">
         <float name="fov" value="30"/>
         <transform name="to_world"><lookat origin="0, -6, 0" target="0, 0, 0" up="0, 0, 1"/></transform>
-        <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="24"/></film>
+        <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="24"/><rfilter type="box"/></film>
         <sampler type="independent"/>
     </sensor>
     <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
@@ -109,7 +109,7 @@ fn path_depth_counts_segments() {
     <sensor type="perspective">
         <float name="fov" value="60"/>
         <transform name="to_world"><lookat origin="0.2, 0.1, 0" target="1, 0, 0" up="0, 0, 1"/></transform>
-        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film>
         <sampler type="independent"/>
     </sensor>
     <shape type="sphere">
@@ -147,7 +147,7 @@ fn sphere_light_irradiance_closed_form() {
     <sensor type="perspective">
         <float name="fov" value="2"/>
         <transform name="to_world"><lookat origin="0.3, 0.2, 3" target="0.3, 0.2, 0" up="0, 1, 0"/></transform>
-        <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+        <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/><rfilter type="box"/></film>
         <sampler type="independent"/>
     </sensor>
     <shape type="sphere"><point name="center" x="0" y="0" z="2"/><float name="radius" value="0.5"/>
@@ -178,7 +178,7 @@ fn direct_scene(emitter_samples: u32, bsdf_samples: u32) -> Scene {
     <sensor type="perspective">
         <float name="fov" value="40"/>
         <transform name="to_world"><lookat origin="0, -5, 2" target="0, 0, 0.5" up="0, 0, 1"/></transform>
-        <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="32"/></film>
+        <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="32"/><rfilter type="box"/></film>
         <sampler type="independent"/>
     </sensor>
     <emitter type="envmap">

@@ -528,8 +528,9 @@ fn textures_nested_referenced_and_their_errors() {
     match &material(&s, 0).bsdf {
         Bsdf::RoughConductor(r) => {
             let [u, v] = r.alpha.as_ref().expect("a textured alpha");
-            assert_eq!(u.eval_1(DVec2::new(0.25, 0.25)), 0.4);
-            assert_eq!(v.eval_1(DVec2::new(0.75, 0.25)), 0.2);
+            // As numbers, Mitsuba's checkerboard swaps its cells (eval_1).
+            assert!((u.eval_1(DVec2::new(0.25, 0.25)) - 0.2).abs() < 1e-12);
+            assert!((v.eval_1(DVec2::new(0.75, 0.25)) - 0.4).abs() < 1e-12);
         }
         other => panic!("{other:?}"),
     }
@@ -1600,10 +1601,16 @@ fn bad_values() {
             "<scene version=\"3.0.0\">\n<sensor type=\"perspective\">\n{params}\n{film}\n</sensor>\n</scene>"
         )
     };
+    // Without fov the sensor has Mitsuba's focal_length of 50mm, which
+    // takes no fov_axis.
+    load(&sensor("", ""));
     fails_at(
-        &sensor("", ""),
+        &sensor(r#"<string name="fov_axis" value="y"/>"#, ""),
         "perspective",
-        &["<sensor type=\"perspective\">", "fov"],
+        &[
+            "<sensor type=\"perspective\">",
+            "\"fov_axis\" goes with \"fov\"",
+        ],
     );
     fails_at(
         &sensor(r#"<float name="fov" value="180"/>"#, ""),

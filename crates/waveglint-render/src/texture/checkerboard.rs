@@ -9,6 +9,11 @@
 //!
 //! `color0` and `color1` are colours here; Mitsuba also takes nested
 //! textures for them.
+//!
+//! Where a number is read (a roughconductor's `alpha`), Mitsuba 3.9's
+//! `eval_1` swaps the two cells (`color0` where exactly one of the parts is
+//! > ½; checkerboard.cpp, and checked with its Python package); so does
+//! [`Checkerboard::eval_rgb_1`], so that such scenes render as in Mitsuba.
 
 use glam::{DVec2, DVec3};
 
@@ -35,6 +40,13 @@ impl Checkerboard {
     #[must_use]
     pub fn eval_rgb(&self, uv: DVec2) -> DVec3 {
         [self.color0, self.color1][self.which(uv)]
+    }
+
+    /// The colour whose luminance is the number at `uv`: the other cell's
+    /// colour, as Mitsuba's `eval_1` reads it.
+    #[must_use]
+    pub fn eval_rgb_1(&self, uv: DVec2) -> DVec3 {
+        [self.color1, self.color0][self.which(uv)]
     }
 }
 
@@ -72,5 +84,15 @@ mod tests {
         // u = 0.3 → 0.6 in the scaled pattern.
         assert_eq!(scaled.which(DVec2::new(0.3, 0.25)), 1);
         assert_eq!(scaled.eval_rgb(DVec2::new(0.3, 0.25)), DVec3::splat(0.2));
+        // Mitsuba's eval_1 with color0 0.05, color1 0.5, to_uv scale (6, 3):
+        // 0.5 at (0.05, 0.1) where eval gives 0.05, 0.05 at (0.1, 0.1).
+        let alpha = Checkerboard {
+            color0: DVec3::splat(0.05),
+            color1: DVec3::splat(0.5),
+            to_uv: UvTransform::from_mat4(DMat4::from_scale(glam::DVec3::new(6.0, 3.0, 1.0))),
+        };
+        assert_eq!(alpha.eval_rgb(DVec2::new(0.05, 0.1)), DVec3::splat(0.05));
+        assert_eq!(alpha.eval_rgb_1(DVec2::new(0.05, 0.1)), DVec3::splat(0.5));
+        assert_eq!(alpha.eval_rgb_1(DVec2::new(0.1, 0.1)), DVec3::splat(0.05));
     }
 }

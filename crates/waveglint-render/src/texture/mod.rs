@@ -59,10 +59,14 @@ impl Texture {
         }
     }
 
-    /// The number at `uv`: the colour's luminance.
+    /// The number at `uv`: the colour's luminance (for `checkerboard`, with
+    /// its colours swapped, as Mitsuba's `eval_1`).
     #[must_use]
     pub fn eval_1(&self, uv: DVec2) -> f64 {
-        luminance(self.eval_rgb(uv))
+        match self {
+            Texture::Checkerboard(c) => luminance(c.eval_rgb_1(uv)),
+            _ => luminance(self.eval_rgb(uv)),
+        }
     }
 
     /// The colour when it is the same everywhere.
