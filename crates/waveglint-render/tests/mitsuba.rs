@@ -235,7 +235,9 @@ fn compare_with_pattern(name: &str, xml: &str, width: usize, spp: u32, b: usize)
 
 /// A bitmap-textured diffuse floor (bilinear, repeated twice by to_uv) and
 /// a nearest-filtered mirrored texture on a wall, and no `<rfilter>`: both
-/// renderers use their default, Mitsuba's gaussian.
+/// renderers use their default, Mitsuba's gaussian. Tried: our default
+/// stddev at 0.35 instead of 0.5 gives z_rms = 1.85 and fails (at 64 spp
+/// and blocks of 4 it passed, hence 256 spp and blocks of 2).
 #[test]
 fn bitmap_textures_and_the_default_gaussian_filter() {
     let xml = r#"<scene version="3.0.0">
@@ -270,7 +272,8 @@ fn bitmap_textures_and_the_default_gaussian_filter() {
         <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf>
     </shape>
 </scene>"#;
-    compare_with_pattern("bitmap textures, default gaussian filter", xml, 64, 64, 4);
+    // Small blocks and many samples, where a filter's width shows.
+    compare_with_pattern("bitmap textures, default gaussian filter", xml, 64, 256, 2);
 }
 
 /// A checkerboard floor seen by an orthographic camera through a tent
@@ -303,7 +306,7 @@ fn checkerboard_tent_filter_orthographic_textured_alpha() {
         <bsdf type="roughconductor">
             <string name="distribution" value="ggx"/>
             <texture type="checkerboard" name="alpha">
-                <float name="color0" value="0.05"/><float name="color1" value="0.5"/>
+                <float name="color0" value="0.15"/><float name="color1" value="0.5"/>
                 <transform name="to_uv"><scale x="6" y="3"/></transform>
             </texture>
         </bsdf>
