@@ -137,8 +137,14 @@ impl BitmapImage {
                 image.width, image.height
             ));
         }
-        if let Some(p) = image.rgb.iter().find(|p| p.iter().any(|c| !c.is_finite())) {
-            return Err(format!("holds a texel that is not finite ({p:?})"));
+        if let Some(p) = image
+            .rgb
+            .iter()
+            .find(|p| p.iter().any(|c| !(c.is_finite() && *c >= 0.0)))
+        {
+            return Err(format!(
+                "holds a texel that is negative or not finite ({p:?})"
+            ));
         }
         Ok(image)
     }
@@ -210,7 +216,6 @@ pub struct Bitmap {
 
 impl Bitmap {
     /// The texels a lookup at `uv` reads and their weights (summing to 1).
-    #[must_use]
     pub fn texels(&self, uv: DVec2) -> impl Iterator<Item = (usize, f64)> {
         let uv = self.to_uv.apply(uv);
         let (w, h) = (self.image.width, self.image.height);
@@ -337,7 +342,7 @@ mod tests {
     }
 
     /// 8- and 16-bit PNGs, RGB and grey-alpha, read back decoded from sRGB
-    /// (or raw); a file that is not a PNG is an error.
+    /// (or raw), and EXRs as they are; a file that is not a PNG is an error.
     #[test]
     fn png_files_load() {
         let dir = tempfile::tempdir().unwrap();
@@ -372,6 +377,15 @@ mod tests {
         let img = BitmapImage::load(&p16, true).unwrap();
         assert!((f64::from(img.rgb[0][1]) - 32768.0 / 65535.0).abs() < 1e-7);
         assert_eq!(img.rgb[1], [1.0; 3]);
+        // An EXR keeps its linear values, raw or not; a negative one is an error.
+        let exr = dir.path().join("d.exr");
+        waveglint::image::write_rgb_exr(&exr, 2, 1, &[[0.25, 2.0, 0.5], [0.0, 0.0, 1.0]]).unwrap();
+        let img = BitmapImage::load(&exr, false).unwrap();
+        assert_eq!(img.rgb, vec![[0.25, 2.0, 0.5], [0.0, 0.0, 1.0]]);
+        waveglint::image::write_rgb_exr(&exr, 1, 1, &[[-0.5, 0.0, 0.0]]).unwrap();
+        assert!(BitmapImage::load(&exr, false)
+            .unwrap_err()
+            .contains("negative"));
         let bad = dir.path().join("c.png");
         std::fs::write(&bad, b"not a png").unwrap();
         assert!(BitmapImage::load(&bad, false)

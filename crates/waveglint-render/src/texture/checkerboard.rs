@@ -11,9 +11,10 @@
 //! textures for them.
 //!
 //! Where a number is read (a roughconductor's `alpha`), Mitsuba 3.9's
-//! `eval_1` swaps the two cells (`color0` where exactly one of the parts is
-//! > ½; checkerboard.cpp, and checked with its Python package); so does
-//! [`Checkerboard::eval_rgb_1`], so that such scenes render as in Mitsuba.
+//! `eval_1` swaps the two cells: `color0` where exactly one of the parts
+//! exceeds ½ (checkerboard.cpp, and checked with its Python package); so
+//! does [`Checkerboard::eval_rgb_1`], so that such scenes render as in
+//! Mitsuba.
 
 use glam::{DVec2, DVec3};
 
