@@ -18,6 +18,7 @@ pub mod distribution;
 pub mod emitter;
 pub mod error;
 pub mod film;
+pub mod filter;
 pub mod frame;
 pub mod integrator;
 pub mod mesh;
@@ -28,6 +29,7 @@ pub mod sampler;
 pub mod scene;
 pub mod shape;
 pub mod spectrum;
+pub mod texture;
 pub mod warp;
 
 pub use error::{Error, Result};

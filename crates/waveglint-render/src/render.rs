@@ -81,10 +81,16 @@ pub fn render_counted(
     let do_indirect = settings.passes != Passes::Direct
         && (!ps.other.is_empty()
             || (matches!(integrator, Integrator::Path(_)) && !ps.delta.is_empty()));
+    let filter = scene.filter.sampler();
+    // A camera ray of pixel (x, y): its sub-pixel offset warped through the
+    // reconstruction filter axis by axis, so each has weight 1 (crate::filter).
     let camera_ray = |sampler: &Sampler, salt: u64, x: u32, y: u32, i: u32| {
-        let film =
-            (DVec2::new(f64::from(x), f64::from(y)) + sampler.offset(seed ^ salt, x, y, i)) / size;
-        scene.camera.ray(film)
+        let u = sampler.offset(seed ^ salt, x, y, i);
+        let film = DVec2::new(
+            filter.sample(u.x, x, scene.film.width),
+            filter.sample(u.y, y, scene.film.height),
+        );
+        scene.camera.ray(film / size)
     };
 
     // One pixel: its three components in linear sRGB.

@@ -13,7 +13,7 @@ use crate::emitter::envmap::LatLong;
 use crate::emitter::{Emitter, EmitterFlags};
 use crate::error::Result;
 use crate::mesh::{obj::load_obj, ply::load_ply};
-use crate::scene::sensor::perspective;
+use crate::scene::sensor;
 use crate::scene::xml::Element;
 use crate::scene::Scene;
 use crate::scene::{emitter, integrator};
@@ -69,11 +69,12 @@ pub(super) fn build(root: &Element) -> Result<Scene> {
         }
     }
     let sensor = sensor.ok_or_else(|| root.error("has no <sensor>"))?;
-    let (camera, film, sampler) = perspective(&sensor)?;
+    let sensor = sensor::sensor(&sensor)?;
     Ok(Scene {
-        camera,
-        film,
-        sampler,
+        camera: sensor.camera,
+        film: sensor.film,
+        filter: sensor.filter,
+        sampler: sensor.sampler,
         integrator: integrator.unwrap_or_default(),
         accel: Accel::new(shapes),
         shape_material,
@@ -95,6 +96,8 @@ pub(super) struct Builder {
     pub(super) emitters: Vec<Emitter>,
     /// Environment maps by file, read once.
     pub(super) maps: HashMap<PathBuf, std::sync::Arc<LatLong>>,
+    /// Bitmap textures by file and `raw`, read once.
+    pub(super) bitmaps: HashMap<(PathBuf, bool), std::sync::Arc<crate::texture::BitmapImage>>,
 }
 
 /// What identifies an element for sharing: its id, which is unique in a
@@ -197,7 +200,7 @@ impl Builder {
                 let albedo = if area.is_some() { 0.0 } else { 0.5 };
                 self.materials.push(Material {
                     bsdf: Bsdf::Diffuse(Diffuse {
-                        reflectance: DVec3::splat(albedo),
+                        reflectance: DVec3::splat(albedo).into(),
                     }),
                     two_sided: false,
                 });
