@@ -81,15 +81,7 @@ impl Builder {
             }
             "roughconductor" => {
                 e.check_known(&with_fresnel(&["distribution", "alpha", "alpha_u", "alpha_v", "sample_visible"]))?;
-                let distribution = match e.string_or("distribution", "beckmann")? {
-                    "beckmann" => Distribution::Beckmann,
-                    "ggx" => Distribution::Ggx,
-                    other => {
-                        return Err(e.error(format!(
-                            "unknown distribution \"{other}\"; expected beckmann or ggx"
-                        )))
-                    }
-                };
+                let distribution = distribution(e)?;
                 check_textures(e, &["alpha", "alpha_u", "alpha_v", "specular_reflectance"])?;
                 let alpha = self.float_texture(e, "alpha")?.unwrap_or(DVec3::splat(0.1).into());
                 let alpha_u = self.float_texture(e, "alpha_u")?.unwrap_or(alpha.clone());
@@ -336,22 +328,27 @@ const MICROFACET: [&str; 5] = [
 /// and `alpha_u`, `alpha_v` (alpha); `sample_visible` is accepted and must
 /// be a boolean.
 fn microfacet(e: &Element) -> Result<Microfacet> {
-    let distribution = match e.string_or("distribution", "beckmann")? {
-        "beckmann" => Distribution::Beckmann,
-        "ggx" => Distribution::Ggx,
-        other => {
-            return Err(e.error(format!(
-                "unknown distribution \"{other}\"; expected beckmann or ggx"
-            )))
-        }
-    };
-    e.boolean_or("sample_visible", true)?;
+    let distribution = distribution(e)?;
     let alpha = e.float_or("alpha", 0.1)?;
     Ok(Microfacet {
         distribution,
         alpha_u: positive(e, "alpha_u", e.float_or("alpha_u", alpha)?)?,
         alpha_v: positive(e, "alpha_v", e.float_or("alpha_v", alpha)?)?,
     })
+}
+
+/// `distribution` (beckmann or ggx; beckmann by default); `sample_visible`
+/// beside it is accepted and must be a boolean (visible normals are always
+/// sampled).
+fn distribution(e: &Element) -> Result<Distribution> {
+    e.boolean_or("sample_visible", true)?;
+    match e.string_or("distribution", "beckmann")? {
+        "beckmann" => Ok(Distribution::Beckmann),
+        "ggx" => Ok(Distribution::Ggx),
+        other => Err(e.error(format!(
+            "unknown distribution \"{other}\"; expected beckmann or ggx"
+        ))),
+    }
 }
 
 /// An index of refraction: a number, or a name from Mitsuba's table
