@@ -781,13 +781,13 @@ fn render_errors() {
         &bad,
         std::fs::read_to_string(&scene)
             .unwrap()
-            .replace("type=\"wave\"", "type=\"plastic\""),
+            .replace("type=\"wave\"", "type=\"velvet\""),
     )
     .unwrap();
     let line = std::fs::read_to_string(&bad)
         .unwrap()
         .lines()
-        .position(|l| l.contains("plastic"))
+        .position(|l| l.contains("velvet"))
         .unwrap()
         + 1;
     let at = format!("{bad}:{line}:");
@@ -799,7 +799,7 @@ fn render_errors() {
     );
     assert!(!Path::new(&png).exists());
     let o = waveglint(&["render", &bad, "-o", &out]);
-    assert!(stderr(&o).contains("plastic"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("velvet"), "{}", stderr(&o));
 
     // A missing scene file names it.
     let missing = p(dir.path(), "missing.xml");

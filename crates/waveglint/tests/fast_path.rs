@@ -565,7 +565,20 @@ fn grid_lobes_in_bands_equal_one_product() {
         half_width: 0.3,
     };
     let (center, incident) = ([50.0, 38.0], dir(0.1, 0.0));
-    let banded = Lobe::compute(&brdf, Optics::Grid, center, incident, 0.5, grid, &|_| {}).unwrap();
+    let calls = std::sync::atomic::AtomicU64::new(0);
+    let pixels = std::sync::atomic::AtomicU64::new(0);
+    let progress = |n| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        pixels.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+    };
+    let banded =
+        Lobe::compute(&brdf, Optics::Grid, center, incident, 0.5, grid, &progress).unwrap();
+    // Progress moves once a band, and adds up to the whole lobe.
+    assert_eq!(calls.into_inner(), 2);
+    assert_eq!(
+        pixels.into_inner(),
+        (grid.resolution * grid.resolution) as u64
+    );
     let [xs, ys] = grid.axes();
     let whole = brdf.eval_grid(center, incident, 0.5, &xs, &ys).unwrap();
     assert_eq!(banded.values.len(), whole.len());
@@ -581,4 +594,48 @@ fn grid_lobes_in_bands_equal_one_product() {
         worst <= 1e-6 * peak,
         "banded vs whole: {worst:e} of peak {peak:e}"
     );
+}
+
+/// `Lobe::of` has the `lobe` command's defaults (the grid product for R-OHS,
+/// x_c at the middle of the tile, λ = 0.5 µm, 128 pixels over the disc),
+/// and a generator's `tile` is its `generate` with the `Tile`'s values.
+#[test]
+fn lobe_builder_and_tile_defaults() {
+    use waveglint::heightfield::Tile;
+    use waveglint::lobe::{Lobe, LobeGrid};
+    let iso = Isotropic {
+        rms_height: 0.3,
+        correlation: 6.0,
+    };
+    let hf = iso
+        .tile(Tile {
+            width: 100,
+            height: 76,
+            seed: 21,
+            ..Tile::default()
+        })
+        .unwrap();
+    assert_eq!(hf, wrapped_surface());
+    assert_eq!(
+        Tile::default(),
+        Tile {
+            width: 1024,
+            height: 1024,
+            texel: 1.0,
+            seed: 1
+        }
+    );
+    let brdf = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
+    let wi = dir(0.2, 0.1);
+    let built = Lobe::of(&brdf, wi).resolution(32).compute().unwrap();
+    let grid = LobeGrid {
+        resolution: 32,
+        center: [0.0, 0.0],
+        half_width: 1.0,
+    };
+    let explicit =
+        Lobe::compute(&brdf, Optics::Grid, [50.0, 38.0], wi, 0.5, grid, &|_| {}).unwrap();
+    assert_eq!(built.values, explicit.values);
+    assert_eq!(built.wavelengths, vec![0.5]);
+    assert_eq!(LobeGrid::default().resolution, 128);
 }
