@@ -90,13 +90,7 @@ impl PlasticBsdf {
 
     /// The probability of choosing the specular lobe, at F(θ_o) = `f`.
     fn specular_probability(&self, f: f64) -> f64 {
-        let (s, d) = (f * self.share, (1.0 - f) * (1.0 - self.share));
-        // Both zero only where neither lobe carries light: either will do.
-        if s + d > 0.0 {
-            s / (s + d)
-        } else {
-            0.5
-        }
+        choose_specular(f * self.share, (1.0 - f) * (1.0 - self.share))
     }
 
     /// f_d(ω_i, ω_o) (the delta lobe has no value here).
@@ -142,5 +136,16 @@ impl PlasticBsdf {
             return 0.0;
         }
         (1.0 - self.specular_probability(self.fresnel(wo.z))) * warp::cosine_hemisphere_pdf(wi)
+    }
+}
+
+/// The probability of the specular lobe of a plastic whose lobes carry
+/// `specular` and `diffuse` (as Mitsuba weighs them); 1/2 where neither
+/// carries light, since either will do.
+pub(super) fn choose_specular(specular: f64, diffuse: f64) -> f64 {
+    if specular + diffuse > 0.0 {
+        specular / (specular + diffuse)
+    } else {
+        0.5
     }
 }

@@ -180,13 +180,7 @@ pub struct RoughPlasticBsdf<'s> {
 impl RoughPlasticBsdf<'_> {
     fn specular_probability(&self, wo: DVec3) -> f64 {
         let t = self.params.transmittance(wo.z);
-        let (s, d) = ((1.0 - t) * self.share, t * (1.0 - self.share));
-        // Both zero only where neither lobe carries light: either will do.
-        if s + d > 0.0 {
-            s / (s + d)
-        } else {
-            0.5
-        }
+        super::plastic::choose_specular((1.0 - t) * self.share, t * (1.0 - self.share))
     }
 
     /// f(ω_i, ω_o) = f_spec + f_d per wavelength.
