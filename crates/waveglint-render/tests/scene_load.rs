@@ -1709,6 +1709,13 @@ fn structural_errors() {
     );
     fails_at(
         &scene(&rect(
+            "<bsdf type=\"plastic\">\n<texture type=\"checkerboard\" name=\"diffuse_reflectance\"/>\n</bsdf>",
+        )),
+        "checkerboard",
+        &["<texture type=\"checkerboard\">", "plastic takes no textures"],
+    );
+    fails_at(
+        &scene(&rect(
             "<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/>\n<emitter type=\"point\"/>\n</bsdf>",
         )),
         "type=\"point\"",

@@ -239,13 +239,27 @@ impl Builder {
                 )))
             }
         };
-        // Nested objects: the heightfield of wave and glint and the bsdf of
-        // mask (checked there), textures where a parameter takes one, and
-        // nothing else.
-        if !matches!(bsdf, Bsdf::Wave(_) | Bsdf::Glint(_) | Bsdf::Mask(_)) {
-            if let Some(c) = e.children.iter().find(|c| c.tag != "texture") {
-                return Err(c.error(format!("is not allowed inside a {} bsdf", e.plugin)));
-            }
+        // Nested objects: the heightfield of wave and glint, the bsdf of mask
+        // and the textures of diffuse, conductor and roughconductor (each
+        // checked there); nothing inside the others.
+        let nests = matches!(
+            bsdf,
+            Bsdf::Wave(_)
+                | Bsdf::Glint(_)
+                | Bsdf::Mask(_)
+                | Bsdf::Diffuse(_)
+                | Bsdf::Conductor(_)
+                | Bsdf::RoughConductor(_)
+        );
+        if let (false, Some(c)) = (nests, e.children.first()) {
+            return Err(c.error(if c.tag == "texture" {
+                format!(
+                    "{} takes no textures (they are read by diffuse, conductor and roughconductor); give a value",
+                    e.plugin
+                )
+            } else {
+                format!("is not allowed inside a {} bsdf", e.plugin)
+            }));
         }
         Ok(bsdf)
     }
