@@ -224,7 +224,7 @@ impl<'b, 'h, 'p> LobeBuilder<'b, 'h, 'p> {
 
 /// Rows of a grid lobe evaluated together ([`Lobe::compute`] with
 /// [`Optics::Grid`]).
-pub const GRID_BAND: usize = 512;
+pub const GRID_BAND: usize = 1024;
 
 impl Lobe {
     /// The lobe of `brdf` for incident direction `incident`, to be set up and

@@ -558,7 +558,12 @@ fn phase_tables_respect_the_budget() {
 fn grid_lobes_in_bands_equal_one_product() {
     use waveglint::lobe::{Lobe, LobeGrid, GRID_BAND};
     let hf = wrapped_surface();
-    let brdf = WaveBrdf::new(&hf, WaveSettings::default()).unwrap();
+    // A small coherence area keeps the two products of over 10⁶ pixels cheap.
+    let settings = WaveSettings {
+        coherence: 3.0,
+        ..WaveSettings::default()
+    };
+    let brdf = WaveBrdf::new(&hf, settings).unwrap();
     let grid = LobeGrid {
         resolution: GRID_BAND + 40,
         center: [0.1, 0.0],
