@@ -15,7 +15,7 @@ use crate::integrator::RenderSettings;
 use crate::ray::Ray;
 use crate::scene::Scene;
 use crate::shape::SurfaceHit;
-use crate::spectrum::{Upsampler, Wavelengths};
+use crate::spectrum::{SampledSpectrum, Upsampler, Wavelengths};
 
 impl Shading<'_, '_> {
     /// Whether light can go from direction `wi` (world) to ω_o here: the
@@ -29,6 +29,24 @@ impl Shading<'_, '_> {
         reflected == shading_reflected
             && wi_local.z != 0.0
             && (reflected || self.bsdf.flags().contains(bsdf::BsdfFlags::TRANSMISSION))
+    }
+
+    /// The BSDF's f(ω_i, ω_o) here, `wi` in the shading frame.
+    pub fn eval(&self, wi: DVec3, lobe: bsdf::Lobe) -> Result<SampledSpectrum> {
+        self.bsdf
+            .eval_at(wi, self.wo, self.uv, &self.geometry, lobe)
+    }
+
+    /// The BSDF's density of drawing `wi` (shading frame) here.
+    #[must_use]
+    pub fn pdf(&self, wi: DVec3) -> f64 {
+        self.bsdf.pdf_at(wi, self.wo, self.uv, &self.geometry)
+    }
+
+    /// A direction drawn from the BSDF here (in the shading frame).
+    #[must_use]
+    pub fn sample(&self, u: [f64; 4]) -> Option<bsdf::BsdfSample> {
+        self.bsdf.sample_at(self.wo, self.uv, u, &self.geometry)
     }
 }
 
@@ -68,6 +86,8 @@ pub struct Shading<'p, 's> {
     /// ω_o, towards where the ray came from, in the local frame.
     pub wo: DVec3,
     pub uv: DVec2,
+    /// ∂p/∂u, ∂p/∂v and `ng` in the shading frame (for bump maps).
+    pub geometry: bsdf::Geometry,
     pub bsdf: &'p bsdf::Prepared<'s>,
 }
 
@@ -181,6 +201,11 @@ impl<'s> PreparedScene<'s> {
             frame,
             wo: frame.to_local(towards),
             uv: hit.uv,
+            geometry: bsdf::Geometry {
+                dpdu: frame.to_local(hit.dpdu),
+                dpdv: frame.to_local(hit.dpdv),
+                ng: frame.to_local(ng),
+            },
             bsdf: &self.bsdfs[index],
         })
     }

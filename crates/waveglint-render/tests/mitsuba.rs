@@ -522,3 +522,94 @@ fn checkerboard_tent_filter_orthographic_textured_alpha() {
         4,
     );
 }
+
+/// Writes an 8-bit PNG of `channels` (1 grey, 3 RGB) from `texel(x, y)`
+/// (values in \[0, 1\], row 0 first).
+fn write_png(path: &Path, w: u32, h: u32, channels: usize, texel: impl Fn(u32, u32) -> [f64; 3]) {
+    let mut data = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let c = texel(x, y);
+            data.extend(c[..channels].iter().map(|v| (v * 255.0).round() as u8));
+        }
+    }
+    let file = std::fs::File::create(path).unwrap();
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    enc.set_color(if channels == 1 {
+        png::ColorType::Grayscale
+    } else {
+        png::ColorType::Rgb
+    });
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header().unwrap().write_image_data(&data).unwrap();
+}
+
+/// A normal map over a roughconductor wall (stripes along u tilting the
+/// normal by ±0.45 in x, along v by ±0.3 in y) and a bump map over a
+/// diffuse floor (sine ripples of a grey height PNG, scale 0.5) under the
+/// studio map and an area light (z_rms 0.92, z_mean 1.44 when written).
+/// Tried: the normal map's x tilt negated gives z_rms 8.8, z_mean −17.8;
+/// the bump gradient negated z_rms 4.8, z_mean 11.8; without the
+/// shadowing term z_rms 1.5, z_mean 10.0: each fails.
+#[test]
+fn normalmap_roughconductor_and_bumpmap_diffuse_path() {
+    if !mitsuba_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    write_png(&dir.path().join("normals.png"), 16, 16, 3, |x, y| {
+        let nx = if (x / 4) % 2 == 0 { 0.45 } else { -0.45 };
+        let ny = if (y / 8) % 2 == 0 { 0.3 } else { -0.3 };
+        let n = [nx, ny, (1.0f64 - nx * nx - ny * ny).sqrt()];
+        n.map(|c| (c + 1.0) / 2.0)
+    });
+    write_png(&dir.path().join("height.png"), 32, 32, 1, |x, y| {
+        let (u, v) = (f64::from(x) / 32.0, f64::from(y) / 32.0);
+        let t = std::f64::consts::TAU;
+        [0.5 + 0.25 * (t * 4.0 * u).sin() + 0.2 * (t * 2.0 * v).cos(); 3]
+    });
+    let xml = r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, -6, 2.5" target="0, 0, 0.7" up="0, 0, 1"/></transform>
+        <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="48"/><rfilter type="box"/></film>
+        <sampler type="independent"/>
+    </sensor>
+    <emitter type="envmap"><string name="filename" value="studio.exr"/><float name="scale" value="0.5"/>
+        <transform name="to_world"><rotate x="1" angle="90"/></transform></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.6"/><rotate x="1" angle="180"/><translate x="1.5" y="-1" z="3"/></transform>
+        <emitter type="area"><rgb name="radiance" value="8, 7, 6"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="4"/></transform>
+        <bsdf type="bumpmap">
+            <texture type="bitmap">
+                <string name="filename" value="height.png"/>
+                <boolean name="raw" value="true"/>
+            </texture>
+            <float name="scale" value="0.5"/>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.6"/></bsdf>
+        </bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale x="1.6" y="1.1"/><rotate x="1" angle="90"/><translate x="0" y="1.5" z="1.1"/></transform>
+        <bsdf type="normalmap">
+            <texture name="normalmap" type="bitmap">
+                <string name="filename" value="normals.png"/>
+                <boolean name="raw" value="true"/>
+            </texture>
+            <bsdf type="roughconductor"><float name="alpha" value="0.15"/></bsdf>
+        </bsdf>
+    </shape>
+</scene>"#;
+    compare_in(
+        dir.path(),
+        "normalmap and bumpmap, path depth 3",
+        xml,
+        64,
+        64,
+        4,
+    );
+}

@@ -12,14 +12,16 @@ use waveglint::optics::Model;
 use waveglint::wave::WaveSettings;
 use waveglint::Heightfield;
 use waveglint_render::bsdf::{
-    Bsdf, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Lobe, Mask, Material, Microfacet,
-    Microgeometry, Plastic, PrepareContext, RoughConductor, RoughDielectric, RoughPlastic, Wave,
+    Bsdf, BumpMap, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Lobe, Mask, Material,
+    Microfacet, Microgeometry, NormalMap, Plastic, PrepareContext, RoughConductor, RoughDielectric,
+    RoughPlastic, Wave,
 };
 use waveglint_render::emitter::envmap::LatLong;
 use waveglint_render::emitter::studio::studio;
 use waveglint_render::emitter::{Emitter, Envmap};
 use waveglint_render::shape::{Disk, Rectangle, Shape, ShapeSampler, Sphere};
 use waveglint_render::spectrum::{Upsampler, Wavelengths};
+use waveglint_render::texture::{Bitmap, BitmapImage, FilterType, Texture, UvTransform, WrapMode};
 use waveglint_render::{Ray, SurfaceOptics};
 
 /// The smallest p-value accepted: the tests are deterministic (fixed seeds),
@@ -522,5 +524,67 @@ fn masks_sample_nested_lobes_and_pass_the_rest() {
             integral <= nested_share + 3e-3 && integral > nested_share * 0.9 - 1e-9,
             "{name}: ∫pdf = {integral}, want about {nested_share}"
         );
+    }
+}
+
+/// A normal map over a roughconductor and a bump map over a diffuse
+/// surface sample the nested lobe in their tilted frame: draws turned back,
+/// those that end below the shading frame lost, as much as ∫pdf misses.
+#[test]
+fn normal_and_bump_maps_sample_their_tilted_nested_lobe() {
+    let rough = Bsdf::RoughConductor(RoughConductor {
+        microfacet: Microfacet {
+            distribution: Distribution::Ggx,
+            alpha_u: 0.3,
+            alpha_v: 0.3,
+        },
+        alpha: None,
+        fresnel: perfect(),
+    });
+    // 2·rgb − 1 = (0.5, −0.2, 0.84): a normal tilted by about 31°.
+    let normalmap = Bsdf::NormalMap(NormalMap {
+        normalmap: Texture::Constant(DVec3::new(0.75, 0.4, 0.92)),
+        nested: Box::new(rough),
+    });
+    // A height ramp along u and v (the lookup at (0.37, 0.61) has slopes
+    // of about 0.6 and 0.3 over the unit square's ∂p/∂u, ∂p/∂v).
+    let (w, h) = (8usize, 8usize);
+    let rgb = (0..w * h)
+        .map(|i| [(0.6 * (i % w) as f64 / w as f64 + 0.3 * (i / w) as f64 / h as f64) as f32; 3])
+        .collect();
+    let bumpmap = Bsdf::BumpMap(BumpMap {
+        height: Texture::Bitmap(Bitmap {
+            image: std::sync::Arc::new(BitmapImage {
+                width: w,
+                height: h,
+                rgb,
+            }),
+            filter: FilterType::Bilinear,
+            wrap: WrapMode::Clamp,
+            to_uv: UvTransform::default(),
+        }),
+        scale: 1.0,
+        nested: Box::new(Bsdf::Diffuse(Diffuse {
+            reflectance: DVec3::splat(0.6).into(),
+        })),
+    });
+    for (name, b) in [("normalmap", &normalmap), ("bumpmap", &bumpmap)] {
+        for wo in [dir(0.0, 0.0), dir(0.6, 0.3), dir(-0.7, 0.2)] {
+            let name = format!("{name}, ω_o = {wo}");
+            let integral = check_bsdf(
+                &name,
+                b,
+                &[],
+                wo,
+                Domain::Sphere { n: 24, sub: 12 },
+                300_000,
+            );
+            // Draws below the shading frame are lost, and some always are
+            // for a tilted lobe.
+            assert!(
+                integral < 1.0 - 1e-3 && integral > 0.5,
+                "{name}: ∫pdf = {integral}"
+            );
+        }
     }
 }

@@ -2056,3 +2056,72 @@ fn dielectric_and_mask_errors_name_the_element() {
         &["both as rgb", "both as spectra"],
     );
 }
+
+/// `normalmap` and `bumpmap` wrap their nested bsdf; a normal map may be
+/// an rgb.
+#[test]
+fn normalmap_and_bumpmap_wrap_a_nested_bsdf() {
+    let s = load(&scene(&rect(
+        r#"<bsdf type="normalmap"><rgb name="normalmap" value="0.6, 0.5, 0.9"/><bsdf type="roughconductor"/></bsdf>"#,
+    )));
+    match &material(&s, 0).bsdf {
+        Bsdf::NormalMap(m) => {
+            assert_eq!(m.normalmap.constant(), Some(DVec3::new(0.6, 0.5, 0.9)));
+            assert!(matches!(*m.nested, Bsdf::RoughConductor(_)));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn normalmap_and_bumpmap_errors_name_the_element() {
+    let one = |bsdf: &str| scene(&rect(bsdf));
+    let normal = "<texture name=\"normalmap\" type=\"checkerboard\"/>";
+    fails_at(
+        &one("<bsdf type=\"normalmap\">\n<bsdf type=\"diffuse\"/>\n</bsdf>"),
+        "type=\"normalmap\"",
+        &["needs a nested <texture name=\"normalmap\">"],
+    );
+    fails_at(
+        &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n</bsdf>")),
+        "type=\"normalmap\"",
+        &["needs exactly one nested bsdf"],
+    );
+    fails_at(
+        &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n<float name=\"scale\" value=\"2\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>")),
+        "name=\"scale\"",
+        &["unknown parameter \"scale\"", "normalmap"],
+    );
+    fails_at(
+        &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n<texture name=\"height\" type=\"checkerboard\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>")),
+        "name=\"height\"",
+        &["not allowed inside a normalmap"],
+    );
+    fails_at(
+        &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf>\n</bsdf>")),
+        "type=\"twosided\"",
+        &["put the normalmap inside the twosided"],
+    );
+    fails_at(
+        &one(&format!(
+            "<bsdf type=\"normalmap\">\n{normal}\n<bsdf type=\"dielectric\"/>\n</bsdf>"
+        )),
+        "type=\"dielectric\"",
+        &["cannot nest inside a normalmap", "reflects from its front"],
+    );
+    fails_at(
+        &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n<boolean name=\"flip_invalid_normals\" value=\"false\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>")),
+        "flip_invalid_normals",
+        &["flip_invalid_normals = false is not supported"],
+    );
+    fails_at(
+        &one("<bsdf type=\"bumpmap\">\n<bsdf type=\"diffuse\"/>\n</bsdf>"),
+        "type=\"bumpmap\"",
+        &["needs exactly one nested texture"],
+    );
+    fails_at(
+        &one("<bsdf type=\"bumpmap\">\n<texture type=\"checkerboard\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>"),
+        "type=\"checkerboard\"",
+        &["checkerboard has no gradient"],
+    );
+}

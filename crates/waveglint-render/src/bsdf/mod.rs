@@ -17,7 +17,13 @@
 //! that tell their sides apart ([`Prepared::both_sides`]: the dielectrics
 //! and `mask`) are given ω_o on either side, z < 0 from behind, and their ω_i
 //! may lie on the other side than ω_o: transmission.
+//!
+//! `normalmap` and `bumpmap` evaluate a nested BSDF in a tilted frame
+//! ([`perturbed`]); a bump map's tilt depends on the surface's ∂p/∂u and
+//! ∂p/∂v, which the `_at` queries ([`Prepared::eval_at`]) take and the
+//! plain ones assume to be a unit square's ([`Geometry::FLAT`]).
 
+pub mod bumpmap;
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
@@ -28,6 +34,8 @@ mod kernels;
 pub mod mask;
 pub mod microfacet;
 pub mod microgeometry;
+pub mod normalmap;
+pub mod perturbed;
 pub mod plastic;
 pub mod roughconductor;
 pub mod roughdielectric;
@@ -35,6 +43,7 @@ pub mod roughplastic;
 pub mod thindielectric;
 pub mod wave;
 
+pub use bumpmap::BumpMap;
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
@@ -43,6 +52,8 @@ pub use glint::Glint;
 pub use mask::Mask;
 pub use microfacet::{Distribution, Microfacet};
 pub use microgeometry::Microgeometry;
+pub use normalmap::NormalMap;
+pub use perturbed::Geometry;
 pub use plastic::Plastic;
 pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
@@ -165,6 +176,8 @@ pub enum Bsdf {
     Plastic(Plastic),
     RoughPlastic(RoughPlastic),
     Mask(Mask),
+    NormalMap(NormalMap),
+    BumpMap(BumpMap),
 }
 
 /// A BSDF and whether it reflects from both sides (Mitsuba's `twosided`
@@ -202,6 +215,17 @@ impl Bsdf {
             Bsdf::Plastic(p) => Prepared::Plastic(p.prepare(ctx)),
             Bsdf::RoughPlastic(p) => Prepared::RoughPlastic(p.prepare(ctx)),
             Bsdf::Mask(m) => Prepared::Mask(Box::new(m.prepare(ctx)?)),
+            Bsdf::NormalMap(m) => Prepared::Perturbed(Box::new(perturbed::PerturbedBsdf {
+                tilt: perturbed::Tilt::Normal(m.normalmap.clone()),
+                nested: Box::new(m.nested.prepare(ctx)?),
+            })),
+            Bsdf::BumpMap(m) => Prepared::Perturbed(Box::new(perturbed::PerturbedBsdf {
+                tilt: perturbed::Tilt::Bump {
+                    height: m.height.clone(),
+                    scale: m.scale,
+                },
+                nested: Box::new(m.nested.prepare(ctx)?),
+            })),
         })
     }
 }
@@ -219,6 +243,8 @@ pub enum Prepared<'s> {
     Plastic(plastic::PlasticBsdf),
     RoughPlastic(roughplastic::RoughPlasticBsdf<'s>),
     Mask(Box<mask::MaskBsdf<'s>>),
+    /// `normalmap` or `bumpmap`.
+    Perturbed(Box<perturbed::PerturbedBsdf<'s>>),
 }
 
 impl Prepared<'_> {
@@ -236,6 +262,7 @@ impl Prepared<'_> {
             Prepared::Plastic(_) => BsdfFlags::DELTA | BsdfFlags::DIFFUSE,
             Prepared::RoughPlastic(_) => BsdfFlags::GLOSSY | BsdfFlags::DIFFUSE,
             Prepared::Mask(m) => m.flags(),
+            Prepared::Perturbed(p) => p.flags(),
             Prepared::RoughConductor(_) | Prepared::Wave(_) | Prepared::Glint(_) => {
                 BsdfFlags::GLOSSY
             }
@@ -270,8 +297,22 @@ impl Prepared<'_> {
         )
     }
 
-    /// f(ω_i, ω_o) per wavelength at texture coordinates `uv`.
+    /// f(ω_i, ω_o) per wavelength at texture coordinates `uv`, on a surface
+    /// whose ∂p/∂u and ∂p/∂v are a unit square's.
     pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> Result<SampledSpectrum> {
+        self.eval_at(wi, wo, uv, &Geometry::FLAT, lobe)
+    }
+
+    /// f(ω_i, ω_o) per wavelength at texture coordinates `uv` on a surface
+    /// of geometry `geo` (which only a bump map reads).
+    pub fn eval_at(
+        &self,
+        wi: DVec3,
+        wo: DVec3,
+        uv: DVec2,
+        geo: &Geometry,
+        lobe: Lobe,
+    ) -> Result<SampledSpectrum> {
         Ok(match self {
             Prepared::Diffuse(d) => d.eval(wi, wo, uv),
             Prepared::Conductor(c) => c.eval(uv),
@@ -284,6 +325,7 @@ impl Prepared<'_> {
             Prepared::Plastic(p) => p.eval(wi, wo),
             Prepared::RoughPlastic(p) => p.eval(wi, wo),
             Prepared::Mask(m) => m.eval(wi, wo, uv, lobe)?,
+            Prepared::Perturbed(p) => p.eval(wi, wo, uv, geo, lobe)?,
         })
     }
 
@@ -291,9 +333,22 @@ impl Prepared<'_> {
     /// kernel of a `wave` or `glint` surface, the first a lobe of the others,
     /// the last two a direction);
     /// None when the draw fails (below the horizon). `wave` and `glint`
-    /// sample, and report, their kernels' Gaussian lobe.
+    /// sample, and report, their kernels' Gaussian lobe. The surface's ∂p/∂u
+    /// and ∂p/∂v are a unit square's.
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {
+        self.sample_at(wo, uv, u, &Geometry::FLAT)
+    }
+
+    /// [`Prepared::sample`] on a surface of geometry `geo`.
+    #[must_use]
+    pub fn sample_at(
+        &self,
+        wo: DVec3,
+        uv: DVec2,
+        u: [f64; 4],
+        geo: &Geometry,
+    ) -> Option<BsdfSample> {
         match self {
             Prepared::Diffuse(d) => d.sample(wo, uv, [u[2], u[3]]),
             Prepared::Conductor(c) => c.sample(wo, uv),
@@ -306,12 +361,19 @@ impl Prepared<'_> {
             Prepared::Plastic(p) => p.sample(wo, u),
             Prepared::RoughPlastic(p) => p.sample(wo, u),
             Prepared::Mask(m) => m.sample(wo, uv, u),
+            Prepared::Perturbed(p) => p.sample(wo, uv, u, geo),
         }
     }
 
     /// The density of [`Prepared::sample`] drawing ω_i for ω_o, per solid angle.
     #[must_use]
     pub fn pdf(&self, wi: DVec3, wo: DVec3, uv: DVec2) -> f64 {
+        self.pdf_at(wi, wo, uv, &Geometry::FLAT)
+    }
+
+    /// The density of [`Prepared::sample_at`] on a surface of geometry `geo`.
+    #[must_use]
+    pub fn pdf_at(&self, wi: DVec3, wo: DVec3, uv: DVec2, geo: &Geometry) -> f64 {
         match self {
             Prepared::Diffuse(d) => d.pdf(wi, wo),
             Prepared::Conductor(_) | Prepared::Dielectric(_) | Prepared::ThinDielectric(_) => 0.0,
@@ -322,6 +384,7 @@ impl Prepared<'_> {
             Prepared::Plastic(p) => p.pdf(wi, wo),
             Prepared::RoughPlastic(p) => p.pdf(wi, wo),
             Prepared::Mask(m) => m.pdf(wi, wo, uv),
+            Prepared::Perturbed(p) => p.pdf(wi, wo, uv, geo),
         }
     }
 }

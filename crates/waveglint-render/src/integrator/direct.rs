@@ -91,15 +91,15 @@ impl Direct {
                 if !ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
                     continue;
                 }
-                let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Kernels)?;
-                let bsdf_pdf = sh.bsdf.pdf(wi, sh.wo, sh.uv);
+                let f = sh.eval(wi, Lobe::Kernels)?;
+                let bsdf_pdf = sh.pdf(wi);
                 let w = power_heuristic(pdf * frac_e, bsdf_pdf * frac_b) / ne;
                 other += f * ds.radiance * (wi.z.abs() * w / pdf);
             }
         }
         for _ in 0..self.bsdf_samples {
             let u = [s.next_1d(), s.next_1d(), s.next_1d(), s.next_1d()];
-            let Some(bs) = sh.bsdf.sample(sh.wo, sh.uv, u) else {
+            let Some(bs) = sh.sample(u) else {
                 continue;
             };
             let wi = sh.frame.to_world(bs.wi);

@@ -120,7 +120,7 @@ impl Path {
                             continue;
                         }
                         if ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
-                            let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Kernels)?;
+                            let f = sh.eval(wi, Lobe::Kernels)?;
                             point += beta * f * ds.radiance * wi.z.abs();
                         }
                     }
@@ -137,8 +137,8 @@ impl Path {
                             && !ds.radiance.is_black()
                             && ps.unoccluded(p, sh.ng, ds.wi, ds.distance)
                         {
-                            let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Kernels)?;
-                            let w = power_heuristic(pdf, sh.bsdf.pdf(wi, sh.wo, sh.uv));
+                            let f = sh.eval(wi, Lobe::Kernels)?;
+                            let w = power_heuristic(pdf, sh.pdf(wi));
                             other += beta * f * ds.radiance * (wi.z.abs() * w / pdf);
                         }
                     }
@@ -146,7 +146,7 @@ impl Path {
             }
             // Go on in a direction drawn from the BSDF.
             let u = [s.next_1d(), s.next_1d(), s.next_1d(), s.next_1d()];
-            let Some(bs) = sh.bsdf.sample(sh.wo, sh.uv, u) else {
+            let Some(bs) = sh.sample(u) else {
                 break;
             };
             let wi = sh.frame.to_world(bs.wi);

@@ -39,7 +39,7 @@ pub(crate) fn point_direct(
         if !sh.admits(ds.wi, wi) || !ps.unoccluded(sh.hit.p, sh.ng, ds.wi, ds.distance) {
             continue;
         }
-        let f = sh.bsdf.eval(wi, sh.wo, sh.uv, Lobe::Full)?;
+        let f = sh.eval(wi, Lobe::Full)?;
         sum += f * ds.radiance * wi.z.abs();
     }
     Ok(sum)

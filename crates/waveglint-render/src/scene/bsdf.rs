@@ -10,9 +10,9 @@ use waveglint::wave::{GaborKernel, WaveSettings};
 
 use crate::bsdf::ior::named_ior;
 use crate::bsdf::{
-    Bsdf, Conductor, ConductorFresnel, Dielectric, Diffuse, Distribution, Glint, Ior, Mask,
-    Material, Microfacet, Microgeometry, Plastic, RoughConductor, RoughDielectric, RoughPlastic,
-    ThinDielectric, Wave,
+    Bsdf, BumpMap, Conductor, ConductorFresnel, Dielectric, Diffuse, Distribution, Glint, Ior,
+    Mask, Material, Microfacet, Microgeometry, NormalMap, Plastic, RoughConductor, RoughDielectric,
+    RoughPlastic, ThinDielectric, Wave,
 };
 use crate::error::Result;
 use crate::scene::heightfield;
@@ -235,27 +235,107 @@ impl Builder {
                 let (Some(b), None) = (inner.next(), inner.next()) else {
                     return Err(e.error("needs exactly one nested bsdf"));
                 };
+                let nested = self.material_value(b)?;
+                if matches!(nested.bsdf, Bsdf::BumpMap(_)) {
+                    return Err(b.error("cannot nest inside a mask; put the mask inside the bumpmap's nested bsdf instead"));
+                }
                 Bsdf::Mask(Mask {
                     opacity,
-                    nested: Box::new(self.material_value(b)?),
+                    nested: Box::new(nested),
                 })
+            }
+            "normalmap" => {
+                e.check_known(&["normalmap", "flip_invalid_normals", "use_shadowing_function"])?;
+                always_on(e)?;
+                let nested = self.tilted_nested(e)?;
+                if let Some(c) = e.children_tagged("texture").find(|c| c.name.as_deref() != Some("normalmap")) {
+                    return Err(c.error("is not allowed inside a normalmap; its texture is named \"normalmap\""));
+                }
+                let normalmap = match self.nested_texture(e, "normalmap")? {
+                    Some(t) => t,
+                    None if e.property("normalmap").is_some() => Texture::Constant(colour(e, "normalmap", 0.0)?),
+                    None => return Err(e.error("needs a nested <texture name=\"normalmap\">")),
+                };
+                Bsdf::NormalMap(NormalMap { normalmap, nested })
+            }
+            "bumpmap" => {
+                e.check_known(&["scale", "flip_invalid_normals", "use_shadowing_function"])?;
+                always_on(e)?;
+                let nested = self.tilted_nested(e)?;
+                let mut textures = e.children_tagged("texture");
+                let (Some(t), None) = (textures.next(), textures.next()) else {
+                    return Err(e.error("needs exactly one nested texture, the height"));
+                };
+                let height = self.texture(t)?;
+                if matches!(height, Texture::Checkerboard(_)) {
+                    return Err(t.error("cannot be a bumpmap's height: a checkerboard has no gradient; use a bitmap"));
+                }
+                let scale = e.float_or("scale", 1.0)?;
+                if !scale.is_finite() {
+                    return Err(e.error_for("scale", format!("scale = {scale} is not a finite number")));
+                }
+                Bsdf::BumpMap(BumpMap { height, scale, nested })
             }
             "twosided" => return Err(e.error("twosided cannot nest inside another bsdf (except mask)")),
             other => {
                 return Err(e.error(format!(
-                    "unknown bsdf type \"{other}\"; expected diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, mask, wave, glint or twosided"
+                    "unknown bsdf type \"{other}\"; expected diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, mask, normalmap, bumpmap, wave, glint or twosided"
                 )))
             }
         };
         // Nested objects: the heightfield of wave and glint and the bsdf of
-        // mask (checked there), textures where a parameter takes one, and
+        // mask, normalmap and bumpmap (checked there), textures where a parameter takes one, and
         // nothing else.
-        if !matches!(bsdf, Bsdf::Wave(_) | Bsdf::Glint(_) | Bsdf::Mask(_)) {
+        if !matches!(
+            bsdf,
+            Bsdf::Wave(_) | Bsdf::Glint(_) | Bsdf::Mask(_) | Bsdf::NormalMap(_) | Bsdf::BumpMap(_)
+        ) {
             if let Some(c) = e.children.iter().find(|c| c.tag != "texture") {
                 return Err(c.error(format!("is not allowed inside a {} bsdf", e.plugin)));
             }
         }
         Ok(bsdf)
+    }
+
+    /// The one nested bsdf of a `normalmap` or `bumpmap` (`e`): one that
+    /// reflects from its front, with no microgeometry or tilt of its own.
+    fn tilted_nested(&mut self, e: &Arc<Element>) -> Result<Box<Bsdf>> {
+        if let Some(c) = e
+            .children
+            .iter()
+            .find(|c| c.tag != "bsdf" && c.tag != "texture")
+        {
+            return Err(c.error(format!("is not allowed inside a {}", e.plugin)));
+        }
+        let mut inner = e.children_tagged("bsdf");
+        let (Some(b), None) = (inner.next(), inner.next()) else {
+            return Err(e.error("needs exactly one nested bsdf"));
+        };
+        if b.plugin == "twosided" {
+            return Err(b.error(format!(
+                "cannot nest inside a {}; put the {} inside the twosided instead",
+                e.plugin, e.plugin
+            )));
+        }
+        let nested = self.bsdf(b)?;
+        if matches!(
+            nested,
+            Bsdf::Wave(_)
+                | Bsdf::Glint(_)
+                | Bsdf::NormalMap(_)
+                | Bsdf::BumpMap(_)
+                | Bsdf::Mask(_)
+                | Bsdf::Dielectric(_)
+                | Bsdf::ThinDielectric(_)
+                | Bsdf::RoughDielectric(_)
+        ) {
+            return Err(b.error(format!(
+                "cannot nest inside a {}: it takes a bsdf that reflects from its front (diffuse, conductor, roughconductor, plastic or roughplastic){}",
+                e.plugin,
+                if matches!(nested, Bsdf::Wave(_) | Bsdf::Glint(_)) { "; wave and glint tilt their own microgeometry" } else { "" }
+            )));
+        }
+        Ok(Box::new(nested))
     }
 
     /// The heightfield of a `wave` or `glint` BSDF (a nested `<heightfield>`
@@ -456,6 +536,21 @@ fn given_ior(e: &Element, eta: IorValue, k: IorValue) -> Result<Ior> {
 }
 
 /// An rgb or grey colour parameter with components in [0, ∞).
+/// Fails unless Mitsuba's `flip_invalid_normals` and
+/// `use_shadowing_function` of `e`, where given, are true (the only way
+/// waveglint tilts a frame).
+fn always_on(e: &Element) -> Result<()> {
+    for name in ["flip_invalid_normals", "use_shadowing_function"] {
+        if !e.boolean_or(name, true)? {
+            return Err(e.error_for(
+                name,
+                format!("{name} = false is not supported; waveglint always applies it"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub(super) fn colour(e: &Element, name: &str, default: f64) -> Result<DVec3> {
     let c = e.rgb(name)?.unwrap_or(DVec3::splat(default));
     if !(c.is_finite() && c.min_element() >= 0.0) {

@@ -35,7 +35,7 @@ pub(super) fn check_textures(e: &Element, names: &[&str]) -> Result<()> {
 impl Builder {
     /// The nested texture of `e` for parameter `name`, if any; an error if
     /// there are two or a property of that name beside it.
-    fn nested_texture(&mut self, e: &Element, name: &str) -> Result<Option<Texture>> {
+    pub(super) fn nested_texture(&mut self, e: &Element, name: &str) -> Result<Option<Texture>> {
         let mut nested = e
             .children_tagged("texture")
             .filter(|c| c.name.as_deref() == Some(name));
@@ -78,7 +78,7 @@ impl Builder {
     }
 
     /// A `<texture>` element.
-    fn texture(&mut self, e: &Element) -> Result<Texture> {
+    pub(super) fn texture(&mut self, e: &Element) -> Result<Texture> {
         if let Some(child) = e.children.first() {
             return Err(child.error(format!("is not allowed inside a {} texture", e.plugin)));
         }

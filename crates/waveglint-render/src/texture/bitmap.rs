@@ -252,6 +252,37 @@ impl Bitmap {
         corners.into_iter().filter(|&(_, weight)| weight != 0.0)
     }
 
+    /// ∇_(u,v) of the luminance at `uv` (Mitsuba's `eval_1_grad`): the
+    /// derivative of the bilinear blend within the texel cell, through
+    /// `to_uv`'s linear part; zero for `nearest`, whose lookups are flat
+    /// almost everywhere.
+    #[must_use]
+    pub fn eval_1_grad(&self, uv: DVec2) -> DVec2 {
+        if self.filter == FilterType::Nearest {
+            return DVec2::ZERO;
+        }
+        let [a, b] = self.to_uv.linear();
+        let st = self.to_uv.apply(uv);
+        let (w, h) = (self.image.width, self.image.height);
+        let (px, py) = (st.x * w as f64 - 0.5, st.y * h as f64 - 0.5);
+        if !(px.is_finite() && py.is_finite()) || px.abs() > 1e15 || py.abs() > 1e15 {
+            return DVec2::ZERO;
+        }
+        let (x0, y0) = (px.floor(), py.floor());
+        let (fx, fy) = (px - x0, py - y0);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let f = |x: i64, y: i64| {
+            let p = self.image.rgb[self.wrap.wrap(y, h) * w + self.wrap.wrap(x, w)];
+            super::luminance(DVec3::new(p[0].into(), p[1].into(), p[2].into()))
+        };
+        let (f00, f10, f01, f11) = (f(x0, y0), f(x0 + 1, y0), f(x0, y0 + 1), f(x0 + 1, y0 + 1));
+        // ∂f/∂s and ∂f/∂t in texture space (s = px / W, t = py / H).
+        let ds = w as f64 * ((1.0 - fy) * (f10 - f00) + fy * (f11 - f01));
+        let dt = h as f64 * ((1.0 - fx) * (f01 - f00) + fx * (f11 - f10));
+        // (s, t) = A (u, v) + b, so ∇_(u,v) = Aᵀ ∇_(s,t).
+        DVec2::new(a[0] * ds + b[0] * dt, a[1] * ds + b[1] * dt)
+    }
+
     /// The linear RGB colour at `uv`.
     #[must_use]
     pub fn eval_rgb(&self, uv: DVec2) -> DVec3 {
@@ -333,6 +364,40 @@ mod tests {
 
     /// The sRGB curve at its two pieces (IEC 61966-2-1): 200/255 → 0.577580,
     /// 10/255 → 0.003035, and the ends.
+    /// The gradient of a ramp of luminance 0.1 i along u (repeat wraps it
+    /// only past the last texel) is 0.1 W in u and 0 in v, through a to_uv
+    /// scaling u by 2 twice that; nearest has none.
+    #[test]
+    fn gradient_of_a_linear_ramp() {
+        let (w, h) = (8usize, 4usize);
+        let rgb = (0..w * h).map(|i| [0.1 * (i % w) as f32; 3]).collect();
+        let mut b = Bitmap {
+            image: Arc::new(BitmapImage {
+                width: w,
+                height: h,
+                rgb,
+            }),
+            filter: FilterType::Bilinear,
+            wrap: WrapMode::Clamp,
+            to_uv: UvTransform::default(),
+        };
+        let lum = super::super::luminance(DVec3::ONE);
+        let g = b.eval_1_grad(DVec2::new(0.4, 0.3));
+        assert!((g.x - 0.1 * w as f64 * lum).abs() < 1e-5, "{g}");
+        assert!(g.y.abs() < 1e-12, "{g}");
+        // A finite difference of eval_rgb agrees.
+        let d = 1e-6;
+        let fd = (super::super::luminance(b.eval_rgb(DVec2::new(0.4 + d, 0.3)))
+            - super::super::luminance(b.eval_rgb(DVec2::new(0.4 - d, 0.3))))
+            / (2.0 * d);
+        assert!((fd - g.x).abs() < 1e-4, "{fd} vs {}", g.x);
+        b.to_uv = UvTransform::from_mat4(DMat4::from_scale(DVec3::new(2.0, 1.0, 1.0)));
+        let g2 = b.eval_1_grad(DVec2::new(0.2, 0.3));
+        assert!((g2.x - 2.0 * g.x).abs() < 1e-5, "{g2}");
+        b.filter = FilterType::Nearest;
+        assert_eq!(b.eval_1_grad(DVec2::new(0.4, 0.3)), DVec2::ZERO);
+    }
+
     #[test]
     fn srgb_decoding() {
         assert!((srgb_decode(200.0 / 255.0) - 0.577_580_4).abs() < 1e-6);

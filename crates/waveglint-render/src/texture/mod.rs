@@ -69,6 +69,18 @@ impl Texture {
         }
     }
 
+    /// ∇_(u,v) of [`Texture::eval_1`] (Mitsuba's `eval_1_grad`): zero for a
+    /// constant, a bitmap's bilinear gradient; None for a checkerboard,
+    /// which is not differentiable.
+    #[must_use]
+    pub fn eval_1_grad(&self, uv: DVec2) -> Option<DVec2> {
+        match self {
+            Texture::Constant(_) => Some(DVec2::ZERO),
+            Texture::Bitmap(b) => Some(b.eval_1_grad(uv)),
+            Texture::Checkerboard(_) => None,
+        }
+    }
+
     /// The colour when it is the same everywhere.
     #[must_use]
     pub fn constant(&self) -> Option<DVec3> {

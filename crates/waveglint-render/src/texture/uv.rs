@@ -32,6 +32,13 @@ impl UvTransform {
         }
     }
 
+    /// The rows of the linear part A.
+    #[must_use]
+    pub fn linear(&self) -> [[f64; 2]; 2] {
+        let [a, b] = self.rows;
+        [[a[0], a[1]], [b[0], b[1]]]
+    }
+
     /// The transformed coordinates.
     #[must_use]
     pub fn apply(&self, uv: DVec2) -> DVec2 {
