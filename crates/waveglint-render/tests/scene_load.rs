@@ -2093,8 +2093,8 @@ fn normalmap_and_bumpmap_errors_name_the_element() {
         &["unknown parameter \"scale\"", "normalmap"],
     );
     fails_at(
-        &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n<texture name=\"height\" type=\"checkerboard\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>")),
-        "name=\"height\"",
+        &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n<texture name=\"bump\" type=\"checkerboard\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>")),
+        "name=\"bump\"",
         &["not allowed inside a normalmap"],
     );
     fails_at(
@@ -2111,7 +2111,7 @@ fn normalmap_and_bumpmap_errors_name_the_element() {
     );
     fails_at(
         &one(&format!("<bsdf type=\"normalmap\">\n{normal}\n<boolean name=\"flip_invalid_normals\" value=\"false\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>")),
-        "flip_invalid_normals",
+        "type=\"normalmap\"",
         &["flip_invalid_normals = false is not supported"],
     );
     fails_at(
