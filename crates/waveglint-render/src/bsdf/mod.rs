@@ -218,6 +218,7 @@ impl Bsdf {
             Bsdf::NormalMap(m) => Prepared::Perturbed(Box::new(perturbed::PerturbedBsdf {
                 tilt: perturbed::Tilt::Normal(m.normalmap.clone()),
                 nested: Box::new(m.nested.prepare(ctx)?),
+                len: ctx.wavelengths.len(),
             })),
             Bsdf::BumpMap(m) => Prepared::Perturbed(Box::new(perturbed::PerturbedBsdf {
                 tilt: perturbed::Tilt::Bump {
@@ -225,6 +226,7 @@ impl Bsdf {
                     scale: m.scale,
                 },
                 nested: Box::new(m.nested.prepare(ctx)?),
+                len: ctx.wavelengths.len(),
             })),
         })
     }

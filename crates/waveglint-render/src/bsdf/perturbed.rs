@@ -53,6 +53,8 @@ pub enum Tilt {
 pub struct PerturbedBsdf<'s> {
     pub(super) tilt: Tilt,
     pub(super) nested: Box<Prepared<'s>>,
+    /// The render's wavelength count.
+    pub(super) len: usize,
 }
 
 /// The shadowing term S for the tilted normal `n` and ω_i (shading frame).
@@ -92,11 +94,11 @@ impl PerturbedBsdf<'_> {
         lobe: Lobe,
     ) -> Result<SampledSpectrum> {
         let f = self.frame(wo, uv, geo);
-        let (wi_t, wo_t) = (f.to_local(wi), f.to_local(wo));
-        let f_nested = self.nested.eval(wi_t, wo_t, uv, lobe)?;
+        let wi_t = f.to_local(wi);
         if wi.z * wi_t.z <= 0.0 {
-            return Ok(f_nested * 0.0);
+            return Ok(SampledSpectrum::zero(self.len));
         }
+        let f_nested = self.nested.eval(wi_t, f.to_local(wo), uv, lobe)?;
         Ok(f_nested * (wi_t.z.abs() / wi.z.abs() * shadowing(f.n, wi)))
     }
 
@@ -184,6 +186,7 @@ mod tests {
                 let p = PerturbedBsdf {
                     tilt,
                     nested: Box::new(b.prepare(&ctx).unwrap()),
+                    len: 1,
                 };
                 let mut compared = 0;
                 for k in 0..50 {
