@@ -550,7 +550,9 @@ fn write_png(path: &Path, w: u32, h: u32, channels: usize, texel: impl Fn(u32, u
 /// studio map and an area light (z_rms 0.92, z_mean 1.44 when written).
 /// Tried: the normal map's x tilt negated gives z_rms 8.8, z_mean −17.8;
 /// the bump gradient negated z_rms 4.8, z_mean 11.8; without the
-/// shadowing term z_rms 1.5, z_mean 10.0: each fails.
+/// shadowing term z_rms 1.5, z_mean 10.0; the integrators' bump map given
+/// a unit square's ∂p/∂u, ∂p/∂v instead of the floor's (8 long) z_mean
+/// −16.0: each fails.
 #[test]
 fn normalmap_roughconductor_and_bumpmap_diffuse_path() {
     if !mitsuba_available() {
