@@ -544,15 +544,15 @@ fn write_png(path: &Path, w: u32, h: u32, channels: usize, texel: impl Fn(u32, u
     enc.write_header().unwrap().write_image_data(&data).unwrap();
 }
 
-/// A normal map over a roughconductor wall (stripes along u tilting the
-/// normal by ±0.45 in x, along v by ±0.3 in y) and a bump map over a
-/// diffuse floor (sine ripples of a grey height PNG, scale 0.5) under the
-/// studio map and an area light (z_rms 0.92, z_mean 1.44 when written).
-/// Tried: the normal map's x tilt negated gives z_rms 8.8, z_mean −17.8;
-/// the bump gradient negated z_rms 4.8, z_mean 11.8; without the
-/// shadowing term z_rms 1.5, z_mean 10.0; the integrators' bump map given
-/// a unit square's ∂p/∂u, ∂p/∂v instead of the floor's (8 long) z_mean
-/// −16.0: each fails.
+/// A normal map over a roughconductor wall and sphere (stripes along u
+/// tilting the normal by ±0.45 in x, along v by ±0.3 in y) and a bump map
+/// over a diffuse floor (sine ripples of a grey height PNG, scale 0.5)
+/// under the studio map and an area light (z_rms 0.98, z_mean 0.65 when
+/// written). Tried, each fails: the normal map's x tilt negated (z_rms 7.6,
+/// z_mean −12.9), its y tilt negated (10.2, 18.1), the bump gradient
+/// negated (4.5, 6.3), no shadowing term (1.5, 10.3), the integrators'
+/// bump map given a unit square's ∂p/∂u, ∂p/∂v instead of the floor's,
+/// 8 long (1.9, −14.6).
 #[test]
 fn normalmap_roughconductor_and_bumpmap_diffuse_path() {
     if !mitsuba_available() {
@@ -603,6 +603,17 @@ fn normalmap_roughconductor_and_bumpmap_diffuse_path() {
                 <boolean name="raw" value="true"/>
             </texture>
             <bsdf type="roughconductor"><float name="alpha" value="0.15"/></bsdf>
+        </bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="-1.5" y="-0.8" z="0.6"/><float name="radius" value="0.6"/>
+        <bsdf type="normalmap">
+            <texture name="normalmap" type="bitmap">
+                <string name="filename" value="normals.png"/>
+                <boolean name="raw" value="true"/>
+                <transform name="to_uv"><scale x="3" y="2"/></transform>
+            </texture>
+            <bsdf type="roughconductor"><float name="alpha" value="0.2"/></bsdf>
         </bsdf>
     </shape>
 </scene>"#;
