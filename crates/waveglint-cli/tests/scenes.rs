@@ -110,7 +110,8 @@ fn scene_generate_bad_input() {
         "--out",
         &under.to_string_lossy(),
     ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("is not a folder"), "{}", stderr(&o));
     assert_eq!(stderr(&o).trim_end().lines().count(), 1, "{}", stderr(&o));
     // A scene whose files were not made says which file is missing.
     let scene = scene_file("tumbler");
@@ -300,7 +301,7 @@ fn animate_bad_input() {
         assert!(err.contains(needle), "{err:?} does not mention {needle:?}");
         assert!(!err.contains("panicked"));
     };
-    one_line(&run("nosuch=0:1", "3", &out_s), 1, "nosuch");
+    one_line(&run("nosuch=0:1", "3", &out_s), 2, "--vary nosuch");
     one_line(
         &run("light_x=a:1", "3", &out_s),
         2,
@@ -312,8 +313,8 @@ fn animate_bad_input() {
     std::fs::write(&file, b"x").unwrap();
     one_line(
         &run("light_x=0:1", "2", &file.join("anim").to_string_lossy()),
-        1,
-        "file",
+        2,
+        "is not a folder",
     );
     // -D and --vary of the same name.
     let mut args = vec![
@@ -329,7 +330,7 @@ fn animate_bad_input() {
         "light_x=0.2",
     ];
     args.extend(flags.iter().map(String::as_str));
-    one_line(&waveglint(&args), 1, "both set");
+    one_line(&waveglint(&args), 2, "both set");
     // Nothing was written, not even the folder.
     assert!(!out.exists());
 
@@ -354,7 +355,11 @@ fn animate_bad_input() {
             args.push(f);
         }
     }
-    one_line(&waveglint(&args), 1, "size = 2");
+    one_line(
+        &waveglint(&args),
+        2,
+        "--vary hf_size: the frame with hf_size=2: ",
+    );
     let left: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
     assert!(left.is_empty(), "{left:?}");
 }

@@ -86,6 +86,17 @@ fn vary(s: &str) -> Result<Vary, String> {
     })
 }
 
+/// A scene error; one that a frame's value of the varied default caused
+/// names `--vary` (the value is passed as a define, but the user gave none).
+fn vary_error(name: &str, e: Error) -> Failure {
+    match e {
+        Error::Define { define, source } if define.starts_with(&format!("{name}=")) => {
+            Failure::usage(format!("--vary {name}: the frame with {define}: {source}"))
+        }
+        e => e.into(),
+    }
+}
+
 pub fn run(a: AnimateArgs) -> Result<(), Failure> {
     let t0 = Instant::now();
     let name = &a.vary.name;
@@ -112,7 +123,7 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
         )));
     }
     let settings = a.flags.settings()?;
-    let first = load_scene(&a.scene, &defines(a.vary.from))?;
+    let first = load_scene(&a.scene, &defines(a.vary.from)).map_err(|e| vary_error(name, e))?;
     let crop = crop_of(&a.flags, &first.film)?;
     check_size(crop.width, crop.height, a.frames)?;
 
@@ -128,7 +139,7 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
     let result = frames(&a, first, crop, settings, &staging, &defines);
     let moved = result.and_then(|files| publish(&staging, &a.out, &files));
     let _ = std::fs::remove_dir_all(&staging);
-    let files = moved?;
+    let files = moved.map_err(|e| vary_error(name, e))?;
     eprintln!(
         "{} frames, {name} from {} to {} → {} ({} files, animation.png last) in {:.1} s",
         a.frames,
