@@ -203,16 +203,16 @@ fn parse(
     for (name, value) in defaults {
         if !parser.declared.contains(name) && !parser.used.borrow().contains(name) {
             let known: Vec<&str> = parser.declared.iter().map(String::as_str).collect();
+            let known = if known.is_empty() {
+                "none".to_owned()
+            } else {
+                known.join(", ")
+            };
             return Err(Error::Define {
                 define: format!("{name}={value}"),
-                source: Box::new(Error::Invalid(if known.is_empty() {
-                    format!("the scene has no <default name=\"{name}\"> and no \"${name}\"; it declares no defaults")
-                } else {
-                    format!(
-                        "the scene has no <default name=\"{name}\"> and no \"${name}\"; its defaults are {}",
-                        known.join(", ")
-                    )
-                })),
+                source: Box::new(Error::Invalid(format!(
+                    "the scene has no <default name=\"{name}\"> and no \"${name}\"; its defaults are {known}"
+                ))),
             });
         }
     }
