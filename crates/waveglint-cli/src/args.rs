@@ -136,7 +136,7 @@ pub fn count(
 pub fn visible_wavelength(s: &str) -> Result<f64, String> {
     let l = positive(s)?;
     let (lo, hi) = (SpectralSampling::LAMBDA_MIN, SpectralSampling::LAMBDA_MAX);
-    if (lo..=hi).contains(&l) {
+    if SpectralSampling::VISIBLE.contains(&l) {
         Ok(l)
     } else {
         Err(format!(
@@ -338,7 +338,7 @@ impl BrdfArgs {
     pub fn note_wavelength(&self) {
         let (lo, hi) = (SpectralSampling::LAMBDA_MIN, SpectralSampling::LAMBDA_MAX);
         let l = self.wavelength;
-        if !self.spectral && !(lo..=hi).contains(&l) {
+        if !self.spectral && !SpectralSampling::VISIBLE.contains(&l) {
             eprintln!(
                 "note: λ = {l} µm is outside the visible range {lo}–{hi} µm; computed all the same"
             );
@@ -364,12 +364,8 @@ impl BrdfArgs {
     /// product where the model and kernel allow it (the same terms as brute
     /// force, every pixel at once), else the pruned Gabor evaluator.
     pub fn lobe_evaluator(&self) -> Evaluator {
-        let default = if self.settings().evaluates_grids() {
-            Optics::Grid
-        } else {
-            Optics::Wave
-        };
-        self.optics.unwrap_or(Evaluator::Wave(default))
+        self.optics
+            .unwrap_or(Evaluator::Wave(self.settings().lobe_optics()))
     }
 
     /// The wave-optics evaluator, or an error for the geometric ones.
@@ -401,10 +397,7 @@ impl BrdfArgs {
 
     /// x_c, or the centre of the heightfield.
     pub fn center_on(&self, hf: &Heightfield) -> [f64; 2] {
-        self.center.unwrap_or_else(|| {
-            let [ex, ey] = hf.extent();
-            [0.5 * ex, 0.5 * ey]
-        })
+        self.center.unwrap_or(hf.middle())
     }
 }
 

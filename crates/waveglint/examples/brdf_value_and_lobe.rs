@@ -15,10 +15,10 @@ fn main() -> Result<(), waveglint::Error> {
     // R-OHS, σ_c = 10 µm, one linear Gabor kernel a texel: the paper's.
     let brdf = WaveBrdf::new(&hf, WaveSettings::default())?;
 
-    // f_r at one pair of directions, λ = 0.5 µm, x_c at the middle.
+    // f_r at one pair of directions, λ = 0.5 µm, x_c at the middle of the tile.
     let incident = Direction::from_xy(0.2, 0.1)?;
     let query = Query {
-        center: [128.0, 128.0],
+        center: hf.middle(),
         incident,
         outgoing: Direction::from_xy(-0.2, -0.1)?,
         wavelength: 0.5,

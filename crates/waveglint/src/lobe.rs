@@ -205,15 +205,8 @@ impl<'b, 'h, 'p> LobeBuilder<'b, 'h, 'p> {
 
     /// The lobe ([`Lobe::compute`] or [`Lobe::compute_spectral`]).
     pub fn compute(self) -> Result<Lobe> {
-        let center = self.center.unwrap_or_else(|| {
-            let [ex, ey] = self.brdf.heightfield().extent();
-            [0.5 * ex, 0.5 * ey]
-        });
-        let optics = self.optics.unwrap_or(if self.brdf.evaluates_grids() {
-            Optics::Grid
-        } else {
-            Optics::Wave
-        });
+        let center = self.center.unwrap_or(self.brdf.heightfield().middle());
+        let optics = self.optics.unwrap_or(self.brdf.settings().lobe_optics());
         let (brdf, wi, grid, progress) = (self.brdf, self.incident, self.grid, self.progress);
         match &self.spectral {
             Some(s) => Lobe::compute_spectral(brdf, optics, center, wi, s, grid, progress),

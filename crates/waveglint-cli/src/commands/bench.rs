@@ -485,8 +485,8 @@ fn lobe_processes(hf: &Heightfield, runs: u32) -> waveglint::Result<()> {
     let dir = temp_dir()?;
     let file = dir.join("surface.exr");
     hf.save(&file)?;
-    let [ex, ey] = hf.extent();
-    let center = format!("{},{}", 0.5 * ex, 0.5 * ey);
+    let [cx, cy] = hf.middle();
+    let center = format!("{cx},{cy}");
     let args = |extra: &[&str]| -> Vec<String> {
         let mut v: Vec<String> = ["lobe", "--heightfield", &file.to_string_lossy()]
             .into_iter()

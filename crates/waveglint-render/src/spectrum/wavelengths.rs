@@ -46,7 +46,7 @@ impl Wavelengths {
                 )))
             }
             Wavelengths::Single(l)
-                if !(SpectralSampling::LAMBDA_MIN..=SpectralSampling::LAMBDA_MAX).contains(l) =>
+                if !SpectralSampling::VISIBLE.contains(l) =>
             {
                 Err(Error::Invalid(format!(
                     "wavelength {l} µm is outside the visible range {}–{} µm that colours and metals are tabulated over",

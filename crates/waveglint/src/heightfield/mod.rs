@@ -145,6 +145,13 @@ impl Heightfield {
             self.height as f64 * self.texel,
         ]
     }
+    /// The middle of the tile, (width·l/2, height·l/2) in µm: where a
+    /// coherence area sits when no x_c is given.
+    #[must_use]
+    pub fn middle(&self) -> [f64; 2] {
+        let [ex, ey] = self.extent();
+        [0.5 * ex, 0.5 * ey]
+    }
     /// Row-major heights in µm.
     #[must_use]
     pub fn data(&self) -> &[f32] {

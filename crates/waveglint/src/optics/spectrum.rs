@@ -221,6 +221,9 @@ impl SpectralSampling {
     pub const LAMBDA_MIN: f64 = 0.36;
     /// Longest wavelength, µm.
     pub const LAMBDA_MAX: f64 = 0.83;
+    /// [`Self::LAMBDA_MIN`] to [`Self::LAMBDA_MAX`]: the visible range the
+    /// CIE tables (and the metals' IOR tables) cover.
+    pub const VISIBLE: std::ops::RangeInclusive<f64> = Self::LAMBDA_MIN..=Self::LAMBDA_MAX;
     /// The paper's number of bins.
     pub const DEFAULT_BINS: usize = 8;
     /// The most bins allowed.

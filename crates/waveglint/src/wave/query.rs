@@ -3,6 +3,7 @@
 use std::f64::consts::PI;
 
 use super::kernel::GaborKernel;
+use super::Optics;
 use crate::error::{Error, Result};
 use crate::optics::{Direction, Model};
 
@@ -41,6 +42,18 @@ impl WaveSettings {
     #[must_use]
     pub fn evaluates_grids(&self) -> bool {
         !self.model.depends_on_directions() && self.kernel == GaborKernel::Linear
+    }
+
+    /// The evaluator of a whole lobe when none is asked for: the grid
+    /// product where it applies (the brute-force terms, every pixel at
+    /// once), else the pruned Gabor evaluator.
+    #[must_use]
+    pub fn lobe_optics(&self) -> Optics {
+        if self.evaluates_grids() {
+            Optics::Grid
+        } else {
+            Optics::Wave
+        }
     }
 
     /// Checks that σ_c is a positive number.
