@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
 use waveglint::heightfield::{
-    write_preview_png, Brushed, Isotropic, MeasuredLike, Measurement, Periodize, Scratched,
+    write_preview_png, Brushed, Isotropic, MeasuredLike, Measurement, Periodize, Scratched, Tile,
     MAX_LEVEL_ORDER,
 };
 use waveglint::Heightfield;
@@ -370,13 +370,15 @@ fn generate(kind: Kind) -> waveglint::Result<()> {
             noise_correlation,
         } => {
             let d = Scratched::default();
-            // The library's default count suits a 1024 µm tile; keep the
-            // density the same on other tiles.
-            let [w, h] = common.size;
-            let area = w as f64 * h as f64 * common.texel * common.texel;
-            let by_area = ((d.count as f64 * area / (1024.0 * 1024.0)).round() as usize).max(1);
+            let [width_texels, height_texels] = common.size;
+            let tile = Tile {
+                width: width_texels,
+                height: height_texels,
+                texel: common.texel,
+                seed: 0,
+            };
             let g = Scratched {
-                count: count.unwrap_or(by_area),
+                count: count.unwrap_or_else(|| Scratched::default_count(tile)),
                 depth: depth.unwrap_or(d.depth),
                 width: width.unwrap_or(d.width),
                 length: length.unwrap_or(d.length),

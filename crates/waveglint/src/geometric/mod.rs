@@ -102,7 +102,7 @@ pub use settings::{GeometricSettings, DEFAULT_CUT_SIGMAS};
 use rayon::prelude::*;
 
 use crate::error::Result;
-use crate::heightfield::Heightfield;
+use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::lobe::{Lobe, LobeGrid};
 use crate::optics::Direction;
 use element::FootprintConstants;
@@ -110,7 +110,7 @@ use element::FootprintConstants;
 /// A heightfield prepared for geometric-optics queries: the surface, the
 /// normal-box hierarchy of its elements and the settings (σ_c, σ_r).
 pub struct GeometricBrdf<'a> {
-    hf: &'a Heightfield,
+    hf: HeightfieldRef<'a>,
     tree: NormalHierarchy,
     settings: GeometricSettings,
     k: FootprintConstants,
@@ -118,8 +118,9 @@ pub struct GeometricBrdf<'a> {
 
 impl<'a> GeometricBrdf<'a> {
     /// Fits the elements' hierarchy of `hf` for queries with `settings`.
-    pub fn new(hf: &'a Heightfield, settings: GeometricSettings) -> Result<Self> {
+    pub fn new(hf: impl Into<HeightfieldRef<'a>>, settings: GeometricSettings) -> Result<Self> {
         settings.validate()?;
+        let hf = hf.into();
         let k = FootprintConstants::new(
             settings.footprint,
             settings.roughness,
@@ -127,8 +128,8 @@ impl<'a> GeometricBrdf<'a> {
             hf.texel(),
         );
         Ok(Self {
+            tree: NormalHierarchy::build(&hf, &k),
             hf,
-            tree: NormalHierarchy::build(hf, &k),
             settings,
             k,
         })
@@ -137,7 +138,7 @@ impl<'a> GeometricBrdf<'a> {
     /// The heightfield.
     #[must_use]
     pub fn heightfield(&self) -> &Heightfield {
-        self.hf
+        &self.hf
     }
     /// The settings.
     #[must_use]
@@ -168,8 +169,8 @@ impl<'a> GeometricBrdf<'a> {
     pub fn ndf_counted(&self, center: [f64; 2], s: [f64; 2]) -> (f64, u64) {
         match self.reduce(center) {
             Some(c) if s[0].is_finite() && s[1].is_finite() => {
-                let den = ndf::weight_sum(self.hf, &self.k, c);
-                let (num, count) = ndf::pruned(self.hf, &self.tree, &self.k, c, s);
+                let den = ndf::weight_sum(&self.hf, &self.k, c);
+                let (num, count) = ndf::pruned(&self.hf, &self.tree, &self.k, c, s);
                 (num / den, count)
             }
             _ => (f64::NAN, 0),
@@ -188,7 +189,7 @@ impl<'a> GeometricBrdf<'a> {
     pub fn ndf_brute_counted(&self, center: [f64; 2], s: [f64; 2]) -> (f64, u64) {
         match self.reduce(center) {
             Some(c) if s[0].is_finite() && s[1].is_finite() => {
-                let (num, den, count) = ndf::brute(self.hf, &self.k, c, s);
+                let (num, den, count) = ndf::brute(&self.hf, &self.k, c, s);
                 (num / den, count)
             }
             _ => (f64::NAN, 0),
@@ -208,7 +209,7 @@ impl<'a> GeometricBrdf<'a> {
         let Some(c) = self.reduce(center) else {
             return (f64::NAN, 0);
         };
-        let den = ndf::weight_sum(self.hf, &self.k, c);
+        let den = ndf::weight_sum(&self.hf, &self.k, c);
         self.eval_with(c, den, wi, wo)
     }
 
@@ -240,7 +241,7 @@ impl<'a> GeometricBrdf<'a> {
         let Some(c) = self.reduce(center) else {
             return vec![(f64::NAN, 0); outgoing.len()];
         };
-        let den = ndf::weight_sum(self.hf, &self.k, c);
+        let den = ndf::weight_sum(&self.hf, &self.k, c);
         outgoing
             .par_iter()
             .map(|&wo| self.eval_with(c, den, wi, wo))
@@ -287,7 +288,7 @@ impl<'a> GeometricBrdf<'a> {
             return (0.0, 0);
         }
         let s = [psi[0] / len, psi[1] / len];
-        let (num, count) = ndf::pruned(self.hf, &self.tree, &self.k, c, s);
+        let (num, count) = ndf::pruned(&self.hf, &self.tree, &self.k, c, s);
         (num / den / (4.0 * cos), count)
     }
 }

@@ -241,6 +241,15 @@ impl Default for Scratched {
 }
 
 impl Scratched {
+    /// The default density, 200 scratches per 1024 × 1024 µm, for `tile`
+    /// (at least 1).
+    #[must_use]
+    pub fn default_count(tile: Tile) -> usize {
+        let area = tile.width as f64 * tile.height as f64 * tile.texel * tile.texel;
+        let count = Self::default().count as f64 * area / (1024.0 * 1024.0);
+        (count.round() as usize).max(1)
+    }
+
     /// The surface over `tile` ([`Scratched::generate`] with a [`Tile`]).
     pub fn tile(&self, tile: Tile) -> Result<Heightfield> {
         self.generate(tile.width, tile.height, tile.texel, tile.seed)

@@ -43,7 +43,7 @@ use rayon::prelude::*;
 use super::hierarchy::BLOCK;
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
-use crate::heightfield::Heightfield;
+use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::optics::Direction;
 use crate::simd::lanes::round_f64;
 use crate::simd::{self, Kernel, Level, Simd};
@@ -70,7 +70,7 @@ pub const MAX_KERNELS_PER_SIDE: usize = 4096;
 /// # Ok::<(), waveglint::Error>(())
 /// ```
 pub struct KernelLobe<'a> {
-    hf: &'a Heightfield,
+    hf: HeightfieldRef<'a>,
     settings: WaveSettings,
     /// `H'_k` of every texel ([`Heightfield::slope`] as f32) by 8×8 blocks
     /// of the tile, blocks row by row: a block row of Q is one stretch of
@@ -89,8 +89,9 @@ impl<'a> KernelLobe<'a> {
     /// every texel's slope (8 bytes a texel) and every block's slope box.
     /// Fails unless σ_c is a positive number with at most
     /// [`MAX_KERNELS_PER_SIDE`] kernels across Q.
-    pub fn new(hf: &'a Heightfield, settings: WaveSettings) -> Result<Self> {
+    pub fn new(hf: impl Into<HeightfieldRef<'a>>, settings: WaveSettings) -> Result<Self> {
         settings.validate()?;
+        let hf = hf.into();
         let side = 2.0 * CUT_SIGMAS * settings.coherence / SQRT_2 / hf.texel() + 1.0;
         if side > MAX_KERNELS_PER_SIDE as f64 {
             return Err(Error::invalid(format!(
@@ -115,7 +116,7 @@ impl<'a> KernelLobe<'a> {
                 ];
                 for r in r0..(r0 + BLOCK).min(h) {
                     for c in c0..(c0 + BLOCK).min(w) {
-                        let [x, y] = kernel_slope(hf, r, c);
+                        let [x, y] = kernel_slope(&hf, r, c);
                         (block.x[r - r0][c - c0], block.y[r - r0][c - c0]) = (x, y);
                         let (x, y) = (f64::from(x), f64::from(y));
                         bx = [bx[0].min(x), bx[1].max(x), bx[2].min(y), bx[3].max(y)];
@@ -137,7 +138,7 @@ impl<'a> KernelLobe<'a> {
     /// The surface.
     #[must_use]
     pub fn heightfield(&self) -> &Heightfield {
-        self.hf
+        &self.hf
     }
 
     /// The settings.
@@ -173,7 +174,7 @@ impl<'a> KernelLobe<'a> {
             s.fill(self, &q);
             (pick(&s.rows, u[1]), pick(&s.cols, u[0]))
         });
-        let (r, c) = q.wrap(self.hf, row, col);
+        let (r, c) = q.wrap(&self.hf, row, col);
         let block = &self.blocks[(r / BLOCK) * self.blocks_across + c / BLOCK];
         let slope = [block.x[r % BLOCK][c % BLOCK], block.y[r % BLOCK][c % BLOCK]];
         let rho = q.sd * (-2.0 * (-u[2] * self.disc_mass).ln_1p()).sqrt();
@@ -276,8 +277,8 @@ impl<'a> KernelLobe<'a> {
             let mut total = 0.0;
             for (i, py) in s.rows.iter().enumerate() {
                 for (j, px) in s.cols.iter().enumerate() {
-                    let (r, c) = w.frame.wrap(self.hf, i, j);
-                    total += py * px * w.term::<false>(w.d2(kernel_slope(self.hf, r, c)));
+                    let (r, c) = w.frame.wrap(&self.hf, i, j);
+                    total += py * px * w.term::<false>(w.d2(kernel_slope(&self.hf, r, c)));
                 }
             }
             total * w.norm(self.disc_mass)

@@ -32,14 +32,13 @@ pub use kernel::GaborKernel;
 pub use kernel_lobe::KernelLobe;
 pub use query::{Query, WaveSettings, CUT_SIGMAS};
 
-use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::heightfield::Heightfield;
+use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::optics::Direction;
 use pruned::PhaseTables;
 use query::TermConstants;
@@ -98,12 +97,15 @@ impl FromStr for Optics {
 }
 
 /// A heightfield prepared for BRDF queries: the surface, its pruning
-/// hierarchy and the settings (model, σ_c).
+/// hierarchy and the settings (model, σ_c). It borrows the surface
+/// (`WaveBrdf<'a>`) or shares it (`WaveBrdf<'static>` from an
+/// `Arc<Heightfield>`, for owners without a lifetime such as a Python
+/// object).
 pub struct WaveBrdf<'a> {
     /// The surface, as given: the FFT ground truth's.
-    surface: &'a Heightfield,
+    surface: HeightfieldRef<'a>,
     /// The grid the Gabor kernels sit on: the surface, or its subdivision.
-    hf: Cow<'a, Heightfield>,
+    hf: HeightfieldRef<'a>,
     tree: Hierarchy,
     settings: WaveSettings,
     /// Per-texel phase tables for the wavelengths of [`WaveBrdf::with_wavelengths`].
@@ -116,18 +118,23 @@ const PHASE_TABLE_BUDGET: usize = 256 << 20;
 impl<'a> WaveBrdf<'a> {
     /// Builds the hierarchy of `hf` for queries with `settings`: one Gabor
     /// kernel per texel.
-    pub fn new(hf: &'a Heightfield, settings: WaveSettings) -> Result<Self> {
+    pub fn new(hf: impl Into<HeightfieldRef<'a>>, settings: WaveSettings) -> Result<Self> {
         Self::subdivided(hf, settings, 1)
     }
 
     /// As [`WaveBrdf::new`] with n×n kernels per texel, placed on the bicubic
     /// interpolant (paper Fig. 7): more accurate on rough surfaces, where the
     /// phase turns by radians within a texel, at n² times the cost.
-    pub fn subdivided(hf: &'a Heightfield, settings: WaveSettings, n: usize) -> Result<Self> {
+    pub fn subdivided(
+        hf: impl Into<HeightfieldRef<'a>>,
+        settings: WaveSettings,
+        n: usize,
+    ) -> Result<Self> {
         settings.validate()?;
+        let hf = hf.into();
         let kernels = match n {
-            1 => Cow::Borrowed(hf),
-            n => Cow::Owned(hf.subdivided(n)?),
+            1 => hf.clone(),
+            n => hf.subdivided(n)?.into(),
         };
         let tree = Hierarchy::build_for(&kernels, settings.kernel);
         Ok(Self {
@@ -183,7 +190,7 @@ impl<'a> WaveBrdf<'a> {
     /// The surface.
     #[must_use]
     pub fn heightfield(&self) -> &Heightfield {
-        self.surface
+        &self.surface
     }
     /// The settings.
     #[must_use]
@@ -286,7 +293,7 @@ impl<'a> WaveBrdf<'a> {
         query(incident).validate()?;
         Ok(match optics {
             Optics::Fft => fft::eval_many(
-                self.surface,
+                &self.surface,
                 &self.settings,
                 center,
                 incident,
