@@ -34,6 +34,10 @@
 
     <emitter type="point">
         <point name="position" x="0" y="0.085" z="0.085"/>
-        <spectrum name="intensity" value="$intensity"/>
+        <!-- rgb, not spectrum: Mitsuba 3 reads a uniform <spectrum> on an
+             emitter as the equal-energy illuminant, whose sRGB is reddish
+             (1.20, 0.95, 0.91); waveglint white-balances it to grey. A grey
+             <rgb> is the same white light in both. -->
+        <rgb name="intensity" value="$intensity"/>
     </emitter>
 </scene>
