@@ -81,15 +81,14 @@
         <string name="model" value="rohs"/>
         <float name="coherence" value="10"/>
         <string name="material" value="Ag"/>
-        <heightfield type="scratched">
-            <integer name="size" value="$hf_size"/>
-            <float name="depth" value="0.2"/>
-            <float name="width" value="1"/>
-            <float name="length" value="2000"/>
-            <float name="noise_rms" value="0.01"/>
-            <float name="noise_correlation" value="5"/>
-            <integer name="seed" value="11"/>
-        </heightfield>
+        <string name="heightfield" value="scratched"/>
+        <integer name="size" value="$hf_size"/>
+        <float name="depth" value="0.2"/>
+        <float name="width" value="1"/>
+        <float name="length" value="2000"/>
+        <float name="noise_rms" value="0.01"/>
+        <float name="noise_correlation" value="5"/>
+        <integer name="seed" value="11"/>
     </bsdf>
 
     <!-- Each piece is made along +x from its tip, the mid-surface of its

@@ -86,12 +86,11 @@
         <string name="model" value="rohs"/>
         <float name="coherence" value="10"/>
         <string name="material" value="Al"/>
-        <heightfield type="isotropic">
-            <integer name="size" value="$hf_size"/>
-            <float name="rms_height" value="0.25"/>
-            <float name="correlation" value="10"/>
-            <integer name="seed" value="12"/>
-        </heightfield>
+        <string name="heightfield" value="isotropic"/>
+        <integer name="size" value="$hf_size"/>
+        <float name="rms_height" value="0.25"/>
+        <float name="correlation" value="10"/>
+        <integer name="seed" value="12"/>
     </bsdf>
     <bsdf type="diffuse" id="black">
         <rgb name="reflectance" value="0.02, 0.02, 0.025"/>

@@ -14,19 +14,18 @@
             <string name="model" value="rohs"/>
             <float name="coherence" value="10"/>
             <string name="material" value="Al"/>
-            <heightfield type="brushed">
-                <integer name="size" value="1024"/>
-                <float name="rms_height" value="0.1"/>
-                <float name="length_along" value="200"/>
-                <float name="length_across" value="2"/>
-                <!-- Grooves along u (the image's horizontal): their slopes
-                     spread the highlight into a vertical streak. -->
-                <float name="direction" value="0"/>
-                <!-- Isotropic noise on top, as the paper adds. -->
-                <float name="noise_rms" value="0.05"/>
-                <float name="noise_correlation" value="5"/>
-                <integer name="seed" value="2"/>
-            </heightfield>
+            <string name="heightfield" value="brushed"/>
+            <integer name="size" value="1024"/>
+            <float name="rms_height" value="0.1"/>
+            <float name="length_along" value="200"/>
+            <float name="length_across" value="2"/>
+            <!-- Grooves along u (the image's horizontal): their slopes
+                 spread the highlight into a vertical streak. -->
+            <float name="direction" value="0"/>
+            <!-- Isotropic noise on top, as the paper adds. -->
+            <float name="noise_rms" value="0.05"/>
+            <float name="noise_correlation" value="5"/>
+            <integer name="seed" value="2"/>
         </bsdf>
     </shape>
 </scene>

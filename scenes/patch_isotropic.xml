@@ -14,12 +14,11 @@
             <string name="model" value="rohs"/>
             <float name="coherence" value="10"/>
             <string name="material" value="Al"/>
-            <heightfield type="isotropic">
-                <integer name="size" value="1024"/>
-                <float name="rms_height" value="0.25"/>
-                <float name="correlation" value="10"/>
-                <integer name="seed" value="1"/>
-            </heightfield>
+            <string name="heightfield" value="isotropic"/>
+            <integer name="size" value="1024"/>
+            <float name="rms_height" value="0.25"/>
+            <float name="correlation" value="10"/>
+            <integer name="seed" value="1"/>
         </bsdf>
     </shape>
 </scene>

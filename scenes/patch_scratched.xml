@@ -14,17 +14,16 @@
             <string name="model" value="rohs"/>
             <float name="coherence" value="10"/>
             <string name="material" value="Al"/>
-            <heightfield type="scratched">
-                <integer name="size" value="2048"/>
-                <float name="depth" value="0.2"/>
-                <float name="width" value="1"/>
-                <!-- Long scratches glint along arcs around the highlight. -->
-                <float name="length" value="2000"/>
-                <!-- Isotropic noise on top, as the paper adds. -->
-                <float name="noise_rms" value="0.01"/>
-                <float name="noise_correlation" value="5"/>
-                <integer name="seed" value="3"/>
-            </heightfield>
+            <string name="heightfield" value="scratched"/>
+            <integer name="size" value="2048"/>
+            <float name="depth" value="0.2"/>
+            <float name="width" value="1"/>
+            <!-- Long scratches glint along arcs around the highlight. -->
+            <float name="length" value="2000"/>
+            <!-- Isotropic noise on top, as the paper adds. -->
+            <float name="noise_rms" value="0.01"/>
+            <float name="noise_correlation" value="5"/>
+            <integer name="seed" value="3"/>
         </bsdf>
     </shape>
 </scene>

@@ -100,18 +100,17 @@
             <string name="model" value="rohs"/>
             <float name="coherence" value="10"/>
             <string name="material" value="Fe"/>
-            <heightfield type="brushed">
-                <integer name="size" value="$hf_size"/>
-                <float name="rms_height" value="0.1"/>
-                <float name="length_along" value="200"/>
-                <float name="length_across" value="2"/>
-                <!-- Grooves along u, around the body: their slopes spread
-                     each highlight up and down the body. -->
-                <float name="direction" value="$brush_angle"/>
-                <float name="noise_rms" value="0.05"/>
-                <float name="noise_correlation" value="5"/>
-                <integer name="seed" value="13"/>
-            </heightfield>
+            <string name="heightfield" value="brushed"/>
+            <integer name="size" value="$hf_size"/>
+            <float name="rms_height" value="0.1"/>
+            <float name="length_along" value="200"/>
+            <float name="length_across" value="2"/>
+            <!-- Grooves along u, around the body: their slopes spread
+                 each highlight up and down the body. -->
+            <float name="direction" value="$brush_angle"/>
+            <float name="noise_rms" value="0.05"/>
+            <float name="noise_correlation" value="5"/>
+            <integer name="seed" value="13"/>
         </bsdf>
     </shape>
 </scene>

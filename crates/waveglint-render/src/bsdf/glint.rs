@@ -3,7 +3,7 @@
 //!
 //! | parameter            | type            | default  | meaning                                                     |
 //! |----------------------|-----------------|----------|-------------------------------------------------------------|
-//! | heightfield, filename, texel, vertical_scale, uv_scale | | | as for `wave`                                 |
+//! | heightfield (and its generator's parameters: size, seed, …), filename, texel, vertical_scale, (nested) heightfield, uv_scale | | | as for `wave`: one of the flat form's `heightfield` (which Mitsuba 3 with waveglint's plugin reads too), a `filename` or a nested `<heightfield>` (waveglint's own) |
 //! | coherence            | float           | 10       | σ_c in µm: the footprint is σ_c/√2, as the wave lobe's      |
 //! | roughness            | float           | λ/(4√2πσ_c) | σ_r, the intrinsic roughness in slope units (λ = 0.5 µm, or the render's single λ) |
 //! | material, eta, k, specular_reflectance | |         | as for `wave`                                               |

@@ -2,10 +2,18 @@
 //!
 //! | parameter            | type            | default  | meaning                                                   |
 //! |----------------------|-----------------|----------|-----------------------------------------------------------|
-//! | (nested) heightfield | `<heightfield>` | —        | the surface, generated at load (see [`crate::scene::heightfield`]) |
-//! | filename             | string          | —        | or: a heightfield file (EXR, 16-bit PNG, .npy), heights in µm |
-//! | texel                | float           | file's, or 1 | µm per texel                                          |
-//! | vertical_scale       | float           | 1        | µm per unit of a 16-bit PNG's [0, 1] values               |
+//! | heightfield          | string          | —        | the surface, generated at load: isotropic, brushed, scratched or flat (the flat form, which Mitsuba 3 with waveglint's plugin reads too) |
+//! | size, seed, …        | integer, float  | the generator's | the generator's parameters, on the BSDF itself (see [`crate::scene::heightfield`]) |
+//! | filename             | string          | —        | or: a heightfield file (EXR, 16-bit PNG, .npy, X3P, GSF), heights in µm |
+//! | texel                | float           | file's, or 1 | µm per texel (of the file, or of the generator)      |
+//! | vertical_scale       | float           | 1        | µm per unit of a 16-bit PNG's [0, 1] values (a file only) |
+//! | (nested) heightfield | `<heightfield>` | —        | or: the surface as a nested element with the same parameters (waveglint's own form; Mitsuba's parser refuses it) |
+//!
+//! The BSDF takes exactly one of `heightfield`, `filename` and a nested
+//! `<heightfield>`. Its other parameters:
+//!
+//! | parameter            | type            | default  | meaning                                                   |
+//! |----------------------|-----------------|----------|-----------------------------------------------------------|
 //! | uv_scale             | float           | 10000    | µm of surface per unit of uv                              |
 //! | model                | string          | rohs     | ohs, ghs, rohs, rghs, kirchhoff                           |
 //! | coherence            | float           | 10       | σ_c, the coherence kernel's standard deviation, in µm     |

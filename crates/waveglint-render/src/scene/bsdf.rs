@@ -104,17 +104,10 @@ impl Builder {
                 })
             }
             "wave" => {
-                e.check_known(&with_fresnel(&[
-                    "filename",
-                    "texel",
-                    "vertical_scale",
-                    "uv_scale",
-                    "model",
-                    "coherence",
-                    "subdivide",
-                    "kernel",
-                ]))?;
-                let micro = self.microgeometry(e)?;
+                let source = heightfield::Source::of(e)?;
+                let own = ["uv_scale", "model", "coherence", "subdivide", "kernel"];
+                e.check_known(&with_fresnel(&[&source.parameters()[..], &own].concat()))?;
+                let micro = self.microgeometry(e, source)?;
                 let model: Model = e
                     .string_or("model", "rohs")?
                     .parse()
@@ -140,21 +133,16 @@ impl Builder {
                 })
             }
             "glint" => {
-                e.check_known(&with_fresnel(&[
-                    "filename",
-                    "texel",
-                    "vertical_scale",
-                    "uv_scale",
-                    "coherence",
-                    "roughness",
-                ]))?;
+                let source = heightfield::Source::of(e)?;
+                let own = ["uv_scale", "coherence", "roughness"];
+                e.check_known(&with_fresnel(&[&source.parameters()[..], &own].concat()))?;
                 let roughness = match e.float("roughness")? {
                     Some(r) if r >= 0.0 && r.is_finite() => Some(r),
                     Some(r) => return Err(e.error_for("roughness", format!("roughness = {r} is not a non-negative number"))),
                     None => None,
                 };
                 Bsdf::Glint(Glint {
-                    micro: self.microgeometry(e)?,
+                    micro: self.microgeometry(e, source)?,
                     coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
                     roughness,
                     fresnel: fresnel(e, "Al", colour(e, "specular_reflectance", 1.0)?.into())?,
@@ -344,21 +332,17 @@ impl Builder {
         Ok(Box::new(nested))
     }
 
-    /// The heightfield of a `wave` or `glint` BSDF (a nested `<heightfield>`
-    /// or a `filename`) and its uv scale.
-    fn microgeometry(&mut self, e: &Arc<Element>) -> Result<Microgeometry> {
-        let mut nested = e.children_tagged("heightfield");
-        let surface = match (nested.next(), nested.next(), e.property("filename")) {
-            (Some(h), None, None) => {
-                // texel and vertical_scale here go with "filename" only.
-                for name in ["texel", "vertical_scale"] {
-                    if let Some(p) = e.property(name) {
-                        return Err(e.error(format!(
-                            "\"{}\" applies to a \"filename\"; give it in the nested <heightfield>",
-                            p.name
-                        )));
-                    }
-                }
+    /// The heightfield of a `wave` or `glint` BSDF `e` from its `source`
+    /// (a nested `<heightfield>`, a `filename` or the flat form's
+    /// `heightfield`), and its uv scale. A nested heightfield is built once
+    /// per element, a flat form's once per generator and parameters.
+    fn microgeometry(
+        &mut self,
+        e: &Arc<Element>,
+        source: heightfield::Source<'_>,
+    ) -> Result<Microgeometry> {
+        let surface = match source {
+            heightfield::Source::Nested(h) => {
                 let key = Key::of(h);
                 match self.surface_of.get(&key) {
                     Some(&i) => i,
@@ -369,17 +353,21 @@ impl Builder {
                     }
                 }
             }
-            (None, None, Some(_)) => {
+            heightfield::Source::File => {
                 self.surfaces.push(heightfield::from_file(e)?);
                 self.surfaces.len() - 1
             }
-            (None, None, None) => {
-                return Err(e.error("needs a nested <heightfield> or a \"filename\""))
-            }
-            _ => {
-                return Err(
-                    e.error("takes one heightfield: a nested <heightfield> or a \"filename\"")
-                )
+            heightfield::Source::Generated(kind) => {
+                let generator = heightfield::Generator::read(e, kind)?;
+                let key = Key::Generated(generator.key());
+                match self.surface_of.get(&key) {
+                    Some(&i) => i,
+                    None => {
+                        self.surfaces.push(generator.generate(e)?);
+                        self.surface_of.insert(key, self.surfaces.len() - 1);
+                        self.surfaces.len() - 1
+                    }
+                }
             }
         };
         for child in &e.children {

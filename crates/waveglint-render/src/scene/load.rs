@@ -13,6 +13,7 @@ use crate::emitter::envmap::LatLong;
 use crate::emitter::{Emitter, EmitterFlags};
 use crate::error::Result;
 use crate::mesh::{obj::load_obj, ply::load_ply};
+use crate::scene::heightfield::GeneratorKey;
 use crate::scene::sensor;
 use crate::scene::xml::Element;
 use crate::scene::Scene;
@@ -102,11 +103,13 @@ pub(super) struct Builder {
 
 /// What identifies an element for sharing: its id, which is unique in a
 /// scene and survives the copy that a renaming `<ref name=..>` makes, or
-/// else its address.
+/// else its address; or, for the surface of a BSDF in the flat form, its
+/// generator and parameters alone.
 #[derive(PartialEq, Eq, Hash)]
 pub(super) enum Key {
     Id(String),
     Address(*const Element),
+    Generated(GeneratorKey),
 }
 
 impl Key {
