@@ -70,6 +70,32 @@ def test_patch_renders_in_mitsuba_as_in_waveglint(tmp_path, repo, waveglint_bin)
     assert np.corrcoef(ours[..., 1].ravel(), theirs[..., 1].ravel())[0, 1] > 0.99
 
 
+def test_global_illumination_agrees_with_waveglint(tmp_path, repo, waveglint_bin):
+    # scenes/mitsuba_plugin.xml: the wave sphere lit by an area light and a
+    # constant sky, on a diffuse floor, path traced to depth 4 by both.
+    # Mitsuba's emitter samples see the full wave BRDF and waveglint's the
+    # kernels' lobe (both then weigh BSDF samples of that lobe by MIS).
+    # Measured at 80×60 and 16 spp, two seeds: the sphere's and the floor's
+    # means agree to 0.5%, the frame's to 2.8% (the area light's speckled
+    # highlight on top of the sphere is 20% dimmer in Mitsuba's noisier
+    # estimate there).
+    scene = repo / "scenes" / "mitsuba_plugin.xml"
+    size = {"width": "80", "height": "60", "spp": "16"}
+    out = tmp_path / "ours.exr"
+    defines = [arg for k, v in size.items() for arg in ("-D", f"{k}={v}")]
+    subprocess.run([str(waveglint_bin), "render", str(scene), *defines, "-o", str(out)], check=True, capture_output=True)
+    use("llvm_ad_rgb")
+    theirs = np.array(mi.render(mi.load_file(str(scene), **size)), dtype=np.float64)[..., :3]
+    ours = read_exr(out)
+    for name, region, bound in [
+        ("sphere", np.s_[20:40, 30:50], 0.02),
+        ("floor", np.s_[50:, :], 0.02),
+        ("frame", np.s_[:, :], 0.05),
+    ]:
+        ratio = theirs[region].sum(axis=(0, 1)) / ours[region].sum(axis=(0, 1))
+        assert np.abs(ratio - 1).max() < bound, (name, ratio)
+
+
 ENVMAP_SCENE = """<scene version="3.0.0">
     <integrator type="path"><integer name="max_depth" value="3"/></integrator>
     <sensor type="perspective">

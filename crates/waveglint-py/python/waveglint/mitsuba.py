@@ -133,20 +133,23 @@ def _bsdf_class(mi):
             return _wg.conductor_ior(self.material, wavelengths)
 
         # Lanes as numpy rows -------------------------------------------------
-        def _rows(self, si, wo, active):
+        def _rows(self, ctx, si, wo, active):
             wi = _vec(si.wi)  # towards the viewer: waveglint's ω_o
             w = _vec(wo)  # towards the light: waveglint's ω_i
             uv = np.stack([_arr(si.uv.x), _arr(si.uv.y)], axis=-1)
             n = max(len(wi), len(w), len(uv))
             wi, w, uv = (np.broadcast_to(a, (n,) + a.shape[1:]) for a in (wi, w, uv))
             ok = np.broadcast_to(_arr(active).astype(bool), (n,)) & (wi[:, 2] > MIN_COSINE) & (w[:, 2] > MIN_COSINE)
-            ok &= np.isfinite(uv).all(axis=1)
+            ok &= np.isfinite(uv).all(axis=1) & _wants_glossy(mi, ctx)
             center = np.mod(uv * self.uv_scale, self.extent)
             return ok, center, w, wi
 
-        def _fresnel(self, cos_d, ior):
+        def _fresnel(self, w_i, w_o, ior):
             """F(θ_d) (n, K) times specular_reflectance, by Mitsuba's
-            fresnel_conductor at each wavelength's η + ik (1 for material none)."""
+            fresnel_conductor at each wavelength's η + ik (1 for material
+            none); θ_d between ω_i and the half vector."""
+            h = w_i + w_o
+            cos_d = np.clip((w_i * h).sum(axis=1) / np.linalg.norm(h, axis=1), 0.0, 1.0)
             if ior is None:
                 return np.full((len(cos_d), 1), self.factor)
             out = []
@@ -169,29 +172,24 @@ def _bsdf_class(mi):
                 return mi.Spectrum([float(c[0]) for c in cols])
             return mi.Spectrum(*[mi.Float(c) for c in cols])
 
-        def _wavelengths(self, si, n):
+        def _wavelengths(self, si):
             if spectral:
                 lam = _arr(si.wavelengths) if scalar else np.asarray(si.wavelengths)
                 lam = np.asarray(lam, dtype=np.float64).reshape(-1) / 1000.0
                 return lam, self._ior(lam)
             return self.bins, self.bin_ior
 
-        def _f_cos(self, si, wo, active):
-            ok, center, w_i, w_o = self._rows(si, wo, active)
-            lam, ior = self._wavelengths(si, len(ok))
+        def eval(self, ctx, si, wo, active=True):
+            ok, center, w_i, w_o = self._rows(ctx, si, wo, active)
+            lam, ior = self._wavelengths(si)
             out = np.zeros((len(ok), len(lam)))
             if ok.any():
                 f = self.brdf.eval(center[ok], w_i[ok], w_o[ok], lam)  # (m, K)
-                h = w_i[ok] + w_o[ok]
-                cos_d = np.clip((w_i[ok] * h).sum(axis=1) / np.linalg.norm(h, axis=1), 0.0, 1.0)
-                out[ok] = f * self._fresnel(cos_d, ior) * w_i[ok, 2:3]
-            return out
-
-        def eval(self, ctx, si, wo, active=True):
-            return self._spectrum(self._f_cos(si, wo, active))
+                out[ok] = f * self._fresnel(w_i[ok], w_o[ok], ior) * w_i[ok, 2:3]
+            return self._spectrum(out)
 
         def pdf(self, ctx, si, wo, active=True):
-            ok, center, w_i, w_o = self._rows(si, wo, active)
+            ok, center, w_i, w_o = self._rows(ctx, si, wo, active)
             p = np.zeros(len(ok))
             if ok.any():
                 p[ok] = self.brdf.kernel_lobe(center[ok], w_i[ok], w_o[ok], self.lobe_wavelength) * w_i[ok, 2]
@@ -219,15 +217,13 @@ def _bsdf_class(mi):
                 w_i[ok] = self.brdf.sample_kernels(center[ok], w_o[ok], u[ok], self.lobe_wavelength)
             ok &= w_i[:, 2] > MIN_COSINE
             pdf = np.zeros(n)
-            lam, ior = self._wavelengths(si, n)
+            lam, ior = self._wavelengths(si)
             weight = np.zeros((n, len(lam)))
             if ok.any():
                 pdf[ok] = self.brdf.kernel_lobe(center[ok], w_i[ok], w_o[ok], self.lobe_wavelength) * w_i[ok, 2]
                 ok &= pdf > 0.0
             if ok.any():
-                h = w_i[ok] + w_o[ok]
-                cos_d = np.clip((w_i[ok] * h).sum(axis=1) / np.linalg.norm(h, axis=1), 0.0, 1.0)
-                weight[ok] = self._fresnel(cos_d, ior)
+                weight[ok] = self._fresnel(w_i[ok], w_o[ok], ior)
             bs = dr.zeros(mi.BSDFSample3f)
             if scalar:
                 bs.wo = mi.Vector3f(*w_i[0])
