@@ -262,8 +262,8 @@ class WaveBrdf:
         if uu.shape[-1:] != (4,):
             raise ValueError(f"u must have shape (..., 4), not {uu.shape}")
         shape = np.broadcast_shapes(c.shape[:-1], wo.shape[:-1], uu.shape[:-1])
-        flat = [np.ascontiguousarray(np.broadcast_to(a, shape + a.shape[-1:]).reshape(-1, a.shape[-1])) for a in (c, wo, uu)]
-        return self._native.sample_kernels(*flat, float(wavelength)).reshape(shape + (3,))
+        c, wo, uu = (np.ascontiguousarray(np.broadcast_to(a, shape + a.shape[-1:]).reshape(-1, a.shape[-1])) for a in (c, wo, uu))
+        return self._native.sample_kernels(c, wo, uu, float(wavelength)).reshape(shape + (3,))
 
     def __repr__(self) -> str:
         return f"WaveBrdf({self._hf!r}, model={self.model!r}, coherence={self.coherence}, subdivide={self.subdivide}, kernel={self.kernel!r})"
