@@ -138,8 +138,15 @@ impl Image {
     /// Writes the sum as R, G, B and each layer as `name.R`, `name.G`,
     /// `name.B`, float32, in one EXR, atomically.
     pub fn write_exr(&self, path: &Path) -> Result<()> {
+        self.write_exr_with(path, &[])
+    }
+
+    /// [`Image::write_exr`] with text attributes in the header (e.g. a
+    /// part's, [`crate::parts`]).
+    pub fn write_exr_with(&self, path: &Path, attributes: &[(&str, String)]) -> Result<()> {
         use exr::prelude::{
-            AnyChannel, AnyChannels, FlatSamples, Image as ExrImage, SmallVec, WritableImage,
+            AnyChannel, AnyChannels, AttributeValue, FlatSamples, Image as ExrImage, SmallVec,
+            Text, WritableImage,
         };
         let mut channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = SmallVec::new();
         let mut push = |name: String, px: &[[f32; 3]]| {
@@ -157,10 +164,16 @@ impl Image {
         for l in &self.layers {
             push(l.name.clone(), &l.rgb);
         }
-        let image = ExrImage::from_channels(
+        let mut image = ExrImage::from_channels(
             (self.width as usize, self.height as usize),
             AnyChannels::sort(channels),
         );
+        for (name, value) in attributes {
+            image.layer_data.attributes.other.insert(
+                Text::from(*name),
+                AttributeValue::Text(Text::from(value.as_str())),
+            );
+        }
         let mut bytes = std::io::Cursor::new(Vec::new());
         image
             .write()
@@ -168,6 +181,86 @@ impl Image {
             .map_err(|e| Error::Invalid(format!("{}: cannot encode EXR: {e}", path.display())))?;
         waveglint::atomic::write_atomic(path, &bytes.into_inner())?;
         Ok(())
+    }
+
+    /// Reads an EXR that [`Image::write_exr_with`] wrote: R, G, B and the
+    /// layers' `name.R`, `name.G`, `name.B`, with the header's text
+    /// attributes.
+    pub fn read_exr(path: &Path) -> Result<(Image, Vec<(String, String)>)> {
+        use exr::prelude::{read, AttributeValue, ReadChannels, ReadLayers};
+        let bad = |e: String| Error::Invalid(format!("{}: cannot read EXR: {e}", path.display()));
+        let exr = read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .all_channels()
+            .first_valid_layer()
+            .all_attributes()
+            .from_file(path)
+            .map_err(|e| match e {
+                exr::error::Error::Io(source) => Error::Io {
+                    path: path.to_owned(),
+                    source,
+                },
+                other => bad(other.to_string()),
+            })?;
+        let layer = &exr.layer_data;
+        let (width, height) = (layer.size.width() as u32, layer.size.height() as u32);
+        let channel = |name: &str| -> Option<Vec<f32>> {
+            let c = layer
+                .channel_data
+                .list
+                .iter()
+                .find(|c| c.name.to_string() == name)?;
+            Some(c.sample_data.values_as_f32().collect())
+        };
+        let rgb_of = |prefix: &str| -> Option<Vec<[f32; 3]>> {
+            let [r, g, b] = ["R", "G", "B"].map(|s| {
+                channel(&if prefix.is_empty() {
+                    s.to_string()
+                } else {
+                    format!("{prefix}.{s}")
+                })
+            });
+            let (r, g, b) = (r?, g?, b?);
+            Some((0..r.len()).map(|i| [r[i], g[i], b[i]]).collect())
+        };
+        let rgb = rgb_of("").ok_or_else(|| bad("it has no R, G, B channels".into()))?;
+        let mut names: Vec<String> = layer
+            .channel_data
+            .list
+            .iter()
+            .filter_map(|c| c.name.to_string().strip_suffix(".R").map(str::to_string))
+            .collect();
+        names.sort();
+        let layers = names
+            .iter()
+            .map(|n| {
+                rgb_of(n)
+                    .map(|rgb| Layer {
+                        name: n.clone(),
+                        rgb,
+                    })
+                    .ok_or_else(|| bad(format!("layer {n} lacks a channel")))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let attributes = layer
+            .attributes
+            .other
+            .iter()
+            .filter_map(|(k, v)| match v {
+                AttributeValue::Text(t) => Some((k.to_string(), t.to_string())),
+                _ => None,
+            })
+            .collect();
+        Ok((
+            Image {
+                width,
+                height,
+                rgb,
+                layers,
+            },
+            attributes,
+        ))
     }
 
     /// Writes an sRGB-encoded 8-bit PNG of the linear values times

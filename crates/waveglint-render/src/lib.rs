@@ -22,6 +22,7 @@ pub mod filter;
 pub mod frame;
 pub mod integrator;
 pub mod mesh;
+pub mod parts;
 pub mod prepared;
 pub mod ray;
 pub mod render;

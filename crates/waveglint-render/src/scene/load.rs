@@ -83,6 +83,7 @@ pub(super) fn build(root: &Element) -> Result<Scene> {
         shape_emitter,
         emitters: b.emitters,
         surfaces: b.surfaces,
+        key: crate::parts::scene_key(root)?,
     })
 }
 

@@ -50,6 +50,9 @@ pub struct Scene {
     pub emitters: Vec<Emitter>,
     /// The heightfields that `wave` and `glint` BSDFs refer to by index.
     pub surfaces: Vec<Heightfield>,
+    /// What decides its pixels, as a hash ([`crate::parts::scene_key`]):
+    /// parts of a frame must share it.
+    pub key: String,
 }
 
 impl Scene {
