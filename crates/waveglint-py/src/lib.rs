@@ -8,6 +8,7 @@ mod arrays;
 mod brdf;
 mod errors;
 mod heightfield;
+mod render;
 mod spectrum;
 
 use pyo3::prelude::*;
@@ -17,6 +18,9 @@ fn _waveglint(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<heightfield::PyHeightfield>()?;
     m.add_class::<brdf::PyWaveBrdf>()?;
     m.add_class::<brdf::PyGeometricBrdf>()?;
+    m.add_class::<render::PyScene>()?;
+    m.add_function(wrap_pyfunction!(render::assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(render::check_writable, m)?)?;
     m.add_function(wrap_pyfunction!(heightfield::generator_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(spectrum::spectral_wavelengths, m)?)?;
     m.add_function(wrap_pyfunction!(spectrum::spectrum_to_rgb, m)?)?;

@@ -1,7 +1,7 @@
 # Type stubs of the native module (crates/waveglint-py/src). The Python
 # layer (waveglint/__init__.py) checks, broadcasts and converts arrays before
 # calling these: every array here is C-contiguous float64 unless noted.
-from typing import List, Optional, Tuple
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -90,6 +90,33 @@ class GeometricBrdf:
         window: Optional[Tuple[float, float, float]],
     ) -> npt.NDArray[np.float64]: ...
 
+class Scene:
+    def __init__(self, path: str, defines: List[Tuple[str, str]]) -> None: ...
+    @property
+    def frame(self) -> Tuple[int, int]: ...
+    @property
+    def key(self) -> str: ...
+    def render_tile(
+        self,
+        tiles: int,
+        tile: int,
+        wavelength: Optional[float] = None,
+        samples: int = 8,
+        spacing: str = "wavenumber",
+        optics: str = "wave",
+        spp: Optional[int] = None,
+        spp_indirect: Optional[int] = None,
+        seed: int = 0,
+        passes: str = "all",
+    ) -> Tuple[Dict[str, str], npt.NDArray[np.float32], List[Tuple[str, npt.NDArray[np.float32]]]]: ...
+
+def assemble(
+    parts: List[Tuple[str, Dict[str, str], npt.NDArray[np.float32], List[Tuple[str, npt.NDArray[np.float32]]]]],
+    out: str,
+    png: Optional[str] = None,
+    exposure: float = 1.0,
+) -> None: ...
+def check_writable(path: str) -> None: ...
 def generator_parameters(kind: str) -> List[str]: ...
 def spectral_wavelengths(bins: int = 8, spacing: str = "wavelength") -> List[float]: ...
 def spectrum_to_rgb(spectra: npt.NDArray[np.float64], wavelengths: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...

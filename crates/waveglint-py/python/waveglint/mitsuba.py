@@ -73,9 +73,10 @@ def register() -> None:
     import drjit as dr
     import mitsuba as mi
 
-    if mi.variant() is None:
+    variant = mi.variant()
+    if variant is None:
         raise RuntimeError("set a Mitsuba variant (mi.set_variant) before waveglint.mitsuba.register()")
-    if not mi.variant().startswith("scalar"):
+    if not variant.startswith("scalar"):
         dr.set_flag(dr.JitFlag.SymbolicLoops, False)
         dr.set_flag(dr.JitFlag.SymbolicCalls, False)
     mi.register_bsdf("wave", lambda props: _make_bsdf(mi, props))
@@ -85,7 +86,8 @@ def _make_bsdf(mi, props):
     return _bsdf_class(mi)(props)
 
 
-_CLASSES = {}
+#: The plugin's class for each variant it was registered in.
+_CLASSES: dict = {}
 
 
 def _bsdf_class(mi):

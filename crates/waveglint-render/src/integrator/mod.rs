@@ -26,6 +26,7 @@ pub(crate) mod point;
 pub use direct::Direct;
 pub use path::Path;
 
+use crate::error::{Error, Result};
 use crate::spectrum::Wavelengths;
 
 /// How `wave` surfaces are evaluated.
@@ -77,6 +78,35 @@ pub enum Passes {
     /// Components 2 and 3 only, from the indirect samples (Table 1's
     /// "Indirect + env.").
     Indirect,
+}
+
+impl std::str::FromStr for SurfaceOptics {
+    type Err = Error;
+    /// `wave` or `geometric`, as the command line's `--optics`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "wave" => Ok(SurfaceOptics::Wave),
+            "geometric" => Ok(SurfaceOptics::Geometric),
+            _ => Err(Error::Invalid(format!(
+                "'{s}' is not one of wave, geometric"
+            ))),
+        }
+    }
+}
+
+impl std::str::FromStr for Passes {
+    type Err = Error;
+    /// `all`, `direct` or `indirect`, as the command line's `--passes`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "all" => Ok(Passes::All),
+            "direct" => Ok(Passes::Direct),
+            "indirect" => Ok(Passes::Indirect),
+            _ => Err(Error::Invalid(format!(
+                "'{s}' is not one of all, direct, indirect"
+            ))),
+        }
+    }
 }
 
 /// What a render computes besides the scene.

@@ -1,0 +1,107 @@
+"""A frame rendered in tiles on a Dask cluster: ``waveglint.distributed.render``.
+
+>>> from dask.distributed import Client, LocalCluster
+>>> import waveglint.distributed
+>>> client = Client(LocalCluster(n_workers=2, threads_per_worker=1))
+>>> waveglint.distributed.render("scenes/patch_isotropic.xml", client, tiles=8,
+...     out="patch.exr", defines={"width": "640", "height": "360"}, spp=4)
+
+Each tile is one Dask task: a worker loads the scene once (it keeps it for
+its later tiles), renders its band of rows with the settings of
+``waveglint render`` (``wavelength``, ``samples``, ``spacing``, ``optics``,
+``spp``, ``spp_indirect``, ``seed``, ``passes``), and returns the pixels with
+the part's header (docs/distributed.md). The client gathers the parts as
+they finish, shows their progress, assembles them (refusing any that do not
+fit: another scene or settings, a gap, an overlap) and writes the frame
+atomically. The frame is the one ``waveglint render`` writes, bit for bit.
+If a worker dies, Dask runs its tasks on another.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any, Callable, Dict, Mapping, Optional, Tuple
+
+import numpy as np
+
+from . import _waveglint as _native
+
+#: Scenes this process has loaded, by (path, defines): a worker loads each once.
+_SCENES: Dict[Tuple[str, Tuple[Tuple[str, str], ...]], Any] = {}
+#: How many scenes this process has loaded (for tests of the cache).
+_LOADS = 0
+
+
+def _scene(path: str, defines: Tuple[Tuple[str, str], ...]):
+    global _LOADS
+    key = (path, defines)
+    if key not in _SCENES:
+        _SCENES[key] = _native.Scene(path, list(defines))
+        _LOADS += 1
+    return _SCENES[key]
+
+
+def _render_tile(path: str, defines: Tuple[Tuple[str, str], ...], tiles: int, tile: int, settings: Dict[str, Any]):
+    """A Dask task: tile ``tile`` of ``tiles`` as (attributes, rgb, layers),
+    and (pid, scene loads so far) of the process that rendered it."""
+    attributes, rgb, layers = _scene(path, defines).render_tile(tiles, tile, **settings)
+    return attributes, rgb, layers, (os.getpid(), _LOADS)
+
+
+def render(
+    scene: "os.PathLike[str] | str",
+    client: Any,
+    tiles: int = 8,
+    out: "os.PathLike[str] | str" = "frame.exr",
+    defines: Optional[Mapping[str, str]] = None,
+    png: "os.PathLike[str] | str | None" = None,
+    exposure: float = 1.0,
+    progress: bool = True,
+    on_part: Optional[Callable[[int, int], None]] = None,
+    **settings: Any,
+) -> Dict[str, Any]:
+    """Renders ``scene`` in ``tiles`` bands of rows as tasks on the Dask
+    ``client``'s cluster and writes the frame to ``out`` (EXR) and ``png``.
+
+    ``defines`` override the scene's ``<default>``s (``-D``); ``settings``
+    are the render command's flags. ``on_part(done, total)`` is called as
+    each part arrives. Returns what ran where: ``{"parts": N, "workers":
+    {pid: tiles rendered}, "loads": {pid: scenes loaded}}``. Errors in the
+    scene or the settings raise the library's ``ValueError``/``OSError``
+    before any task is sent."""
+    from dask.distributed import as_completed
+
+    path = os.path.abspath(os.fspath(scene))
+    defs = tuple(sorted((str(k), str(v)) for k, v in (defines or {}).items()))
+    out = os.fspath(out)
+    png = None if png is None else os.fspath(png)
+    for target in [out] + ([png] if png else []):
+        _native.check_writable(target)
+    # The scene and the settings, checked here first: a bad one fails once.
+    width, height = _scene(path, defs).frame
+    if not (isinstance(tiles, int) and 1 <= tiles <= height):
+        raise ValueError(f"{tiles!r} tiles: a {width}×{height} frame is cut into 1 to {height} bands of rows")
+    futures = [client.submit(_render_tile, path, defs, tiles, i, dict(settings), pure=False) for i in range(tiles)]
+    parts = []
+    workers: Dict[int, int] = {}
+    loads: Dict[int, int] = {}
+    for done, future in enumerate(as_completed(futures), start=1):
+        attributes, rgb, layers, (pid, n_loads) = future.result()
+        # Dask's deserialised arrays may be unaligned views; the assembly
+        # reads aligned rows.
+        def c(a):
+            return np.require(a, np.float32, ["C", "A"])
+
+        parts.append((f"tile {attributes['waveglint.tile']}", attributes, c(rgb), [(n, c(a)) for n, a in layers]))
+        workers[pid] = workers.get(pid, 0) + 1
+        loads[pid] = max(loads.get(pid, 0), n_loads)
+        if progress:
+            bar = "#" * (30 * done // tiles)
+            print(f"\rrender [{bar:<30}] {done}/{tiles} tiles", end="", file=sys.stderr, flush=True)
+        if on_part is not None:
+            on_part(done, tiles)
+    if progress:
+        print(file=sys.stderr)
+    _native.assemble(parts, out, png, float(exposure))
+    return {"parts": len(parts), "workers": workers, "loads": loads}

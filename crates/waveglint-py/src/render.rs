@@ -1,0 +1,207 @@
+//! `Scene`: a scene of waveglint's renderer, loaded once, rendered tile by
+//! tile (`waveglint.distributed` sends the tiles to Dask workers), and the
+//! assembly of the tiles into the frame (`waveglint_render::parts`).
+
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use waveglint::optics::{BinSpacing, SpectralSampling};
+use waveglint_render::parts::{self, Part};
+use waveglint_render::{Image, Layer, RenderSettings, Wavelengths};
+
+use crate::errors::invalid;
+
+/// A render error as the Python exception the library's errors become.
+fn to_py(e: waveglint_render::Error) -> PyErr {
+    use pyo3::exceptions::{PyFileNotFoundError, PyOSError};
+    match e {
+        waveglint_render::Error::Io { ref source, .. }
+            if source.kind() == std::io::ErrorKind::NotFound =>
+        {
+            PyFileNotFoundError::new_err(e.to_string())
+        }
+        waveglint_render::Error::Io { .. } => PyOSError::new_err(e.to_string()),
+        waveglint_render::Error::Physics(lib) => crate::errors::to_py(lib),
+        other => invalid(other.to_string()),
+    }
+}
+
+/// Fails, as the command line does before its work, unless a file can be
+/// written at `path` (its temporary name is created and removed).
+#[pyfunction]
+pub fn check_writable(path: PathBuf) -> PyResult<()> {
+    waveglint::atomic::check_writable(&path).map_err(crate::errors::to_py)
+}
+
+/// A loaded scene (the library's `waveglint_render::Scene`).
+#[pyclass(name = "Scene", module = "waveglint._waveglint", frozen)]
+pub struct PyScene {
+    scene: waveglint_render::Scene,
+}
+
+#[pymethods]
+impl PyScene {
+    /// Loads `path` with `defines` overriding its `<default>`s (`-D`).
+    #[new]
+    fn new(py: Python<'_>, path: PathBuf, defines: Vec<(String, String)>) -> PyResult<Self> {
+        let scene = py
+            .detach(|| waveglint_render::Scene::load(&path, &defines))
+            .map_err(to_py)?;
+        Ok(Self { scene })
+    }
+
+    /// (width, height) of the frame.
+    #[getter]
+    fn frame(&self) -> (u32, u32) {
+        (self.scene.film.width, self.scene.film.height)
+    }
+
+    /// The hash of what decides the scene's pixels.
+    #[getter]
+    fn key(&self) -> &str {
+        &self.scene.key
+    }
+
+    /// Tile `tile` of `tiles` (bands of rows) with the render command's
+    /// settings: (header attributes, rgb (h, w, 3) float32, [(layer, rgb)]).
+    #[allow(clippy::too_many_arguments)] // the render command's flags
+    #[pyo3(signature = (tiles, tile, wavelength=None, samples=8, spacing="wavenumber", optics="wave", spp=None, spp_indirect=None, seed=0, passes="all"))]
+    fn render_tile<'py>(
+        &self,
+        py: Python<'py>,
+        tiles: u32,
+        tile: u32,
+        wavelength: Option<f64>,
+        samples: usize,
+        spacing: &str,
+        optics: &str,
+        spp: Option<u32>,
+        spp_indirect: Option<u32>,
+        seed: u64,
+        passes: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let wavelengths = match wavelength {
+            Some(l) => Wavelengths::Single(l),
+            None => {
+                let spacing: BinSpacing = spacing.parse().map_err(crate::errors::to_py)?;
+                Wavelengths::Spectral(
+                    SpectralSampling::with_spacing(samples, spacing)
+                        .map_err(crate::errors::to_py)?,
+                )
+            }
+        };
+        wavelengths.validate().map_err(to_py)?;
+        for (what, n) in [("spp", spp), ("spp_indirect", spp_indirect)] {
+            if n.is_some_and(|n| !(1..=65536).contains(&n)) {
+                return Err(invalid(format!(
+                    "{what} = {}: expected a whole number from 1 to 65536",
+                    n.unwrap_or(0)
+                )));
+            }
+        }
+        let settings = RenderSettings {
+            wavelengths,
+            optics: optics.parse().map_err(to_py)?,
+            sample_count: spp,
+            indirect_sample_count: spp_indirect,
+            seed,
+            passes: passes.parse().map_err(to_py)?,
+        };
+        let frame = [self.scene.film.width, self.scene.film.height];
+        let crop = parts::tile_crop(frame, tiles, tile).map_err(to_py)?;
+        let part = Part {
+            frame,
+            crop,
+            tile: Some([tile, tiles]),
+            key: parts::render_key(&self.scene, &settings),
+        };
+        let image = py
+            .detach(|| waveglint_render::render(&self.scene, settings, Some(crop), &|_| {}))
+            .map_err(to_py)?;
+        let attributes = PyDict::new(py);
+        for (name, value) in part.attributes() {
+            attributes.set_item(name, value)?;
+        }
+        let (w, h) = (image.width as usize, image.height as usize);
+        let array = |rgb: &[[f32; 3]]| {
+            PyArray1::from_vec(py, rgb.iter().flatten().copied().collect()).reshape([h, w, 3])
+        };
+        let layers = image
+            .layers
+            .iter()
+            .map(|l| Ok((l.name.clone(), array(&l.rgb)?)))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok((attributes, array(&image.rgb)?, layers)
+            .into_pyobject(py)?
+            .into_any())
+    }
+}
+
+/// A part as `render_tile` returns it, labelled for messages.
+type PyPart<'py> = (
+    String,
+    Bound<'py, PyDict>,
+    PyReadonlyArray3<'py, f32>,
+    Vec<(String, PyReadonlyArray3<'py, f32>)>,
+);
+
+/// Assembles parts (label, attributes, rgb, layers) into the frame and
+/// writes it to `out` (EXR) and `png`, atomically; nothing is written when
+/// the parts do not cover the frame exactly once or do not match.
+#[pyfunction]
+#[pyo3(signature = (parts, out, png=None, exposure=1.0))]
+pub fn assemble(
+    py: Python<'_>,
+    parts: Vec<PyPart<'_>>,
+    out: PathBuf,
+    png: Option<PathBuf>,
+    exposure: f64,
+) -> PyResult<()> {
+    let pixels = |a: &PyReadonlyArray3<'_, f32>, what: &str| -> PyResult<Vec<[f32; 3]>> {
+        if a.shape()[2] != 3 {
+            return Err(invalid(format!("{what} must have shape (h, w, 3)")));
+        }
+        let v = a
+            .as_slice()
+            .map_err(|_| invalid(format!("{what} must be C-contiguous")))?;
+        Ok(v.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect())
+    };
+    let mut all = Vec::with_capacity(parts.len());
+    for (label, attributes, rgb, layers) in &parts {
+        let file = PathBuf::from(label);
+        let part = Part::from_attributes(&file, |name| {
+            attributes
+                .get_item(name)
+                .ok()
+                .flatten()
+                .and_then(|v| v.extract::<String>().ok())
+        })
+        .map_err(to_py)?;
+        let image = Image {
+            width: rgb.shape()[1] as u32,
+            height: rgb.shape()[0] as u32,
+            rgb: pixels(rgb, label)?,
+            layers: layers
+                .iter()
+                .map(|(name, a)| {
+                    Ok(Layer {
+                        name: name.clone(),
+                        rgb: pixels(a, label)?,
+                    })
+                })
+                .collect::<PyResult<_>>()?,
+        };
+        all.push((file, part, image));
+    }
+    py.detach(|| -> waveglint_render::Result<()> {
+        let frame = parts::assemble(&all)?;
+        frame.write_exr(&out)?;
+        if let Some(png) = &png {
+            frame.write_png(png, exposure)?;
+        }
+        Ok(())
+    })
+    .map_err(to_py)
+}
