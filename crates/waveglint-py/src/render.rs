@@ -1,15 +1,18 @@
-//! `Scene`: a scene of waveglint's renderer, loaded once, rendered tile by
-//! tile (`waveglint.distributed` sends the tiles to Dask workers), and the
-//! assembly of the tiles into the frame (`waveglint_render::parts`).
+//! `Scene`: a scene of waveglint's renderer, loaded and prepared once,
+//! rendered tile by tile (`waveglint.distributed` sends the tiles to Dask
+//! workers), and the assembly of the tiles into the frame
+//! (`waveglint_render::parts`).
 
 use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
 
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use waveglint::optics::{BinSpacing, SpectralSampling};
 use waveglint_render::parts::{self, Part};
-use waveglint_render::{Image, Layer, RenderSettings, Wavelengths};
+use waveglint_render::prepared::PreparedScene;
+use waveglint_render::{render_prepared, Image, Layer, RenderSettings, Wavelengths};
 
 use crate::errors::invalid;
 
@@ -35,10 +38,43 @@ pub fn check_writable(path: PathBuf) -> PyResult<()> {
     waveglint::atomic::check_writable(&path).map_err(crate::errors::to_py)
 }
 
-/// A loaded scene (the library's `waveglint_render::Scene`).
+/// A loaded scene (the library's `waveglint_render::Scene`) and its
+/// preparation for the last wavelengths and optics rendered, which the
+/// following tiles with the same share.
 #[pyclass(name = "Scene", module = "waveglint._waveglint", frozen)]
 pub struct PyScene {
-    scene: waveglint_render::Scene,
+    /// Borrows `scene`; declared before it, so dropped before it.
+    prepared: Mutex<Option<Arc<PreparedScene<'static>>>>,
+    /// Boxed, so that its address never changes; never mutated.
+    scene: Box<waveglint_render::Scene>,
+}
+
+impl PyScene {
+    /// The scene prepared for `settings`, from the cache or made now.
+    fn prepared(
+        &self,
+        settings: &RenderSettings,
+    ) -> waveglint_render::Result<Arc<PreparedScene<'static>>> {
+        let mut cache = self
+            .prepared
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(ps) = cache.as_ref() {
+            if ps.wavelengths == settings.wavelengths && ps.optics == settings.optics {
+                return Ok(Arc::clone(ps));
+            }
+        }
+        // SAFETY: the scene lives in a Box this frozen object owns and never
+        // moves, replaces or mutates, so the reference stays valid while the
+        // object lives; the preparation that holds it is in `prepared`,
+        // dropped before `scene`, and its clones live only within a call of
+        // `render_tile`, on a borrowed `self`.
+        let scene: &'static waveglint_render::Scene =
+            unsafe { &*std::ptr::from_ref(self.scene.as_ref()) };
+        let ps = Arc::new(PreparedScene::new(scene, settings)?);
+        *cache = Some(Arc::clone(&ps));
+        Ok(ps)
+    }
 }
 
 #[pymethods]
@@ -49,7 +85,10 @@ impl PyScene {
         let scene = py
             .detach(|| waveglint_render::Scene::load(&path, &defines))
             .map_err(to_py)?;
-        Ok(Self { scene })
+        Ok(Self {
+            prepared: Mutex::new(None),
+            scene: Box::new(scene),
+        })
     }
 
     /// (width, height) of the frame.
@@ -117,8 +156,13 @@ impl PyScene {
             tile: Some([tile, tiles]),
             key: parts::render_key(&self.scene, &settings),
         };
+        // Prepared and rendered without the GIL (a second thread waits for
+        // the preparation on the cache's lock, not on the GIL).
         let image = py
-            .detach(|| waveglint_render::render(&self.scene, settings, Some(crop), &|_| {}))
+            .detach(|| {
+                let ps = self.prepared(&settings)?;
+                render_prepared(&ps, &settings, Some(crop), &|_| {}).map(|(image, _)| image)
+            })
             .map_err(to_py)?;
         let attributes = PyDict::new(py);
         for (name, value) in part.attributes() {

@@ -37,6 +37,6 @@ pub use error::{Error, Result};
 pub use film::{Crop, Image, Layer};
 pub use integrator::{Integrator, Passes, RenderSettings, SurfaceOptics, COMPONENT_NAMES};
 pub use ray::Ray;
-pub use render::{render, render_counted, RenderStats};
+pub use render::{render, render_counted, render_prepared, RenderStats};
 pub use scene::Scene;
 pub use spectrum::{SampledSpectrum, Wavelengths};

@@ -11,7 +11,7 @@ use crate::bsdf::{self, PrepareContext};
 use crate::emitter;
 use crate::error::Result;
 use crate::frame::Frame;
-use crate::integrator::RenderSettings;
+use crate::integrator::{RenderSettings, SurfaceOptics};
 use crate::ray::Ray;
 use crate::scene::Scene;
 use crate::shape::SurfaceHit;
@@ -54,6 +54,8 @@ impl Shading<'_, '_> {
 pub struct PreparedScene<'s> {
     pub scene: &'s Scene,
     pub wavelengths: Wavelengths,
+    /// How its `wave` surfaces are evaluated.
+    pub optics: SurfaceOptics,
     /// One per material of the scene, in its order.
     bsdfs: Vec<bsdf::Prepared<'s>>,
     /// One per emitter of the scene, in its order.
@@ -130,6 +132,7 @@ impl<'s> PreparedScene<'s> {
             .map(|v| v.abs().max_element())
             .fold(scene.camera.position().abs().max_element(), f64::max);
         Ok(Self {
+            optics: settings.optics,
             scene,
             wavelengths,
             bsdfs,

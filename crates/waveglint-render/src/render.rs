@@ -4,7 +4,7 @@
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::film::{Crop, Image};
 use crate::integrator::{point::point_direct, Integrator, Passes, RenderSettings, COMPONENT_NAMES};
 use crate::prepared::PreparedScene;
@@ -62,10 +62,30 @@ pub fn render_counted(
     crop: Option<Crop>,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<(Image, RenderStats)> {
+    let ps = PreparedScene::new(scene, &settings)?;
+    render_prepared(&ps, &settings, crop, progress)
+}
+
+/// [`render_counted`] of a scene already prepared for `settings`'
+/// wavelengths and optics: the preparation (pruning hierarchies, tables)
+/// is then shared by every crop rendered from it, e.g. the tiles of a
+/// frame that one process renders. The rays are counted since the
+/// preparation.
+pub fn render_prepared(
+    ps: &PreparedScene<'_>,
+    settings: &RenderSettings,
+    crop: Option<Crop>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(Image, RenderStats)> {
+    if ps.wavelengths != settings.wavelengths || ps.optics != settings.optics {
+        return Err(Error::Invalid(
+            "the scene was prepared for other wavelengths or optics than these settings'".into(),
+        ));
+    }
+    let scene = ps.scene;
     let crop = crop.unwrap_or(scene.film.full());
     scene.film.check(crop)?;
-    let ps = PreparedScene::new(scene, &settings)?;
-    let (direct, indirect) = samplers(scene, &settings);
+    let (direct, indirect) = samplers(scene, settings);
     let seed = settings.seed;
     let size = DVec2::new(f64::from(scene.film.width), f64::from(scene.film.height));
     let integrator = scene.integrator;
@@ -101,7 +121,7 @@ pub fn render_counted(
             let spp = direct.sample_count();
             let mut sum = DVec3::ZERO;
             for i in 0..spp {
-                sum += wl.rgb(&point_direct(&ps, &camera_ray(&direct, 0, x, y, i), hide)?);
+                sum += wl.rgb(&point_direct(ps, &camera_ray(&direct, 0, x, y, i), hide)?);
             }
             c[0] = sum / f64::from(spp);
         }
@@ -113,11 +133,11 @@ pub fn render_counted(
                 let mut s = SampleStream::new(seed, INDIRECT_PASS, x, y, i);
                 match integrator {
                     Integrator::Path(p) => {
-                        let (a, b) = p.trace(&ps, ray, &mut s)?;
+                        let (a, b) = p.trace(ps, ray, &mut s)?;
                         point += wl.rgb(&a);
                         other += wl.rgb(&b);
                     }
-                    Integrator::Direct(d) => other += wl.rgb(&d.trace(&ps, ray, &mut s)?),
+                    Integrator::Direct(d) => other += wl.rgb(&d.trace(ps, ray, &mut s)?),
                 }
             }
             c[1] = point / f64::from(spp);
