@@ -12,7 +12,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use commands::{animate, bench, demo, envmap, eval, figures, heightfield, lobe, render, scene};
+use commands::{
+    animate, assemble, bench, demo, envmap, eval, figures, heightfield, lobe, render, scene,
+};
 
 /// Wave-optics reflection from micron-scale surface detail (Yan et al., SIGGRAPH 2018).
 #[derive(Parser, Debug)]
@@ -41,6 +43,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Render frames of a scene in which one <default> (e.g. a light's position) moves linearly, and an animated PNG of them
     Animate(animate::AnimateArgs),
+    /// Put the parts of a frame rendered in tiles (render --tiles N --tile I, on many machines) together into the frame
+    Assemble(assemble::AssembleArgs),
     /// Make the files the paper's scenes in scenes/ open (meshes, the studio environment)
     Scene {
         #[command(subcommand)]
@@ -70,13 +74,20 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            // One line: clap's first, without its usage and hints.
+            // One line: clap's first, without its usage and hints; where
+            // it ends in a colon (missing arguments), with the indented
+            // lines that follow it (the arguments).
             let text = e.to_string();
-            let line = text
-                .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("error");
-            eprintln!("{line}");
+            let mut lines = text.lines().skip_while(|l| l.trim().is_empty());
+            let mut line = lines.next().unwrap_or("error").to_string();
+            if line.ends_with(':') {
+                let items: Vec<&str> = lines
+                    .take_while(|l| l.starts_with(' ') && !l.trim().is_empty())
+                    .map(str::trim)
+                    .collect();
+                line = format!("{line} {}", items.join(", "));
+            }
+            eprintln!("{}", line.trim_end());
             return ExitCode::from(2);
         }
     };
@@ -91,6 +102,7 @@ fn main() -> ExitCode {
         Command::Figures(a) => figures::run(a).map_err(failure::Failure::from),
         Command::Render(a) => render::run(a),
         Command::Animate(a) => animate::run(a),
+        Command::Assemble(a) => assemble::run(a),
         Command::Scene { command } => scene::run(command).map_err(failure::Failure::from),
         Command::Envmap { command } => envmap::run(command).map_err(failure::Failure::from),
     };

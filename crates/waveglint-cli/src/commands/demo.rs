@@ -320,6 +320,7 @@ fn paper_scenes(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
         frames,
         out: anim.clone(),
         fps: 6,
+        frame: None,
         flags,
     })?;
     let secs = t.elapsed().as_secs_f64();

@@ -1,6 +1,7 @@
 //! One file a command.
 
 pub mod animate;
+pub mod assemble;
 pub mod bench;
 pub mod bench_path;
 pub mod demo;

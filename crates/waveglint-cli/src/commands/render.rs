@@ -5,7 +5,10 @@ use std::time::Instant;
 
 use clap::Args;
 use waveglint::optics::{BinSpacing, SpectralSampling};
-use waveglint_render::{render, Crop, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+use waveglint_render::parts::{render_key, tile_crop, write_part, Part};
+use waveglint_render::{
+    render, Crop, Image, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths,
+};
 
 use crate::args::{exr_path, png_path};
 use crate::failure::Failure;
@@ -15,10 +18,10 @@ use crate::progress;
 pub struct RenderArgs {
     /// The scene (Mitsuba 3 XML subset; see scenes/)
     pub scene: PathBuf,
-    /// The image to write: linear sRGB, float32 EXR
+    /// The image to write: linear sRGB, float32 EXR, with the part header that `assemble` reads (docs/distributed.md)
     #[arg(long, short, value_name = "OUT.exr", value_parser = exr_path)]
     pub out: PathBuf,
-    /// Also write an sRGB PNG to look at
+    /// Also write an sRGB PNG to look at (of the part only, with --tiles or --crop)
     #[arg(long, value_name = "OUT.png", value_parser = png_path)]
     pub png: Option<PathBuf>,
     #[command(flatten)]
@@ -58,6 +61,12 @@ pub struct RenderFlags {
     /// Render only the pixels x..x+w, y..y+h of the frame (crops reassemble exactly)
     #[arg(long, value_name = "X,Y,W,H", value_parser = crop)]
     pub crop: Option<Crop>,
+    /// Cut the frame into N bands of whole rows and render only the one --tile names; `waveglint assemble` puts the parts together (docs/distributed.md)
+    #[arg(long, value_name = "N", requires = "tile", conflicts_with = "crop", value_parser = crate::args::count(1, 1_000_000, "a tile count"))]
+    pub tiles: Option<u32>,
+    /// Which tile of --tiles N to render: 0 to N−1 (the top band is 0)
+    #[arg(long, value_name = "I", requires = "tiles", value_parser = crate::args::count(0, 999_999, "a tile number"))]
+    pub tile: Option<u32>,
     /// Override a scene `<default>`: -D name=value (repeatable)
     #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = define)]
     pub define: Vec<(String, String)>,
@@ -158,9 +167,14 @@ pub fn load_scene(
     })
 }
 
-/// The crop of `film` that the flags ask for (the whole frame by default);
-/// a usage error naming `--crop` when it does not fit.
+/// The crop of `film` that the flags ask for: tile I of N with `--tiles N
+/// --tile I`, else `--crop`, else the whole frame; a usage error naming the
+/// flags when it does not fit.
 pub fn crop_of(flags: &RenderFlags, film: &waveglint_render::film::Film) -> Result<Crop, Failure> {
+    if let (Some(n), Some(i)) = (flags.tiles, flags.tile) {
+        return tile_crop([film.width, film.height], n, i)
+            .map_err(|e| Failure::usage(format!("--tiles {n} --tile {i}: {e}")));
+    }
     let crop = flags.crop.unwrap_or(film.full());
     film.check(crop).map_err(|e| {
         Failure::usage(format!(
@@ -171,17 +185,45 @@ pub fn crop_of(flags: &RenderFlags, film: &waveglint_render::film::Film) -> Resu
     Ok(crop)
 }
 
+/// Where `crop` of `scene`'s frame belongs and what made it: the header
+/// every EXR of `render` and `animate` carries (a whole frame's too, as a
+/// crop of all of it), so that `assemble` can put parts together and check
+/// that they belong together.
+pub fn part_of(flags: &RenderFlags, scene: &Scene, settings: &RenderSettings, crop: Crop) -> Part {
+    Part {
+        frame: [scene.film.width, scene.film.height],
+        crop,
+        tile: flags.tiles.zip(flags.tile).map(|(n, i)| [i, n]),
+        key: render_key(scene, settings),
+    }
+}
+
+/// Renders `crop` of `scene` with `settings` and writes it to `out` with
+/// its part header (atomically).
+pub fn render_part(
+    scene: &Scene,
+    settings: &RenderSettings,
+    part: &Part,
+    out: &std::path::Path,
+    progress: &(dyn Fn(u64) + Sync),
+) -> waveglint_render::Result<Image> {
+    let image = render(scene, settings.clone(), Some(part.crop), progress)?;
+    write_part(out, &image, part)?;
+    Ok(image)
+}
+
 pub fn run(a: RenderArgs) -> Result<(), Failure> {
     let t0 = Instant::now();
     let scene = load_scene(&a.scene, &a.flags.define)?;
     let t_load = t0.elapsed().as_secs_f64();
     let crop = crop_of(&a.flags, &scene.film)?;
+    let settings = a.flags.settings()?;
+    let part = part_of(&a.flags, &scene, &settings, crop);
     let bar = progress::bar(u64::from(crop.width) * u64::from(crop.height), "render");
     let t1 = Instant::now();
-    let image = render(&scene, a.flags.settings()?, Some(crop), &|n| bar.inc(n))?;
+    let image = render_part(&scene, &settings, &part, &a.out, &|n| bar.inc(n))?;
     bar.finish_and_clear();
     let t_render = t1.elapsed().as_secs_f64();
-    image.write_exr(&a.out)?;
     if let Some(png) = &a.png {
         image.write_png(png, a.flags.exposure)?;
     }
@@ -197,8 +239,11 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
             format!("{} {m:.4}", l.name)
         })
         .collect();
+    let tile = part
+        .tile
+        .map_or(String::new(), |[i, n]| format!(" (tile {i} of {n})"));
     eprintln!(
-        "{}×{} pixels in {t_render:.2} s (scene load {t_load:.2} s) → {}; G channel mean {mean:.4} ({}), 99th percentile {p99:.4}",
+        "{}×{} pixels{tile} in {t_render:.2} s (scene load {t_load:.2} s) → {}; G channel mean {mean:.4} ({}), 99th percentile {p99:.4}",
         crop.width,
         crop.height,
         a.out.display(),
