@@ -241,11 +241,7 @@ pub fn assemble(
     }
     py.detach(|| -> waveglint_render::Result<()> {
         let frame = parts::assemble(&all)?;
-        frame.write_exr(&out)?;
-        if let Some(png) = &png {
-            frame.write_png(png, exposure)?;
-        }
-        Ok(())
+        parts::write_assembled(&out, png.as_deref(), exposure, &frame, &all)
     })
     .map_err(to_py)
 }

@@ -281,7 +281,8 @@ pub fn assemble(parts: &[(PathBuf, Part, Image)]) -> Result<Image> {
         let (x, y) = (i as u32 % width, i as u32 / width);
         let missing = missing_rows(&owner, width);
         return Err(Error::Invalid(format!(
-            "the parts do not cover the {width}×{height} frame: pixel ({x}, {y}) has none{missing}"
+            "the parts do not cover the {width}×{height} frame: pixel ({x}, {y}) has none{missing}{}",
+            missing_tiles(parts)
         )));
     }
     let names: Vec<&str> = first_image.layers.iter().map(|l| l.name.as_str()).collect();
@@ -292,6 +293,68 @@ pub fn assemble(parts: &[(PathBuf, Part, Image)]) -> Result<Image> {
             .map_err(|e| Error::Invalid(format!("{}: {e}", file.display())))?;
     }
     Ok(frame)
+}
+
+/// Where all parts are tiles of one frame cut into the same N bands and
+/// share a key: " (tiles … of N are missing)" for the tiles none of them is.
+fn missing_tiles(parts: &[(PathBuf, Part, Image)]) -> String {
+    let first = &parts[0].1;
+    let Some([_, n]) = first.tile else {
+        return String::new();
+    };
+    let alike = parts.iter().all(|(_, p, _)| {
+        p.key == first.key && p.frame == first.frame && p.tile.is_some_and(|[_, m]| m == n)
+    });
+    if !alike {
+        return String::new();
+    }
+    let missing: Vec<String> = (0..n)
+        .filter(|i| !parts.iter().any(|(_, p, _)| p.tile == Some([*i, n])))
+        .map(|i| i.to_string())
+        .collect();
+    match missing.len() {
+        0 => String::new(),
+        1 => format!("; tile {} of {n} is missing", missing[0]),
+        _ => format!("; tiles {} of {n} are missing", missing.join(", ")),
+    }
+}
+
+/// Writes the assembled `frame` of `parts` to `out` with the header of a
+/// whole-frame part (the parts' key, tile `-`) and `waveglint.assembled`
+/// = "N parts", and its PNG to `png`: both or neither (the EXR is removed
+/// when the PNG fails), each atomically.
+pub fn write_assembled(
+    out: &Path,
+    png: Option<&Path>,
+    exposure: f64,
+    frame: &Image,
+    parts: &[(PathBuf, Part, Image)],
+) -> Result<()> {
+    let first = &parts
+        .first()
+        .ok_or_else(|| Error::Invalid("no parts to assemble".into()))?
+        .1;
+    let whole = Part {
+        frame: first.frame,
+        crop: Crop {
+            x: 0,
+            y: 0,
+            width: frame.width,
+            height: frame.height,
+        },
+        tile: None,
+        key: first.key.clone(),
+    };
+    let mut attributes = whole.attributes();
+    attributes.push(("waveglint.assembled", format!("{} parts", parts.len())));
+    frame.write_exr_with(out, &attributes)?;
+    if let Some(png) = png {
+        if let Err(e) = frame.write_png(png, exposure) {
+            let _ = std::fs::remove_file(out);
+            return Err(e);
+        }
+    }
+    Ok(())
 }
 
 /// " (rows a–b missing)" for the first run of rows no part touches, if any.

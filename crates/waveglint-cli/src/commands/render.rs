@@ -73,20 +73,11 @@ pub struct RenderFlags {
 }
 
 fn surface_optics(s: &str) -> Result<SurfaceOptics, String> {
-    match s {
-        "wave" => Ok(SurfaceOptics::Wave),
-        "geometric" => Ok(SurfaceOptics::Geometric),
-        _ => Err(format!("'{s}' is not one of wave, geometric")),
-    }
+    s.parse().map_err(|e: waveglint_render::Error| e.to_string())
 }
 
 fn passes(s: &str) -> Result<Passes, String> {
-    match s {
-        "all" => Ok(Passes::All),
-        "direct" => Ok(Passes::Direct),
-        "indirect" => Ok(Passes::Indirect),
-        _ => Err(format!("'{s}' is not one of all, direct, indirect")),
-    }
+    s.parse().map_err(|e: waveglint_render::Error| e.to_string())
 }
 
 fn crop(s: &str) -> Result<Crop, String> {
