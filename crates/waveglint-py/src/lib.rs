@@ -21,6 +21,8 @@ fn _waveglint(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<render::PyScene>()?;
     m.add_function(wrap_pyfunction!(render::assemble, m)?)?;
     m.add_function(wrap_pyfunction!(render::check_writable, m)?)?;
+    m.add_function(wrap_pyfunction!(render::animation_defines, m)?)?;
+    m.add_function(wrap_pyfunction!(render::check_settings, m)?)?;
     m.add_function(wrap_pyfunction!(heightfield::generator_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(spectrum::spectral_wavelengths, m)?)?;
     m.add_function(wrap_pyfunction!(spectrum::spectrum_to_rgb, m)?)?;

@@ -10,6 +10,7 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use waveglint::optics::{BinSpacing, SpectralSampling};
+use waveglint_render::animation::Vary;
 use waveglint_render::parts::{self, Part};
 use waveglint_render::prepared::PreparedScene;
 use waveglint_render::{render_prepared, Image, Layer, RenderSettings, Wavelengths};
@@ -29,6 +30,20 @@ fn to_py(e: waveglint_render::Error) -> PyErr {
         waveglint_render::Error::Physics(lib) => crate::errors::to_py(lib),
         other => invalid(other.to_string()),
     }
+}
+
+/// The varied default of `vary` (`NAME=FROM:TO`, as `waveglint animate
+/// --vary`) and its value in each of `frames` frames, as defines.
+#[pyfunction]
+pub fn animation_defines(vary: &str, frames: u32) -> PyResult<(String, Vec<String>)> {
+    if frames == 0 {
+        return Err(invalid("an animation has at least 1 frame"));
+    }
+    let v: Vary = vary.parse().map_err(to_py)?;
+    let values = (0..frames)
+        .map(|k| Vary::define_value(v.at(k, frames)))
+        .collect();
+    Ok((v.name, values))
 }
 
 /// Fails, as the command line does before its work, unless a file can be
@@ -103,51 +118,18 @@ impl PyScene {
         &self.scene.key
     }
 
-    /// Tile `tile` of `tiles` (bands of rows) with the render command's
-    /// settings: (header attributes, rgb (h, w, 3) float32, [(layer, rgb)]).
-    #[allow(clippy::too_many_arguments)] // the render command's flags
-    #[pyo3(signature = (tiles, tile, wavelength=None, samples=8, spacing="wavenumber", optics="wave", spp=None, spp_indirect=None, seed=0, passes="all"))]
+    /// Tile `tile` of `tiles` (bands of rows) with `settings` (see
+    /// `render_settings`): (header attributes, rgb (h, w, 3) float32,
+    /// [(layer, rgb)]).
+    #[pyo3(signature = (tiles, tile, settings=None))]
     fn render_tile<'py>(
         &self,
         py: Python<'py>,
         tiles: u32,
         tile: u32,
-        wavelength: Option<f64>,
-        samples: usize,
-        spacing: &str,
-        optics: &str,
-        spp: Option<u32>,
-        spp_indirect: Option<u32>,
-        seed: u64,
-        passes: &str,
+        settings: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let wavelengths = match wavelength {
-            Some(l) => Wavelengths::Single(l),
-            None => {
-                let spacing: BinSpacing = spacing.parse().map_err(crate::errors::to_py)?;
-                Wavelengths::Spectral(
-                    SpectralSampling::with_spacing(samples, spacing)
-                        .map_err(crate::errors::to_py)?,
-                )
-            }
-        };
-        wavelengths.validate().map_err(to_py)?;
-        for (what, n) in [("spp", spp), ("spp_indirect", spp_indirect)] {
-            if n.is_some_and(|n| !(1..=65536).contains(&n)) {
-                return Err(invalid(format!(
-                    "{what} = {}: expected a whole number from 1 to 65536",
-                    n.unwrap_or(0)
-                )));
-            }
-        }
-        let settings = RenderSettings {
-            wavelengths,
-            optics: optics.parse().map_err(to_py)?,
-            sample_count: spp,
-            indirect_sample_count: spp_indirect,
-            seed,
-            passes: passes.parse().map_err(to_py)?,
-        };
+        let settings = render_settings(settings)?;
         let frame = [self.scene.film.width, self.scene.film.height];
         let crop = parts::tile_crop(frame, tiles, tile).map_err(to_py)?;
         let part = Part {
@@ -181,6 +163,89 @@ impl PyScene {
             .into_pyobject(py)?
             .into_any())
     }
+}
+
+/// The render settings a dict gives with the render command's flags as keys
+/// (`wavelength`, `samples`, `spacing`, `optics`, `spp`, `spp_indirect`,
+/// `seed`, `passes`), each missing one at the command's default.
+fn render_settings(d: Option<&Bound<'_, PyDict>>) -> PyResult<RenderSettings> {
+    const KEYS: [&str; 8] = [
+        "wavelength",
+        "samples",
+        "spacing",
+        "optics",
+        "spp",
+        "spp_indirect",
+        "seed",
+        "passes",
+    ];
+    let get = |key: &str| -> Option<Bound<'_, PyAny>> {
+        d.and_then(|d| d.get_item(key).ok().flatten())
+            .filter(|v| !v.is_none())
+    };
+    if let Some(d) = d {
+        for k in d.keys() {
+            let k: String = k.extract()?;
+            if !KEYS.contains(&k.as_str()) {
+                return Err(invalid(format!(
+                    "unknown render setting '{k}'; expected one of {}",
+                    KEYS.join(", ")
+                )));
+            }
+        }
+    }
+    let typed = |key: &str, e: PyErr| invalid(format!("render setting '{key}': {e}"));
+    let wavelength: Option<f64> = get("wavelength")
+        .map(|v| v.extract().map_err(|e| typed("wavelength", e)))
+        .transpose()?;
+    let count = |key: &str, default: Option<u32>| -> PyResult<Option<u32>> {
+        match get(key) {
+            None => Ok(default),
+            Some(v) => match v.extract::<u32>() {
+                Ok(n) if (1..=65536).contains(&n) => Ok(Some(n)),
+                _ => Err(invalid(format!(
+                    "render setting {key} = {v}: expected a whole number from 1 to 65536"
+                ))),
+            },
+        }
+    };
+    let text = |key: &str, default: &str| -> PyResult<String> {
+        get(key).map_or(Ok(default.to_string()), |v| {
+            v.extract().map_err(|e| typed(key, e))
+        })
+    };
+    let wavelengths = match wavelength {
+        Some(l) => Wavelengths::Single(l),
+        None => {
+            let spacing: BinSpacing = text("spacing", "wavenumber")?
+                .parse()
+                .map_err(crate::errors::to_py)?;
+            let samples = count("samples", Some(8))?.unwrap_or(8) as usize;
+            Wavelengths::Spectral(
+                SpectralSampling::with_spacing(samples, spacing).map_err(crate::errors::to_py)?,
+            )
+        }
+    };
+    wavelengths.validate().map_err(to_py)?;
+    let seed: u64 = get("seed")
+        .map(|v| v.extract().map_err(|e| typed("seed", e)))
+        .transpose()?
+        .unwrap_or(0);
+    Ok(RenderSettings {
+        wavelengths,
+        optics: text("optics", "wave")?.parse().map_err(to_py)?,
+        sample_count: count("spp", None)?,
+        indirect_sample_count: count("spp_indirect", None)?,
+        seed,
+        passes: text("passes", "all")?.parse().map_err(to_py)?,
+    })
+}
+
+/// Checks render settings as `Scene.render_tile` reads them.
+#[pyfunction]
+#[pyo3(signature = (settings=None))]
+pub fn check_settings(settings: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    render_settings(settings).map(|_| ())
 }
 
 /// A part as `render_tile` returns it, labelled for messages.

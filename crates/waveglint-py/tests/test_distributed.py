@@ -84,6 +84,27 @@ def test_a_killed_worker_does_not_change_the_frame(client, repo, single, tmp_pat
     assert np.array_equal(exr_pixels(out), single)
 
 
+def test_frames_of_an_animation_equal_waveglint_animate(client, repo, waveglint_bin, tmp_path):
+    scene = repo / "scenes" / "patch_isotropic.xml"
+    small = {"width": "48", "height": "27"}
+    cli = tmp_path / "cli"
+    defines = [a for k, v in small.items() for a in ("-D", f"{k}={v}")]
+    subprocess.run(
+        [str(waveglint_bin), "animate", str(scene), "--vary", "intensity=0.001:0.004", "--frames", "3",
+         "--out", str(cli), *defines],
+        check=True, capture_output=True,
+    )
+    ours = tmp_path / "dask"
+    info = wd.render(scene, client, tiles=3, out=ours, defines=small, frames=3, vary="intensity=0.001:0.004",
+                     png=True, progress=False)
+    assert info["parts"] == 9
+    for k in range(3):
+        assert np.array_equal(exr_pixels(ours / f"frame_{k:04}.exr"), exr_pixels(cli / f"frame_{k:04}.exr"))
+        assert (ours / f"frame_{k:04}.png").exists()
+    # The light brightens from frame to frame.
+    assert exr_pixels(ours / "frame_0000.exr").sum() < exr_pixels(ours / "frame_0002.exr").sum()
+
+
 def test_bad_input_fails_before_any_task(client, repo, tmp_path):
     scene = repo / "scenes" / "patch_isotropic.xml"
     with pytest.raises(ValueError, match="bands of rows"):
@@ -96,4 +117,12 @@ def test_bad_input_fails_before_any_task(client, repo, tmp_path):
         wd.render(scene, client, tiles=2, out=tmp_path / "a.exr", defines={"widht": "8"})
     with pytest.raises(FileNotFoundError):
         wd.render(tmp_path / "missing.xml", client, tiles=2, out=tmp_path / "a.exr")
+    with pytest.raises(ValueError, match="outside the visible range"):
+        wd.render(scene, client, tiles=2, out=tmp_path / "a.exr", defines=SIZE, wavelength=2.0)
+    with pytest.raises(ValueError, match="unknown render setting 'sp'"):
+        wd.render(scene, client, tiles=2, out=tmp_path / "a.exr", defines=SIZE, sp=4)
+    with pytest.raises(ValueError, match="expected NAME=FROM:TO"):
+        wd.render(scene, client, tiles=2, out=tmp_path / "anim", defines=SIZE, frames=2, vary="intensity")
+    with pytest.raises(ValueError, match="both frames= and vary="):
+        wd.render(scene, client, tiles=2, out=tmp_path / "anim", defines=SIZE, frames=2)
     assert not (tmp_path / "a.exr").exists()

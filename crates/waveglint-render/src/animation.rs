@@ -8,6 +8,68 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::film::Image;
 
+/// A scene `<default>` that moves over the frames of an animation:
+/// `NAME=FROM:TO` (`waveglint animate --vary`, `waveglint.distributed`'s
+/// `vary`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vary {
+    pub name: String,
+    pub from: f64,
+    pub to: f64,
+}
+
+impl Vary {
+    /// The value at frame `k` of `n`: FROM + (TO − FROM) k / (n − 1),
+    /// exactly FROM and TO at the ends.
+    #[must_use]
+    pub fn at(&self, k: u32, n: u32) -> f64 {
+        if k == 0 || n == 1 {
+            self.from
+        } else if k == n - 1 {
+            self.to
+        } else {
+            self.from + (self.to - self.from) * f64::from(k) / f64::from(n - 1)
+        }
+    }
+
+    /// A value as the define (`-D NAME=value`) that sets it.
+    #[must_use]
+    pub fn define_value(value: f64) -> String {
+        value.to_string()
+    }
+}
+
+impl std::str::FromStr for Vary {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        let (name, range) = s
+            .split_once('=')
+            .ok_or_else(|| Error::Invalid(format!("expected NAME=FROM:TO, got '{s}'")))?;
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(Error::Invalid(format!(
+                "'{name}' is not a default's name (letters, digits and _)"
+            )));
+        }
+        let (a, b) = range.split_once(':').ok_or_else(|| {
+            Error::Invalid(format!("expected FROM:TO after '{name}=', got '{range}'"))
+        })?;
+        let num = |t: &str| {
+            t.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    Error::Invalid(format!("'{t}' is not a finite number (in {name}=FROM:TO)"))
+                })
+        };
+        Ok(Vary {
+            name: name.to_string(),
+            from: num(a)?,
+            to: num(b)?,
+        })
+    }
+}
+
 /// The most bytes of 8-bit frames an animation holds in memory (2 GiB).
 pub const MAX_BYTES: u64 = 1 << 31;
 

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
-use waveglint_render::animation::{check_size, srgb8, write_apng};
+use waveglint_render::animation::{check_size, srgb8, write_apng, Vary};
 use waveglint_render::scene::xml::default_names;
 use waveglint_render::{Error, Scene};
 
@@ -46,52 +46,8 @@ pub struct AnimateArgs {
     pub flags: RenderFlags,
 }
 
-/// A default's name and the range it moves over.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Vary {
-    pub name: String,
-    pub from: f64,
-    pub to: f64,
-}
-
-impl Vary {
-    /// The value at frame `k` of `n`: FROM + (TO − FROM) k / (n − 1),
-    /// exactly FROM and TO at the ends.
-    fn at(&self, k: u32, n: u32) -> f64 {
-        if k == 0 || n == 1 {
-            self.from
-        } else if k == n - 1 {
-            self.to
-        } else {
-            self.from + (self.to - self.from) * f64::from(k) / f64::from(n - 1)
-        }
-    }
-}
-
 fn vary(s: &str) -> Result<Vary, String> {
-    let (name, range) = s
-        .split_once('=')
-        .ok_or_else(|| format!("expected NAME=FROM:TO, got '{s}'"))?;
-    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-        return Err(format!(
-            "'{name}' is not a default's name (letters, digits and _)"
-        ));
-    }
-    let (a, b) = range
-        .split_once(':')
-        .ok_or_else(|| format!("expected FROM:TO after '{name}=', got '{range}'"))?;
-    let num = |t: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("'{t}' is not a finite number (in {name}=FROM:TO)"))
-    };
-    Ok(Vary {
-        name: name.to_string(),
-        from: num(a)?,
-        to: num(b)?,
-    })
+    s.parse().map_err(|e: Error| e.to_string())
 }
 
 /// A scene error; one that a frame's value of the varied default caused
@@ -129,7 +85,7 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
     }
     let defines = |value: f64| {
         let mut d = a.flags.define.clone();
-        d.push((name.clone(), value.to_string()));
+        d.push((name.clone(), Vary::define_value(value)));
         d
     };
     let declared = default_names(&a.scene, &a.flags.define)?;

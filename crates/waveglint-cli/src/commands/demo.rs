@@ -312,7 +312,7 @@ fn paper_scenes(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
     ];
     super::animate::run(super::animate::AnimateArgs {
         scene: paths[2].clone(),
-        vary: super::animate::Vary {
+        vary: waveglint_render::animation::Vary {
             name: "light_x".into(),
             from: -0.3,
             to: 0.3,

@@ -73,11 +73,13 @@ pub struct RenderFlags {
 }
 
 fn surface_optics(s: &str) -> Result<SurfaceOptics, String> {
-    s.parse().map_err(|e: waveglint_render::Error| e.to_string())
+    s.parse()
+        .map_err(|e: waveglint_render::Error| e.to_string())
 }
 
 fn passes(s: &str) -> Result<Passes, String> {
-    s.parse().map_err(|e: waveglint_render::Error| e.to_string())
+    s.parse()
+        .map_err(|e: waveglint_render::Error| e.to_string())
 }
 
 fn crop(s: &str) -> Result<Crop, String> {

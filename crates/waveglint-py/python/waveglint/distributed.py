@@ -45,7 +45,7 @@ def _scene(path: str, defines: Tuple[Tuple[str, str], ...]):
 def _render_tile(path: str, defines: Tuple[Tuple[str, str], ...], tiles: int, tile: int, settings: Dict[str, Any]):
     """A Dask task: tile ``tile`` of ``tiles`` as (attributes, rgb, layers),
     and (pid, scene loads so far) of the process that rendered it."""
-    attributes, rgb, layers = _scene(path, defines).render_tile(tiles, tile, **settings)
+    attributes, rgb, layers = _scene(path, defines).render_tile(tiles, tile, settings)
     return attributes, rgb, layers, (os.getpid(), _LOADS)
 
 
@@ -55,8 +55,10 @@ def render(
     tiles: int = 8,
     out: "os.PathLike[str] | str" = "frame.exr",
     defines: Optional[Mapping[str, str]] = None,
-    png: "os.PathLike[str] | str | None" = None,
+    png: "os.PathLike[str] | str | bool | None" = None,
     exposure: float = 1.0,
+    frames: Optional[int] = None,
+    vary: Optional[str] = None,
     progress: bool = True,
     on_part: Optional[Callable[[int, int], None]] = None,
     **settings: Any,
@@ -65,43 +67,76 @@ def render(
     ``client``'s cluster and writes the frame to ``out`` (EXR) and ``png``.
 
     ``defines`` override the scene's ``<default>``s (``-D``); ``settings``
-    are the render command's flags. ``on_part(done, total)`` is called as
-    each part arrives. Returns what ran where: ``{"parts": N, "workers":
-    {pid: tiles rendered}, "loads": {pid: scenes loaded}}``. Errors in the
-    scene or the settings raise the library's ``ValueError``/``OSError``
-    before any task is sent."""
+    are the render command's flags (``wavelength``, ``samples``,
+    ``spacing``, ``optics``, ``spp``, ``spp_indirect``, ``seed``,
+    ``passes``). For an animation, ``frames=F`` and ``vary="NAME=FROM:TO"``
+    (``waveglint animate``'s ``--frames`` and ``--vary``): ``out`` is then a
+    folder that gets ``frame_KKKK.exr`` (and ``frame_KKKK.png`` with
+    ``png=True``), the frames ``waveglint animate`` writes, all F × tiles
+    tasks in flight at once. ``on_part(done, total)`` is called as each part
+    arrives. Returns what ran where: ``{"parts": N, "workers": {pid: tiles
+    rendered}, "loads": {pid: scenes loaded}}``. A mistake in the scene, the
+    defines, the settings or the output raises the library's
+    ``ValueError``/``OSError`` before any task is sent."""
     from dask.distributed import as_completed
 
     path = os.path.abspath(os.fspath(scene))
-    defs = tuple(sorted((str(k), str(v)) for k, v in (defines or {}).items()))
-    out = os.fspath(out)
-    png = None if png is None else os.fspath(png)
-    for target in [out] + ([png] if png else []):
-        _native.check_writable(target)
-    # The scene and the settings, checked here first: a bad one fails once.
-    width, height = _scene(path, defs).frame
+    base = {str(k): str(v) for k, v in (defines or {}).items()}
+    if (frames is None) != (vary is None):
+        raise ValueError("an animation takes both frames= and vary=")
+    if frames is None:
+        frame_defines = [base]
+        targets = [(os.fspath(out), None if png in (None, False) else os.fspath(png))]
+    else:
+        name, values = _native.animation_defines(vary, frames)
+        if name in base:
+            raise ValueError(f"defines and vary both set \"{name}\"; give it once")
+        folder = os.fspath(out)
+        os.makedirs(folder, exist_ok=True)
+        frame_defines = [{**base, name: v} for v in values]
+        targets = [
+            (os.path.join(folder, f"frame_{k:04}.exr"), os.path.join(folder, f"frame_{k:04}.png") if png else None)
+            for k in range(frames)
+        ]
+    for exr, pic in targets:
+        for target in [exr] + ([pic] if pic else []):
+            _native.check_writable(target)
+    keys = [tuple(sorted(d.items())) for d in frame_defines]
+    # The scene, the defines and the settings, checked here first (the first
+    # and last frames): a mistake fails once.
+    _native.check_settings(settings)
+    for k in {0, len(keys) - 1}:
+        width, height = _scene(path, keys[k]).frame
     if not (isinstance(tiles, int) and 1 <= tiles <= height):
         raise ValueError(f"{tiles!r} tiles: a {width}×{height} frame is cut into 1 to {height} bands of rows")
-    futures = [client.submit(_render_tile, path, defs, tiles, i, dict(settings), pure=False) for i in range(tiles)]
-    parts = []
+    futures = {}
+    for k, key in enumerate(keys):
+        for i in range(tiles):
+            futures[client.submit(_render_tile, path, key, tiles, i, dict(settings), pure=False)] = k
+    total = len(futures)
+    parts: Dict[int, list] = {k: [] for k in range(len(keys))}
     workers: Dict[int, int] = {}
     loads: Dict[int, int] = {}
-    for done, future in enumerate(as_completed(futures), start=1):
+    for done, future in enumerate(as_completed(list(futures)), start=1):
         attributes, rgb, layers, (pid, n_loads) = future.result()
+        k = futures[future]
+
         # Dask's deserialised arrays may be unaligned views; the assembly
         # reads aligned rows.
         def c(a):
             return np.require(a, np.float32, ["C", "A"])
 
-        parts.append((f"tile {attributes['waveglint.tile']}", attributes, c(rgb), [(n, c(a)) for n, a in layers]))
+        parts[k].append((f"tile {attributes['waveglint.tile']}", attributes, c(rgb), [(n, c(a)) for n, a in layers]))
         workers[pid] = workers.get(pid, 0) + 1
         loads[pid] = max(loads.get(pid, 0), n_loads)
+        if len(parts[k]) == tiles:
+            exr, pic = targets[k]
+            _native.assemble(parts.pop(k), exr, pic, float(exposure))
         if progress:
-            bar = "#" * (30 * done // tiles)
-            print(f"\rrender [{bar:<30}] {done}/{tiles} tiles", end="", file=sys.stderr, flush=True)
+            bar = "#" * (30 * done // total)
+            print(f"\rrender [{bar:<30}] {done}/{total} tiles", end="", file=sys.stderr, flush=True)
         if on_part is not None:
-            on_part(done, tiles)
+            on_part(done, total)
     if progress:
         print(file=sys.stderr)
-    _native.assemble(parts, out, png, float(exposure))
-    return {"parts": len(parts), "workers": workers, "loads": loads}
+    return {"parts": total, "workers": workers, "loads": loads}
