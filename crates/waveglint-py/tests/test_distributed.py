@@ -125,4 +125,7 @@ def test_bad_input_fails_before_any_task(client, repo, tmp_path):
         wd.render(scene, client, tiles=2, out=tmp_path / "anim", defines=SIZE, frames=2, vary="intensity")
     with pytest.raises(ValueError, match="both frames= and vary="):
         wd.render(scene, client, tiles=2, out=tmp_path / "anim", defines=SIZE, frames=2)
+    with pytest.raises(ValueError, match="bands of rows"):
+        wd.render(scene, client, tiles=0, out=tmp_path / "anim", defines=SIZE, frames=2, vary="intensity=0:1")
+    assert not (tmp_path / "anim").exists()
     assert not (tmp_path / "a.exr").exists()

@@ -86,29 +86,32 @@ def render(
         raise ValueError("an animation takes both frames= and vary=")
     if frames is None:
         frame_defines = [base]
+        folder = None
         targets = [(os.fspath(out), None if png in (None, False) else os.fspath(png))]
     else:
         name, values = _native.animation_defines(vary, frames)
         if name in base:
             raise ValueError(f"defines and vary both set \"{name}\"; give it once")
         folder = os.fspath(out)
-        os.makedirs(folder, exist_ok=True)
         frame_defines = [{**base, name: v} for v in values]
         targets = [
             (os.path.join(folder, f"frame_{k:04}.exr"), os.path.join(folder, f"frame_{k:04}.png") if png else None)
             for k in range(frames)
         ]
-    for exr, pic in targets:
-        for target in [exr] + ([pic] if pic else []):
-            _native.check_writable(target)
     keys = [tuple(sorted(d.items())) for d in frame_defines]
-    # The scene, the defines and the settings, checked here first (the first
-    # and last frames): a mistake fails once.
+    # The settings, the scene and the defines (of the first and last
+    # frames) and the outputs, checked here first: a mistake fails once,
+    # before anything is sent or made.
     _native.check_settings(settings)
     for k in {0, len(keys) - 1}:
         width, height = _scene(path, keys[k]).frame
     if not (isinstance(tiles, int) and 1 <= tiles <= height):
         raise ValueError(f"{tiles!r} tiles: a {width}×{height} frame is cut into 1 to {height} bands of rows")
+    if folder is not None:
+        os.makedirs(folder, exist_ok=True)
+    for exr, pic in targets:
+        for target in [exr] + ([pic] if pic else []):
+            _native.check_writable(target)
     futures = {}
     for k, key in enumerate(keys):
         for i in range(tiles):
