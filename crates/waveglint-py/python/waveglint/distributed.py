@@ -21,14 +21,18 @@ from __future__ import annotations
 
 import os
 import sys
+from collections import OrderedDict
 from typing import Any, Callable, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
 from . import _waveglint as _native
 
-#: Scenes this process has loaded, by (path, defines): a worker loads each once.
-_SCENES: Dict[Tuple[str, Tuple[Tuple[str, str], ...]], Any] = {}
+#: The scenes this process loaded last, by (path, defines), most recent
+#: last: a worker loads a frame's scene once for all its tiles, and keeps
+#: only a few (a scene with its prepared heightfields can take gigabytes).
+_SCENES: "OrderedDict[Tuple[str, Tuple[Tuple[str, str], ...]], Any]" = OrderedDict()
+_KEEP = 2
 #: How many scenes this process has loaded (for tests of the cache).
 _LOADS = 0
 
@@ -36,9 +40,13 @@ _LOADS = 0
 def _scene(path: str, defines: Tuple[Tuple[str, str], ...]):
     global _LOADS
     key = (path, defines)
-    if key not in _SCENES:
+    if key in _SCENES:
+        _SCENES.move_to_end(key)
+    else:
         _SCENES[key] = _native.Scene(path, list(defines))
         _LOADS += 1
+        while len(_SCENES) > _KEEP:
+            _SCENES.popitem(last=False)
     return _SCENES[key]
 
 
@@ -82,12 +90,14 @@ def render(
 
     path = os.path.abspath(os.fspath(scene))
     base = {str(k): str(v) for k, v in (defines or {}).items()}
-    if (frames is None) != (vary is None):
-        raise ValueError("an animation takes both frames= and vary=")
-    if frames is None:
+    if frames is None or vary is None:
+        if frames is not None or vary is not None:
+            raise ValueError("an animation takes both frames= and vary=")
+        if isinstance(png, bool):
+            raise ValueError("png= names the PNG file of a frame (True or False is for an animation's frames)")
         frame_defines = [base]
         folder = None
-        targets = [(os.fspath(out), None if png in (None, False) else os.fspath(png))]
+        targets = [(os.fspath(out), None if png is None else os.fspath(png))]
     else:
         name, values = _native.animation_defines(vary, frames)
         if name in base:
