@@ -53,7 +53,7 @@
 
     <emitter type="point">
         <point name="position" x="$light_x" y="$light_y" z="$light_z"/>
-        <spectrum name="intensity" value="$intensity"/>
+        <rgb name="intensity" value="$intensity"/>
     </emitter>
     <emitter type="envmap">
         <string name="filename" value="$assets/studio.exr"/>

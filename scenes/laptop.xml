@@ -57,7 +57,7 @@
 
     <emitter type="point">
         <point name="position" x="$light_x" y="$light_y" z="$light_z"/>
-        <spectrum name="intensity" value="$intensity"/>
+        <rgb name="intensity" value="$intensity"/>
     </emitter>
     <emitter type="envmap">
         <string name="filename" value="$assets/studio.exr"/>
@@ -126,7 +126,9 @@
         </transform>
         <ref id="aluminium"/>
     </shape>
-    <!-- The screen, on the lid's inner face. -->
+    <!-- The screen, on the lid's inner face: a bluer black than the
+         keyboard's. (Mitsuba 3 merges rectangles with equal BSDFs into one
+         mesh, and refuses to merge this flipped one with the keyboard.) -->
     <shape type="rectangle">
         <boolean name="flip_normals" value="true"/>
         <transform name="to_world">
@@ -135,6 +137,8 @@
             <rotate x="1" angle="-$lid_angle"/>
             <translate y="0.105" z="0.015"/>
         </transform>
-        <ref id="black"/>
+        <bsdf type="diffuse">
+            <rgb name="reflectance" value="0.02, 0.02, 0.03"/>
+        </bsdf>
     </shape>
 </scene>

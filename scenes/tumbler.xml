@@ -60,11 +60,11 @@
 
     <emitter type="point">
         <point name="position" x="$light_x" y="$light_y" z="$light_z"/>
-        <spectrum name="intensity" value="$intensity"/>
+        <rgb name="intensity" value="$intensity"/>
     </emitter>
     <emitter type="point">
         <point name="position" x="$light2_x" y="$light2_y" z="$light2_z"/>
-        <spectrum name="intensity" value="$intensity2"/>
+        <rgb name="intensity" value="$intensity2"/>
     </emitter>
     <emitter type="envmap">
         <string name="filename" value="$assets/studio.exr"/>
