@@ -1,12 +1,12 @@
-//! Reading the Python layer's arrays: C-contiguous float64 arrays of the
-//! shapes it promises, checked again here so that a direct caller of the
-//! native module gets an exception, never a crash.
+//! Reading the Python layer's arrays: C-contiguous float64 arrays, their
+//! shapes and values checked here (the Python layer only broadcasts them),
+//! so that any caller gets an exception, never a crash.
 
 use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::PyResult;
 use waveglint::optics::Direction;
 
-use crate::errors::invalid;
+use crate::errors::{invalid, to_py};
 
 /// The rows of an (N, `width`) array as a slice of N·`width` values.
 pub fn rows<'a>(a: &'a PyReadonlyArray2<'_, f64>, width: usize, what: &str) -> PyResult<&'a [f64]> {
@@ -27,22 +27,38 @@ pub fn values<'a>(a: &'a PyReadonlyArray1<'_, f64>, what: &str) -> PyResult<&'a 
         .map_err(|_| invalid(format!("{what} must be C-contiguous")))
 }
 
-/// Unit vectors (x, y, z) with z > 0 as directions.
-pub fn directions(v: &[f64], what: &str) -> PyResult<Vec<Direction>> {
-    v.chunks_exact(3)
+/// Directions from the rows of an (N, 2) array of projections (x, y)
+/// inside the unit disc ([`Direction::from_xy`]) or an (N, 3) array of
+/// vectors with z > 0, normalised.
+pub fn directions(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Direction>> {
+    let width = a.shape()[1];
+    if width != 2 && width != 3 {
+        return Err(invalid(format!(
+            "{what} must have shape (N, 2) or (N, 3), not ({}, {width})",
+            a.shape()[0]
+        )));
+    }
+    rows(a, width, what)?
+        .chunks_exact(width)
         .map(|d| {
+            if !d.iter().all(|v| v.is_finite()) {
+                return Err(invalid(format!("{what} must be finite, not {d:?}")));
+            }
+            if let [x, y] = *d {
+                return Direction::from_xy(x, y).map_err(to_py);
+            }
             let (x, y, z) = (d[0], d[1], d[2]);
             let norm = (x * x + y * y + z * z).sqrt();
-            if !(x.is_finite() && y.is_finite() && z.is_finite()) {
-                Err(invalid(format!(
-                    "{what} must be finite, not ({x}, {y}, {z})"
-                )))
-            } else if (norm - 1.0).abs() > 1e-6 || z <= 0.0 {
-                Err(invalid(format!(
-                    "{what} ({x}, {y}, {z}) is not a unit vector above the surface (z > 0)"
-                )))
+            if z > 0.0 {
+                Ok(Direction {
+                    x: x / norm,
+                    y: y / norm,
+                    z: z / norm,
+                })
             } else {
-                Ok(Direction { x, y, z })
+                Err(invalid(format!(
+                    "{what} ({x}, {y}, {z}) does not point above the surface (z > 0)"
+                )))
             }
         })
         .collect()

@@ -89,7 +89,8 @@ impl PyWaveBrdf {
     }
 
     /// f_r (1/sr) of N queries at K wavelengths, (N, K): x_c (N, 2) in µm,
-    /// unit ω_i and ω_o (N, 3), through `WaveBrdf::eval_batch`.
+    /// ω_i and ω_o as (N, 2) projections or (N, 3) vectors (`arrays::directions`),
+    /// through `WaveBrdf::eval_batch`.
     fn eval<'py>(
         &self,
         py: Python<'py>,
@@ -193,7 +194,7 @@ impl PyWaveBrdf {
         wavelength: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let c = points(rows(&centers, 2, "centers")?);
-        let wo = directions(rows(&outgoing, 3, "outgoing")?, "outgoing")?;
+        let wo = directions(&outgoing, "outgoing")?;
         let u = rows(&u, 4, "u")?;
         if c.len() != wo.len() || u.len() != 4 * c.len() {
             return Err(invalid("centers, outgoing and u must have the same length"));
@@ -318,8 +319,8 @@ fn batch(
     outgoing: &PyReadonlyArray2<'_, f64>,
 ) -> PyResult<Batch> {
     let c = points(rows(centers, 2, "centers")?);
-    let wi = directions(rows(incident, 3, "incident")?, "incident")?;
-    let wo = directions(rows(outgoing, 3, "outgoing")?, "outgoing")?;
+    let wi = directions(incident, "incident")?;
+    let wo = directions(outgoing, "outgoing")?;
     if c.len() != wi.len() || c.len() != wo.len() {
         return Err(invalid(
             "centers, incident and outgoing must have the same number of rows",

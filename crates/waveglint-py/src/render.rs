@@ -9,28 +9,13 @@ use std::sync::{Arc, Mutex};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use waveglint::optics::{BinSpacing, SpectralSampling};
+use waveglint::optics::BinSpacing;
 use waveglint_render::animation::Vary;
 use waveglint_render::parts::{self, Part};
 use waveglint_render::prepared::PreparedScene;
 use waveglint_render::{render_prepared, Image, Layer, RenderSettings, Wavelengths};
 
-use crate::errors::invalid;
-
-/// A render error as the Python exception the library's errors become.
-fn to_py(e: waveglint_render::Error) -> PyErr {
-    use pyo3::exceptions::{PyFileNotFoundError, PyOSError};
-    match e {
-        waveglint_render::Error::Io { ref source, .. }
-            if source.kind() == std::io::ErrorKind::NotFound =>
-        {
-            PyFileNotFoundError::new_err(e.to_string())
-        }
-        waveglint_render::Error::Io { .. } => PyOSError::new_err(e.to_string()),
-        waveglint_render::Error::Physics(lib) => crate::errors::to_py(lib),
-        other => invalid(other.to_string()),
-    }
-}
+use crate::errors::{invalid, render_to_py as to_py};
 
 /// The varied default of `vary` (`NAME=FROM:TO`, as `waveglint animate
 /// --vary`) and its value in each of `frames` frames, as defines.
@@ -110,6 +95,13 @@ impl PyScene {
     #[getter]
     fn frame(&self) -> (u32, u32) {
         (self.scene.film.width, self.scene.film.height)
+    }
+
+    /// Fails, with the library's sentence, unless the frame can be cut into
+    /// `tiles` bands of rows.
+    fn check_tiles(&self, tiles: u32) -> PyResult<()> {
+        let frame = [self.scene.film.width, self.scene.film.height];
+        parts::tile_crop(frame, tiles, 0).map(|_| ()).map_err(to_py)
     }
 
     /// The hash of what decides the scene's pixels.
@@ -214,18 +206,11 @@ fn render_settings(d: Option<&Bound<'_, PyDict>>) -> PyResult<RenderSettings> {
             v.extract().map_err(|e| typed(key, e))
         })
     };
-    let wavelengths = match wavelength {
-        Some(l) => Wavelengths::Single(l),
-        None => {
-            let spacing: BinSpacing = text("spacing", "wavenumber")?
-                .parse()
-                .map_err(crate::errors::to_py)?;
-            let samples = count("samples", Some(8))?.unwrap_or(8) as usize;
-            Wavelengths::Spectral(
-                SpectralSampling::with_spacing(samples, spacing).map_err(crate::errors::to_py)?,
-            )
-        }
-    };
+    let spacing: BinSpacing = text("spacing", "wavenumber")?
+        .parse()
+        .map_err(crate::errors::to_py)?;
+    let samples = count("samples", Some(8))?.unwrap_or(8) as usize;
+    let wavelengths = Wavelengths::from_flags(wavelength, samples, spacing).map_err(to_py)?;
     wavelengths.validate().map_err(to_py)?;
     let seed: u64 = get("seed")
         .map(|v| v.extract().map_err(|e| typed("seed", e)))

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use waveglint::optics::{BinSpacing, SpectralSampling};
+use waveglint::optics::BinSpacing;
 use waveglint_render::parts::{render_key, tile_crop, write_part, Part};
 use waveglint_render::{
     render, Crop, Image, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths,
@@ -115,14 +115,8 @@ impl RenderFlags {
 
     /// The render settings these arguments ask for.
     pub fn settings(&self) -> waveglint_render::Result<RenderSettings> {
-        let wavelengths = match self.wavelength {
-            Some(l) => Wavelengths::Single(l),
-            None => {
-                Wavelengths::Spectral(SpectralSampling::with_spacing(self.samples, self.spacing)?)
-            }
-        };
         Ok(RenderSettings {
-            wavelengths,
+            wavelengths: Wavelengths::from_flags(self.wavelength, self.samples, self.spacing)?,
             optics: self.optics,
             sample_count: self.spp,
             indirect_sample_count: self.spp_indirect,

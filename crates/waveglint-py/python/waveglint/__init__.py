@@ -256,13 +256,10 @@ class WaveBrdf:
         uniform numbers ``u`` (..., 4) in [0, 1) a draw (a kernel by its
         weight, then its Gaussian); zeros where no direction above the
         surface is drawn."""
-        c = _array(center, 2, "center")
-        wo = _directions(outgoing, "outgoing")
-        uu = np.asarray(u, dtype=np.float64)
-        if uu.shape[-1:] != (4,):
-            raise ValueError(f"u must have shape (..., 4), not {uu.shape}")
-        shape = np.broadcast_shapes(c.shape[:-1], wo.shape[:-1], uu.shape[:-1])
-        c, wo, uu = (np.ascontiguousarray(np.broadcast_to(a, shape + a.shape[-1:]).reshape(-1, a.shape[-1])) for a in (c, wo, uu))
+        (c, wo, uu), shape = _broadcast(
+            [_array(center, 2, "center"), _directions(outgoing, "outgoing"), _array(u, 4, "u")],
+            ["center", "outgoing", "u"],
+        )
         return self._native.sample_kernels(c, wo, uu, float(wavelength)).reshape(shape + (3,))
 
     def __repr__(self) -> str:
@@ -372,35 +369,30 @@ def _array(value: Any, width: int, what: str) -> np.ndarray:
 
 
 def _directions(value: Any, what: str) -> np.ndarray:
-    """Unit vectors (..., 3) from (..., 2) projections inside the unit disc or
-    (..., 3) vectors with z > 0 (normalised)."""
+    """Directions (..., 2) (projections) or (..., 3) (vectors); the native
+    module checks and normalises them."""
     a = np.asarray(value, dtype=np.float64)
     if a.shape[-1:] not in ((2,), (3,)):
         raise ValueError(f"{what} must have shape (..., 2) or (..., 3), not {a.shape}")
-    if not np.isfinite(a).all():
-        raise ValueError(f"{what} directions must be finite")
-    if a.shape[-1] == 2:
-        r2 = (a * a).sum(axis=-1)
-        if (r2 >= 1.0).any():
-            x, y = a.reshape(-1, 2)[np.argmax(r2.reshape(-1) >= 1.0)]
-            raise ValueError(f"direction ({x},{y}) lies outside the unit disc; expected x² + y² < 1")
-        return np.concatenate([a, np.sqrt(1.0 - r2)[..., None]], axis=-1)
-    norm = np.sqrt((a * a).sum(axis=-1))
-    if ((a[..., 2] <= 0.0) | (norm == 0.0)).any():
-        raise ValueError(f"{what} directions must point above the surface (z > 0)")
-    return a / norm[..., None]
+    return a
+
+
+def _broadcast(arrays: Sequence[np.ndarray], names: Sequence[str]):
+    """The arrays' batch shapes broadcast to one, each array as C-contiguous
+    rows (N, its last axis), and that shape."""
+    try:
+        shape = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
+    except ValueError:
+        given = ", ".join(f"{n} {a.shape[:-1]}" for n, a in zip(names, arrays))
+        raise ValueError(f"the batch shapes of {given} do not broadcast") from None
+    rows = [np.ascontiguousarray(np.broadcast_to(a, shape + a.shape[-1:]).reshape(-1, a.shape[-1])) for a in arrays]
+    return rows, shape
 
 
 def _batch(center: Any, incident: Any, outgoing: Any):
-    """x_c (N, 2), ω_i and ω_o (N, 3) broadcast to one batch shape, and that shape."""
-    c = _array(center, 2, "center")
-    wi = _directions(incident, "incident")
-    wo = _directions(outgoing, "outgoing")
-    try:
-        shape = np.broadcast_shapes(c.shape[:-1], wi.shape[:-1], wo.shape[:-1])
-    except ValueError:
-        raise ValueError(
-            f"the batch shapes of center {c.shape[:-1]}, incident {wi.shape[:-1]} and outgoing {wo.shape[:-1]} do not broadcast"
-        ) from None
-    flat = [np.ascontiguousarray(np.broadcast_to(a, shape + a.shape[-1:]).reshape(-1, a.shape[-1])) for a in (c, wi, wo)]
-    return flat[0], flat[1], flat[2], shape
+    """x_c (N, 2), ω_i and ω_o (N, 2 or 3) broadcast to one batch shape, and that shape."""
+    (c, wi, wo), shape = _broadcast(
+        [_array(center, 2, "center"), _directions(incident, "incident"), _directions(outgoing, "outgoing")],
+        ["center", "incident", "outgoing"],
+    )
+    return c, wi, wo, shape

@@ -114,9 +114,7 @@ def render(
     # before anything is sent or made.
     _native.check_settings(settings)
     for k in {0, len(keys) - 1}:
-        width, height = _scene(path, keys[k]).frame
-    if not (isinstance(tiles, int) and 1 <= tiles <= height):
-        raise ValueError(f"{tiles!r} tiles: a {width}×{height} frame is cut into 1 to {height} bands of rows")
+        _scene(path, keys[k]).check_tiles(tiles)
     if folder is not None:
         os.makedirs(folder, exist_ok=True)
     for exr, pic in targets:

@@ -135,16 +135,21 @@ def _bsdf_class(mi):
             return _wg.conductor_ior(self.material, wavelengths)
 
         # Lanes as numpy rows -------------------------------------------------
-        def _rows(self, ctx, si, wo, active):
-            wi = _vec(si.wi)  # towards the viewer: waveglint's ω_o
-            w = _vec(wo)  # towards the light: waveglint's ω_i
-            uv = np.stack([_arr(si.uv.x), _arr(si.uv.y)], axis=-1)
-            n = max(len(wi), len(w), len(uv))
-            wi, w, uv = (np.broadcast_to(a, (n,) + a.shape[1:]) for a in (wi, w, uv))
-            ok = np.broadcast_to(_arr(active).astype(bool), (n,)) & (wi[:, 2] > MIN_COSINE) & (w[:, 2] > MIN_COSINE)
+        def _lanes(self, ctx, si, active, *more):
+            """The lanes as numpy rows: which to evaluate, x_c, ω_o (towards
+            the viewer: Mitsuba's si.wi) and the arrays `more`, broadcast to
+            as many rows."""
+            arrays = [_vec(si.wi), np.stack([_arr(si.uv.x), _arr(si.uv.y)], axis=-1), *more]
+            n = max(len(a) for a in arrays)
+            w_o, uv, *rest = (np.broadcast_to(a, (n,) + a.shape[1:]) for a in arrays)
+            ok = np.broadcast_to(_arr(active).astype(bool), (n,)) & (w_o[:, 2] > MIN_COSINE)
             ok &= np.isfinite(uv).all(axis=1) & _wants_glossy(mi, ctx)
-            center = np.mod(uv * self.uv_scale, self.extent)
-            return ok, center, w, wi
+            return ok, np.mod(uv * self.uv_scale, self.extent), w_o, rest
+
+        def _rows(self, ctx, si, wo, active):
+            """`_lanes` with ω_i (towards the light: Mitsuba's wo)."""
+            ok, center, w_o, (w_i,) = self._lanes(ctx, si, active, _vec(wo))
+            return ok & (w_i[:, 2] > MIN_COSINE), center, w_i, w_o
 
         def _fresnel(self, w_i, w_o, ior):
             """F(θ_d) (n, K) times specular_reflectance, by Mitsuba's
@@ -201,15 +206,9 @@ def _bsdf_class(mi):
             return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
 
         def sample(self, ctx, si, sample1, sample2, active=True):
-            w_o = _vec(si.wi)
-            uv = np.stack([_arr(si.uv.x), _arr(si.uv.y)], axis=-1)
-            s1 = _arr(sample1)
             s2 = np.stack([_arr(sample2.x), _arr(sample2.y)], axis=-1)
-            n = max(len(w_o), len(uv), len(s1), len(s2))
-            w_o, uv, s1, s2 = (np.broadcast_to(a, (n,) + a.shape[1:]) for a in (w_o, uv, s1, s2))
-            ok = np.broadcast_to(_arr(active).astype(bool), (n,)) & (w_o[:, 2] > MIN_COSINE) & np.isfinite(uv).all(axis=1)
-            ok &= _wants_glossy(mi, ctx)
-            center = np.mod(uv * self.uv_scale, self.extent)
+            ok, center, w_o, (s1, s2) = self._lanes(ctx, si, active, _arr(sample1), s2)
+            n = len(ok)
             # Split the 1-D number into two for the kernel sampler's four.
             scaled = s1 * 4096.0
             u = np.stack([s1, scaled - np.floor(scaled), s2[:, 0], s2[:, 1]], axis=-1)

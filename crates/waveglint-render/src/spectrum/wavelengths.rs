@@ -29,6 +29,19 @@ impl Default for Wavelengths {
 }
 
 impl Wavelengths {
+    /// The wavelengths the render command's flags ask for: one wavelength
+    /// (`--wavelength`), else `samples` bins spaced as `spacing`.
+    pub fn from_flags(
+        wavelength: Option<f64>,
+        samples: usize,
+        spacing: BinSpacing,
+    ) -> Result<Self> {
+        Ok(match wavelength {
+            Some(l) => Wavelengths::Single(l),
+            None => Wavelengths::Spectral(SpectralSampling::with_spacing(samples, spacing)?),
+        })
+    }
+
     /// The wavelength (µm) whose diffraction blur sets the width of the
     /// Gaussian-only lobe of `wave` and `glint` surfaces in spectral renders
     /// (docs/rendering.md), and the default roughness of `glint`.
