@@ -1,5 +1,13 @@
 //! The ray-tracing acceleration structure: an `obvhs` BVH2 over every
-//! primitive of every shape.
+//! primitive of every shape, or, for a scene of a few primitives, none.
+//!
+//! Rays are intersected in two phases, as in Mitsuba 3: every candidate
+//! primitive gets the cheap [`Shape::preliminary`] test, and only the
+//! nearest hit gets its surface data ([`Shape::surface`]); shadow rays never
+//! do. A scene of at most [`LINEAR_UP_TO`] primitives is traced by testing
+//! them all in f64: on the 5-primitive scene of `waveglint bench --mitsuba`
+//! that is about 8% faster than the BVH (BENCHMARKS.md), and the BVH is its
+//! oracle (the test `linear_scan_equals_the_bvh`).
 //!
 //! `obvhs` works in f32, so its boxes only cull: each primitive's box is
 //! padded by a margin far above f32 rounding at the scene's scale, the f32
@@ -13,18 +21,21 @@ use glam::{DVec3, Vec3A};
 use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, bvh2::Bvh2, ray::RayHit, BvhBuildParams};
 
 use crate::ray::Ray;
-use crate::shape::{Shape, SurfaceHit};
+use crate::shape::{PreliminaryHit, Shape, SurfaceHit};
 
 /// Box padding relative to the scene's largest coordinate: 160 f32 ulps,
 /// far above the f32 error of the traversal's slab tests.
 const PAD: f64 = 1e-5;
+
+/// Scenes of up to this many primitives are traced without a BVH.
+pub const LINEAR_UP_TO: usize = 8;
 
 /// The shapes of a scene and a BVH over their primitives. Immutable once
 /// built, so it is `Sync` and traced from many threads at once.
 #[derive(Clone)]
 pub struct Accel {
     shapes: Vec<Shape>,
-    /// Absent when the scene has no (finite) primitive.
+    /// Absent when the scene has at most [`LINEAR_UP_TO`] (finite) primitives.
     bvh: Option<Bvh2>,
     /// `(shape, primitive)` in BVH order, so leaves index it directly.
     prims: Vec<(u32, u32)>,
@@ -36,10 +47,16 @@ pub struct Accel {
 }
 
 impl Accel {
-    /// Builds the BVH. A scene with no primitives is allowed (every ray
-    /// misses); primitives with non-finite bounds are left out.
+    /// Builds the BVH, if the scene has more than [`LINEAR_UP_TO`]
+    /// primitives. A scene with no primitives is allowed (every ray misses);
+    /// primitives with non-finite bounds are left out.
     #[must_use]
     pub fn new(shapes: Vec<Shape>) -> Self {
+        Self::build(shapes, LINEAR_UP_TO)
+    }
+
+    /// [`Accel::new`] with a BVH only above `linear_up_to` primitives.
+    fn build(shapes: Vec<Shape>, linear_up_to: usize) -> Self {
         let mut bounds = Vec::new();
         let mut ids = Vec::new();
         for (s, shape) in shapes.iter().enumerate() {
@@ -55,11 +72,11 @@ impl Accel {
             (DVec3::INFINITY, DVec3::NEG_INFINITY),
             |(a, b), &(lo, hi)| (a.min(lo), b.max(hi)),
         );
-        if ids.is_empty() {
+        if ids.len() <= linear_up_to {
             return Self {
                 shapes,
                 bvh: None,
-                prims: Vec::new(),
+                prims: ids,
                 lo,
                 hi,
                 pad: 0.0,
@@ -109,37 +126,56 @@ impl Accel {
     /// scene and ray give the same hit.
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let (bvh, fray) = self.f32_ray(ray, t_min, t_max)?;
-        let mut best: Option<SurfaceHit> = None;
+        let mut best: Option<(PreliminaryHit, usize, usize)> = None;
         let mut best_t = t_max;
-        let mut hit = RayHit::none();
-        bvh.ray_traverse(fray.ray, &mut hit, |_, k| {
-            let (s, p) = self.prims[k];
-            let Some(mut h) = self.shapes[s as usize].intersect(p as usize, ray, t_min, best_t)
-            else {
-                return f32::INFINITY;
-            };
-            h.shape = s as usize;
-            best_t = h.t;
-            best = Some(h);
-            fray.extent(h.t)
-        });
-        best
+        let mut test = |(s, p): (u32, u32), t_max: f64| {
+            let (s, p) = (s as usize, p as usize);
+            let h = self.shapes[s].preliminary(p, ray, t_min, t_max)?;
+            best = Some((h, s, p));
+            Some(h.t)
+        };
+        if self.bvh.is_none() {
+            for &prim in &self.prims {
+                if let Some(t) = test(prim, best_t) {
+                    best_t = t;
+                }
+            }
+        } else {
+            let (bvh, fray) = self.f32_ray(ray, t_min, t_max)?;
+            let mut hit = RayHit::none();
+            bvh.ray_traverse(fray.ray, &mut hit, |_, k| {
+                let Some(t) = test(self.prims[k], best_t) else {
+                    return f32::INFINITY;
+                };
+                best_t = t;
+                fray.extent(t)
+            });
+        }
+        // The surface data of the nearest hit only.
+        let (h, s, p) = best?;
+        Some(SurfaceHit {
+            shape: s,
+            ..self.shapes[s].surface(p, &h)
+        })
     }
 
     /// Whether anything is hit with `t_min < t < t_max` (shadow rays).
     #[must_use]
     pub fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let blocks = |(s, p): (u32, u32)| {
+            self.shapes[s as usize]
+                .preliminary(p as usize, ray, t_min, t_max)
+                .is_some()
+        };
+        if self.bvh.is_none() {
+            return self.prims.iter().any(|&prim| blocks(prim));
+        }
         let Some((bvh, fray)) = self.f32_ray(ray, t_min, t_max) else {
             return false;
         };
         let mut found = false;
         bvh.ray_traverse_miss(fray.ray, |_, k| {
-            let (s, p) = self.prims[k];
-            if self.shapes[s as usize]
-                .intersect(p as usize, ray, t_min, t_max)
-                .is_some()
-            {
+            if blocks(self.prims[k]) {
                 found = true;
                 // Below any tmax, so traversal stops here.
                 f32::NEG_INFINITY
@@ -251,4 +287,111 @@ fn to_f32(v: DVec3) -> Vec3A {
 
 fn to_u32(i: usize) -> u32 {
     u32::try_from(i).expect("more than 2³² shapes or primitives")
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{DMat4, DVec3};
+
+    use super::*;
+    use crate::shape::{Cylinder, Disk, Rectangle, Sphere, TriangleMesh};
+
+    /// Every kind of shape, some overlapping, and a mesh of 32 triangles.
+    fn shapes() -> Vec<Shape> {
+        let mut positions = Vec::new();
+        let mut triangles = Vec::new();
+        for j in 0..5 {
+            for i in 0..5 {
+                let (x, y) = (f64::from(i) * 0.5 - 1.0, f64::from(j) * 0.5 - 1.0);
+                positions.push(DVec3::new(x, y, 1.5 + 0.3 * (x * y).sin()));
+            }
+        }
+        for j in 0..4 {
+            for i in 0..4 {
+                let k = j * 5 + i;
+                triangles.push([k, k + 1, k + 6]);
+                triangles.push([k, k + 6, k + 5]);
+            }
+        }
+        vec![
+            Shape::Rectangle(Rectangle::new(DMat4::from_scale(DVec3::splat(3.0)), false)),
+            Shape::Sphere(Sphere::new(
+                DVec3::new(0.5, 0.0, 0.7),
+                0.6,
+                DMat4::IDENTITY,
+                false,
+            )),
+            Shape::Sphere(Sphere::new(
+                DVec3::new(-0.6, 0.2, 0.5),
+                0.5,
+                DMat4::IDENTITY,
+                true,
+            )),
+            Shape::Disk(Disk::new(
+                DMat4::from_translation(DVec3::new(0.0, 1.0, 1.0)) * DMat4::from_rotation_x(0.7),
+                false,
+            )),
+            Shape::Cylinder(Cylinder::new(
+                DVec3::new(1.0, -1.0, 0.0),
+                DVec3::new(1.0, -1.0, 2.0),
+                0.4,
+                DMat4::IDENTITY,
+                false,
+            )),
+            Shape::Mesh(TriangleMesh {
+                positions,
+                triangles,
+                ..Default::default()
+            }),
+        ]
+    }
+
+    /// The linear scan finds exactly the hits and occlusions of the BVH, on
+    /// rays from everywhere in and around the scene with random windows.
+    #[test]
+    fn linear_scan_equals_the_bvh() {
+        let (bvh, linear) = (
+            Accel::build(shapes(), 0),
+            Accel::build(shapes(), usize::MAX),
+        );
+        assert!(bvh.bvh.is_some() && linear.bvh.is_none());
+        let mut z = 1u64;
+        let mut next = || {
+            z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut x = z;
+            x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((x ^ (x >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut hits, mut blocked) = (0, 0);
+        for _ in 0..20_000 {
+            let o = DVec3::new(next(), next(), next()) * 8.0 - 4.0;
+            // Half the rays aimed into the middle of the scene.
+            let d = if next() < 0.5 {
+                DVec3::new(next() * 2.0 - 1.0, next() * 2.0 - 1.0, next() * 2.0) - o
+            } else {
+                DVec3::new(next(), next(), next()) * 2.0 - 1.0
+            };
+            let ray = Ray::new(o, d);
+            let t_min = if next() < 0.5 { 0.0 } else { next() * 3.0 };
+            let t_max = if next() < 0.5 {
+                f64::INFINITY
+            } else {
+                t_min + next() * 6.0
+            };
+            let (a, b) = (
+                bvh.intersect(&ray, t_min, t_max),
+                linear.intersect(&ray, t_min, t_max),
+            );
+            assert_eq!(a, b, "{ray:?} in ({t_min}, {t_max})");
+            hits += usize::from(a.is_some());
+            let occluded = bvh.occluded(&ray, t_min, t_max);
+            assert_eq!(occluded, linear.occluded(&ray, t_min, t_max));
+            assert_eq!(occluded, a.is_some());
+            blocked += usize::from(occluded);
+        }
+        // Both outcomes are well represented.
+        assert!((4_000..16_000).contains(&hits), "{hits} hits");
+        assert_eq!(hits, blocked);
+    }
 }

@@ -3,11 +3,13 @@
 //! metal spheres, path depth 4), this renderer against Mitsuba 3 in the same
 //! run, at the same resolution, samples and depth (issue 14).
 
+use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
-use std::process::Command;
+use std::process::{Child, ChildStdout, Command, Stdio};
 use std::time::Instant;
 
-use waveglint_render::{render_counted, RenderSettings, Scene, Wavelengths};
+use waveglint_render::prepared::PreparedScene;
+use waveglint_render::{render_prepared, RenderSettings, Scene, Wavelengths};
 
 /// The scene: the studio environment and a rectangular area light over a
 /// diffuse floor with a diffuse, a rough (Beckmann) and a rough (GGX) sphere.
@@ -47,58 +49,103 @@ const SCENE: &str = r#"<scene version="3.0.0">
 </scene>
 "#;
 
-/// Times Mitsuba's `mi.render` (after one warm-up render, which compiles the
-/// kernels of the vectorised variants), one line of seconds a run.
+/// Mitsuba's side: loads the scene, renders once to warm up (which compiles
+/// the kernels of the vectorised variants), prints `ready`, then renders
+/// once for each line read and prints its seconds.
 const SCRIPT: &str = r#"
 import sys, time
 import numpy as np
 import mitsuba as mi
-variant, scene_path, spp, runs = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+variant, scene_path, spp = sys.argv[1], sys.argv[2], int(sys.argv[3])
 mi.set_variant(variant)
 scene = mi.load_file(scene_path)
 np.array(mi.render(scene, spp=spp, seed=0))
-for r in range(runs):
+print("ready", flush=True)
+for r, _ in enumerate(sys.stdin):
     t = time.perf_counter()
     np.array(mi.render(scene, spp=spp, seed=r + 1))
-    print(time.perf_counter() - t)
+    print(time.perf_counter() - t, flush=True)
 "#;
 
-/// Mitsuba's median render time for `variant`, or why it could not run.
-fn mitsuba(dir: &Path, variant: &str, spp: u32, runs: u32) -> Result<f64, String> {
-    let script = dir.join("mitsuba_bench.py");
-    std::fs::write(&script, SCRIPT).map_err(|e| e.to_string())?;
-    let mut cmd = Command::new("python3");
-    cmd.arg(&script)
-        .arg(variant)
-        .arg(dir.join("scene.xml"))
-        .arg(spp.to_string())
-        .arg(runs.to_string());
-    // Mitsuba's LLVM variants need an LLVM it does not crash with.
-    if variant.starts_with("llvm") && std::env::var_os("DRJIT_LIBLLVM_PATH").is_none() {
-        let llvm = Path::new("/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1");
-        if llvm.exists() {
-            cmd.env("DRJIT_LIBLLVM_PATH", llvm);
+/// A Mitsuba 3 process that renders the scene on request.
+struct Mitsuba {
+    child: Child,
+    stdout: BufReader<ChildStdout>,
+}
+
+impl Mitsuba {
+    /// Starts `variant` on the scene in `dir` and waits for its warm-up.
+    fn start(dir: &Path, variant: &str, spp: u32) -> Result<Self, String> {
+        let script = dir.join("mitsuba_bench.py");
+        std::fs::write(&script, SCRIPT).map_err(|e| e.to_string())?;
+        let mut cmd = Command::new("python3");
+        cmd.arg(&script)
+            .arg(variant)
+            .arg(dir.join("scene.xml"))
+            .arg(spp.to_string())
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped());
+        // Mitsuba's LLVM variants need an LLVM it does not crash with.
+        if variant.starts_with("llvm") && std::env::var_os("DRJIT_LIBLLVM_PATH").is_none() {
+            let llvm = Path::new("/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1");
+            if llvm.exists() {
+                cmd.env("DRJIT_LIBLLVM_PATH", llvm);
+            }
+        }
+        let mut child = cmd.spawn().map_err(|e| format!("python3: {e}"))?;
+        let stdout = BufReader::new(child.stdout.take().expect("piped"));
+        let mut m = Self { child, stdout };
+        match m.line() {
+            Some(l) if l == "ready" => Ok(m),
+            _ => Err(m.failure()),
         }
     }
-    let out = cmd.output().map_err(|e| format!("python3: {e}"))?;
-    if !out.status.success() {
-        let err = String::from_utf8_lossy(&out.stderr);
-        let last = err
-            .lines()
+
+    fn line(&mut self) -> Option<String> {
+        let mut l = String::new();
+        (self.stdout.read_line(&mut l).ok()? > 0).then(|| l.trim().to_string())
+    }
+
+    /// The last line the process wrote to stderr, once it has ended.
+    fn failure(&mut self) -> String {
+        drop(self.child.stdin.take());
+        let mut err = String::new();
+        if let Some(mut e) = self.child.stderr.take() {
+            let _ = e.read_to_string(&mut err);
+        }
+        let _ = self.child.wait();
+        err.lines()
             .rev()
             .find(|l| !l.trim().is_empty())
-            .unwrap_or("failed");
-        return Err(last.to_string());
+            .unwrap_or("failed")
+            .to_string()
     }
-    let mut t: Vec<f64> = String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter_map(|l| l.trim().parse().ok())
-        .collect();
-    if t.is_empty() {
-        return Err("printed no timings".into());
+
+    /// The seconds of one render.
+    fn render(&mut self) -> Result<f64, String> {
+        let stdin = self.child.stdin.as_mut().expect("piped");
+        if writeln!(stdin).and_then(|()| stdin.flush()).is_err() {
+            return Err(self.failure());
+        }
+        match self.line().and_then(|l| l.parse().ok()) {
+            Some(t) => Ok(t),
+            None => Err(self.failure()),
+        }
     }
+}
+
+impl Drop for Mitsuba {
+    fn drop(&mut self) {
+        drop(self.child.stdin.take());
+        let _ = self.child.wait();
+    }
+}
+
+fn median(t: &[f64]) -> f64 {
+    let mut t = t.to_vec();
     t.sort_by(f64::total_cmp);
-    Ok(t[t.len() / 2])
+    t[t.len() / 2]
 }
 
 pub fn run(runs: u32) -> Result<(), Box<dyn std::error::Error>> {
@@ -107,6 +154,12 @@ pub fn run(runs: u32) -> Result<(), Box<dyn std::error::Error>> {
     let result = compare(&dir, runs);
     let _ = std::fs::remove_dir_all(&dir);
     result
+}
+
+/// One timed renderer: ours at some wavelengths, or a Mitsuba process.
+enum Contender {
+    Ours(RenderSettings),
+    Mitsuba(Mitsuba),
 }
 
 fn compare(dir: &Path, runs: u32) -> Result<(), Box<dyn std::error::Error>> {
@@ -118,47 +171,82 @@ fn compare(dir: &Path, runs: u32) -> Result<(), Box<dyn std::error::Error>> {
     let (w, h) = (scene.film.width, scene.film.height);
     let samples = u64::from(w) * u64::from(h) * u64::from(spp);
     println!(
-        "path tracing, standard plugins only (studio envmap + area light, diffuse and rough metal, path max_depth 4): {w}×{h}, {spp} spp = {samples} samples; median of {runs} runs, {} threads",
+        "path tracing, standard plugins only (studio envmap + area light, diffuse and rough metal, path max_depth 4): {w}×{h}, {spp} spp = {samples} samples; {runs} rounds, each renderer once a round in turn; {} threads",
         rayon::current_num_threads()
     );
-    let mut rays_per_sample = 0.0;
-    for (label, wavelengths) in [
-        (
-            "waveglint, spectral (8 wavelengths)",
-            Wavelengths::default(),
-        ),
-        ("waveglint, one wavelength", Wavelengths::Single(0.55)),
-    ] {
-        let settings = RenderSettings {
+    let ours = |wavelengths| {
+        Contender::Ours(RenderSettings {
             wavelengths,
             ..RenderSettings::default()
-        };
-        let mut t = Vec::new();
-        let mut rays = 0;
-        for _ in 0..runs {
-            let start = Instant::now();
-            let (_, stats) = render_counted(&scene, settings.clone(), None, &|_| {})?;
-            t.push(start.elapsed().as_secs_f64());
-            rays = stats.rays;
+        })
+    };
+    let mut contenders = vec![
+        (
+            "waveglint, spectral (8 wavelengths)".to_string(),
+            ours(Wavelengths::default()),
+        ),
+        (
+            "waveglint, one wavelength".to_string(),
+            ours(Wavelengths::Single(0.55)),
+        ),
+    ];
+    for variant in ["scalar_rgb", "llvm_ad_rgb"] {
+        let label = format!("Mitsuba 3 {variant}");
+        match Mitsuba::start(dir, variant, spp) {
+            Ok(m) => contenders.push((label, Contender::Mitsuba(m))),
+            Err(e) => println!("  {label:<38} unavailable: {e}"),
         }
-        t.sort_by(f64::total_cmp);
-        let secs = t[t.len() / 2];
-        rays_per_sample = rays as f64 / samples as f64;
+    }
+    // Rounds, so that a busy moment of a shared machine falls on every
+    // renderer alike; the ratios are taken within each round. Mitsuba's
+    // times leave out its scene loading, which builds its environment map's
+    // sampling tables, so ours leave out the preparation for the render's
+    // wavelengths, which builds ours (its median is printed).
+    let mut times = vec![Vec::new(); contenders.len()];
+    let (mut prepare, mut rays) = (Vec::new(), 0);
+    for _ in 0..runs {
+        for (k, (_, c)) in contenders.iter_mut().enumerate() {
+            let secs = match c {
+                Contender::Ours(settings) => {
+                    let start = Instant::now();
+                    let ps = PreparedScene::new(&scene, settings)?;
+                    prepare.push(start.elapsed().as_secs_f64());
+                    let start = Instant::now();
+                    let (_, stats) = render_prepared(&ps, settings, None, &|_| {})?;
+                    rays = stats.rays;
+                    start.elapsed().as_secs_f64()
+                }
+                Contender::Mitsuba(m) => m.render()?,
+            };
+            times[k].push(secs);
+        }
+    }
+    let rays_per_sample = rays as f64 / samples as f64;
+    let scalar = contenders
+        .iter()
+        .position(|(l, _)| l.ends_with("scalar_rgb"));
+    for (k, (label, c)) in contenders.iter().enumerate() {
+        let secs = median(&times[k]);
+        let speed = match scalar {
+            Some(j) if j != k => {
+                let ratios: Vec<f64> = times[j].iter().zip(&times[k]).map(|(a, b)| a / b).collect();
+                format!("   {:5.2}× scalar_rgb", median(&ratios))
+            }
+            _ => String::new(),
+        };
+        let rays = match c {
+            Contender::Ours(_) => format!("{rays_per_sample:.2} rays a sample, counted"),
+            Contender::Mitsuba(_) => "the same algorithm: waveglint's rays a sample".to_string(),
+        };
         println!(
-            "  {label:<38} {secs:7.2} s   {:6.2} M samples/s   {:6.2} M rays/s ({rays_per_sample:.2} rays a sample, counted)",
+            "  {label:<38} {secs:7.2} s   {:6.2} M samples/s   {:6.2} M rays/s{speed}   ({rays})",
             samples as f64 / secs / 1e6,
-            rays as f64 / secs / 1e6
+            samples as f64 * rays_per_sample / secs / 1e6
         );
     }
-    for variant in ["scalar_rgb", "llvm_ad_rgb"] {
-        match mitsuba(dir, variant, spp, runs) {
-            Ok(secs) => println!(
-                "  Mitsuba 3 {variant:<28} {secs:7.2} s   {:6.2} M samples/s   {:6.2} M rays/s (same algorithm: waveglint's rays a sample)",
-                samples as f64 / secs / 1e6,
-                samples as f64 * rays_per_sample / secs / 1e6
-            ),
-            Err(e) => println!("  Mitsuba 3 {variant:<28} unavailable: {e}"),
-        }
-    }
+    println!(
+        "  (medians; our preparation for the render's wavelengths, left out above: {:.3} s)",
+        median(&prepare)
+    );
     Ok(())
 }

@@ -57,8 +57,9 @@ impl Cylinder {
         (c0.min(c1) - e, c0.max(c1) + e)
     }
 
-    /// Nearest hit in `(t_min, t_max)`, from outside or inside the tube.
-    pub(super) fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+    /// `(t, object-space point)` of the nearest hit in `(t_min, t_max)`,
+    /// from outside or inside the tube.
+    pub(super) fn preliminary(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, [f64; 3])> {
         let r = self.to_world.ray_to_object(ray);
         let (o, d) = (r.o.truncate(), r.d.truncate());
         let a = d.length_squared();
@@ -73,6 +74,12 @@ impl Cylinder {
             .filter(|&t| t > t_min && t < t_max)
             .map(|t| (t, r.at(t)))
             .find(|(_, p)| (0.0..=1.0).contains(&p.z))?;
+        Some((t, local.to_array()))
+    }
+
+    /// The surface data of a hit that [`Self::preliminary`] found.
+    pub(super) fn surface(&self, t: f64, local: [f64; 3]) -> SurfaceHit {
+        let local = DVec3::from_array(local);
         // Re-project onto the tube to remove the residual of the solve.
         let radial = local.truncate().normalize();
         let local = radial.extend(local.z);
@@ -81,7 +88,7 @@ impl Cylinder {
         if self.flip_normals {
             n = -n;
         }
-        Some(SurfaceHit {
+        SurfaceHit {
             t,
             p: self.to_world.point(local),
             ng: n,
@@ -92,7 +99,7 @@ impl Cylinder {
                 .vector(DVec3::new(-local.y, local.x, 0.0) * TAU),
             dpdv: self.to_world.vector(DVec3::Z),
             shape: 0,
-        })
+        }
     }
 
     /// Whether uniform (φ, z) is uniform in area: the tube's cross-section is

@@ -36,8 +36,8 @@ impl Disk {
         (c - e, c + e)
     }
 
-    /// Nearest hit in `(t_min, t_max)`.
-    pub(super) fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+    /// `(t, object-space point)` of the hit in `(t_min, t_max)`.
+    pub(super) fn preliminary(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, [f64; 3])> {
         let r = self.to_world.ray_to_object(ray);
         // Parallel rays give t = ±∞ or NaN: a miss.
         let t = -r.o.z / r.d.z;
@@ -50,14 +50,19 @@ impl Disk {
         if r2 > 1.0 || r2.is_nan() {
             return None;
         }
-        let radius = r2.sqrt();
+        Some((t, [x, y, 0.0]))
+    }
+
+    /// The surface data of a hit that [`Self::preliminary`] found.
+    pub(super) fn surface(&self, t: f64, [x, y, _]: [f64; 3]) -> SurfaceHit {
+        let radius = (x * x + y * y).sqrt();
         let phi = wrapped_phi(y, x);
         let (sin_phi, cos_phi) = phi.sin_cos();
         let mut n = self.to_world.normal(DVec3::Z);
         if self.flip_normals {
             n = -n;
         }
-        Some(SurfaceHit {
+        SurfaceHit {
             t,
             p: self.to_world.point(DVec3::new(x, y, 0.0)),
             ng: n,
@@ -67,7 +72,7 @@ impl Disk {
             dpdu: self.to_world.vector(DVec3::new(cos_phi, sin_phi, 0.0)),
             dpdv: self.to_world.vector(DVec3::new(-y, x, 0.0) * TAU),
             shape: 0,
-        })
+        }
     }
 
     /// π times the area scale of the affine map in the disk's plane.

@@ -48,6 +48,19 @@ pub struct SurfaceHit {
     pub shape: usize,
 }
 
+/// A ray's hit found by the first, cheap phase of intersection (Mitsuba 3's
+/// `PreliminaryIntersection`): the ray parameter and what the shape needs to
+/// build the [`SurfaceHit`] later, which is done once, for the nearest hit
+/// only (shadow rays and farther candidates never need it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreliminaryHit {
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// Shape-specific: the object-space point for analytic shapes, the
+    /// barycentric coordinates (b0, b1, b2) for a triangle.
+    local: [f64; 3],
+}
+
 /// A surface in the scene.
 #[derive(Clone, Debug)]
 pub enum Shape {
@@ -87,15 +100,44 @@ impl Shape {
     }
 
     /// Nearest hit of primitive `i` with `t_min < t < t_max`; the hit's
-    /// `shape` field is left 0.
+    /// `shape` field is left 0. The same as [`Shape::preliminary`] followed
+    /// by [`Shape::surface`].
     #[must_use]
     pub fn intersect(&self, i: usize, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+        Some(self.surface(i, &self.preliminary(i, ray, t_min, t_max)?))
+    }
+
+    /// The first phase of [`Shape::intersect`]: whether and where primitive
+    /// `i` is hit, without the surface data.
+    #[must_use]
+    pub fn preliminary(
+        &self,
+        i: usize,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<PreliminaryHit> {
+        let (t, local) = match self {
+            Shape::Rectangle(s) => s.preliminary(ray, t_min, t_max),
+            Shape::Disk(s) => s.preliminary(ray, t_min, t_max),
+            Shape::Sphere(s) => s.preliminary(ray, t_min, t_max),
+            Shape::Cylinder(s) => s.preliminary(ray, t_min, t_max),
+            Shape::Mesh(m) => m.preliminary(i, ray, t_min, t_max),
+        }?;
+        Some(PreliminaryHit { t, local })
+    }
+
+    /// The second phase: the surface data of a hit that
+    /// [`Shape::preliminary`] found for the same primitive.
+    #[must_use]
+    pub fn surface(&self, i: usize, hit: &PreliminaryHit) -> SurfaceHit {
+        let (t, l) = (hit.t, hit.local);
         match self {
-            Shape::Rectangle(s) => s.intersect(ray, t_min, t_max),
-            Shape::Disk(s) => s.intersect(ray, t_min, t_max),
-            Shape::Sphere(s) => s.intersect(ray, t_min, t_max),
-            Shape::Cylinder(s) => s.intersect(ray, t_min, t_max),
-            Shape::Mesh(m) => m.intersect_triangle(i, ray, t_min, t_max),
+            Shape::Rectangle(s) => s.surface(t, l),
+            Shape::Disk(s) => s.surface(t, l),
+            Shape::Sphere(s) => s.surface(t, l),
+            Shape::Cylinder(s) => s.surface(t, l),
+            Shape::Mesh(m) => m.surface(i, t, l),
         }
     }
 

@@ -37,7 +37,8 @@ impl Rectangle {
         (lo, hi)
     }
 
-    pub(super) fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+    /// `(t, object-space point)` of the hit in `(t_min, t_max)`.
+    pub(super) fn preliminary(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, [f64; 3])> {
         let r = self.to_world.ray_to_object(ray);
         // A ray parallel to the plane (d.z = 0) gives t = ±∞ or NaN: a miss.
         let t = -r.o.z / r.d.z;
@@ -50,11 +51,16 @@ impl Rectangle {
         if !(x.abs() <= 1.0 && y.abs() <= 1.0) {
             return None;
         }
+        Some((t, [x, y, 0.0]))
+    }
+
+    /// The surface data of a hit that [`Self::preliminary`] found.
+    pub(super) fn surface(&self, t: f64, [x, y, _]: [f64; 3]) -> SurfaceHit {
         let mut n = self.to_world.normal(DVec3::Z);
         if self.flip_normals {
             n = -n;
         }
-        Some(SurfaceHit {
+        SurfaceHit {
             t,
             p: self.to_world.point(DVec3::new(x, y, 0.0)),
             ng: n,
@@ -63,7 +69,7 @@ impl Rectangle {
             dpdu: self.to_world.vector(DVec3::new(2.0, 0.0, 0.0)),
             dpdv: self.to_world.vector(DVec3::new(0.0, 2.0, 0.0)),
             shape: 0,
-        })
+        }
     }
 
     /// A point uniform in area and its normal (an affine map keeps the

@@ -43,8 +43,9 @@ impl Sphere {
         (c - e, c + e)
     }
 
-    /// Nearest hit in `(t_min, t_max)`; from inside, the far side is hit.
-    pub(super) fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+    /// `(t, object-space point)` of the nearest hit in `(t_min, t_max)`;
+    /// from inside, the far side is hit.
+    pub(super) fn preliminary(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, [f64; 3])> {
         let r = self.to_world.ray_to_object(ray);
         let a = r.d.length_squared();
         let b = r.o.dot(r.d);
@@ -56,8 +57,13 @@ impl Sphere {
         let t = quadratic_roots(a, b, c, disc)?
             .into_iter()
             .find(|&t| t > t_min && t < t_max)?;
+        Some((t, r.at(t).to_array()))
+    }
+
+    /// The surface data of a hit that [`Self::preliminary`] found.
+    pub(super) fn surface(&self, t: f64, local: [f64; 3]) -> SurfaceHit {
         // Re-project onto the sphere to remove the residual of the solve.
-        let local = r.at(t).normalize();
+        let local = DVec3::from_array(local).normalize();
         let phi = wrapped_phi(local.y, local.x);
         let theta = local.z.clamp(-1.0, 1.0).acos();
         let (sin_phi, cos_phi) = phi.sin_cos();
@@ -66,7 +72,7 @@ impl Sphere {
         if self.flip_normals {
             n = -n;
         }
-        Some(SurfaceHit {
+        SurfaceHit {
             t,
             p: self.to_world.point(local),
             ng: n,
@@ -81,7 +87,7 @@ impl Sphere {
                 .to_world
                 .vector(DVec3::new(local.z * cos_phi, local.z * sin_phi, -rd) * PI),
             shape: 0,
-        })
+        }
     }
 
     /// Centre and radius in world space when `to_world` is a similarity (so

@@ -90,21 +90,29 @@ impl TriangleMesh {
             .sum()
     }
 
-    /// Hit of triangle `i` in `(t_min, t_max)`.
-    pub(super) fn intersect_triangle(
+    /// `(t, barycentrics)` of the hit of triangle `i` in `(t_min, t_max)`;
+    /// a degenerate triangle (no normal) is never hit.
+    pub(super) fn preliminary(
         &self,
         i: usize,
         ray: &Ray,
         t_min: f64,
         t_max: f64,
-    ) -> Option<SurfaceHit> {
+    ) -> Option<(f64, [f64; 3])> {
         let [p0, p1, p2] = self.vertices(i);
-        let (t, [b0, b1, b2]) = watertight(ray, p0, p1, p2)?;
+        let (t, b) = watertight(ray, p0, p1, p2)?;
         if !(t > t_min && t < t_max) {
             return None;
         }
+        (p1 - p0).cross(p2 - p0).try_normalize()?;
+        Some((t, b))
+    }
+
+    /// The surface data of a hit that [`Self::preliminary`] found.
+    pub(super) fn surface(&self, i: usize, t: f64, [b0, b1, b2]: [f64; 3]) -> SurfaceHit {
+        let [p0, p1, p2] = self.vertices(i);
         let (e1, e2) = (p1 - p0, p2 - p0);
-        let mut ng = e1.cross(e2).try_normalize()?;
+        let mut ng = e1.cross(e2).normalize();
         if self.flip_normals {
             ng = -ng;
         }
@@ -139,7 +147,7 @@ impl TriangleMesh {
                 (b0 * n0 + b1 * n1 + b2 * n2).try_normalize()
             })
             .map_or(ng, |n| if n.dot(ng) < 0.0 { -n } else { n });
-        Some(SurfaceHit {
+        SurfaceHit {
             t,
             // Barycentric interpolation is more accurate than o + t d.
             p: b0 * p0 + b1 * p1 + b2 * p2,
@@ -149,7 +157,7 @@ impl TriangleMesh {
             dpdu,
             dpdv,
             shape: 0,
-        })
+        }
     }
 }
 
