@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use clap::Args;
 use waveglint::geometric::GeometricSettings;
 use waveglint::optics::{BinSpacing, Direction, Model, SpectralSampling};
+use waveglint::wave::accuracy::{self, Roughness};
 use waveglint::wave::{GaborKernel, Optics, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
@@ -128,6 +129,40 @@ pub fn count(
         _ => Err(format!(
             "'{s}' is not {what}; expected a whole number from {lo} to {hi}"
         )),
+    }
+}
+
+/// `--subdivide`: n×n kernels a texel, or as many as `--accuracy` needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Subdivide {
+    Fixed(usize),
+    Auto,
+}
+
+/// `auto`, or a kernel count from 1 to [`accuracy::MAX_SUBDIVISION`].
+pub fn subdivide(s: &str) -> Result<Subdivide, String> {
+    if s.trim() == "auto" {
+        return Ok(Subdivide::Auto);
+    }
+    let max = accuracy::MAX_SUBDIVISION as u32;
+    match s.trim().parse::<u32>() {
+        Ok(v) if (1..=max).contains(&v) => Ok(Subdivide::Fixed(v as usize)),
+        _ => Err(format!(
+            "'{s}' is not a kernel count; expected auto or a whole number from 1 to {max}"
+        )),
+    }
+}
+
+/// A target of [`accuracy::plan`] in per cent.
+pub fn percent(s: &str) -> Result<f64, String> {
+    let (lo, hi) = (
+        100.0 * accuracy::TARGETS.start(),
+        100.0 * accuracy::TARGETS.end(),
+    );
+    match s.trim().parse::<f64>() {
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("{v}% is not an accuracy from {lo}% to {hi}%")),
+        Err(_) => Err(format!("'{s}' is not a number")),
     }
 }
 
@@ -313,9 +348,12 @@ pub struct BrdfArgs {
     /// Gabor kernel: linear (the paper's: each kernel a tilted plane) or curvature (each kernel also keeps its texel's Hessian: about 10× more accurate on rough surfaces, same kernel count)
     #[arg(long, default_value_t = GaborKernel::default(), value_parser = kernel)]
     pub kernel: GaborKernel,
-    /// Gabor kernels per texel side, on the bicubic interpolant (paper Fig. 7): 2 is 4× the cost, more accurate on rough surfaces
-    #[arg(long, default_value_t = 1, value_parser = count(1, 16, "a kernel count"))]
-    pub subdivide: u32,
+    /// Gabor kernels per texel side, on the bicubic interpolant (paper Fig. 7): 2 is 4× the cost, more accurate on rough surfaces; auto: the fewest that --accuracy predicts enough (printed), with a wider position cut where the paper's 3σ_c is not
+    #[arg(long, value_name = "N|auto", default_value = "1", value_parser = subdivide)]
+    pub subdivide: Subdivide,
+    /// With --subdivide auto: the largest relative L2 error against the FFT ground truth, in per cent (0.5 to 50)
+    #[arg(long, value_name = "PERCENT", default_value_t = 1.0, value_parser = percent)]
+    pub accuracy: f64,
     /// Evaluate K wavelengths over 0.36–0.83 µm (one a bin, see --spacing) instead of --wavelength
     #[arg(long, conflicts_with = "wavelength")]
     pub spectral: bool,
@@ -328,9 +366,43 @@ pub struct BrdfArgs {
 }
 
 impl BrdfArgs {
-    /// The BRDF of `hf` with these settings.
+    /// The BRDF of `hf` with these settings; with `--subdivide auto`, the
+    /// kernels and position cut of [`accuracy::plan`], which it prints.
     pub fn brdf<'a>(&self, hf: &'a Heightfield) -> waveglint::Result<WaveBrdf<'a>> {
-        WaveBrdf::subdivided(hf, self.settings(), self.subdivide as usize)
+        let n = match self.subdivide {
+            Subdivide::Fixed(n) => n,
+            Subdivide::Auto => {
+                let lambda_min = self.sampling().map_or(self.wavelength, |s| {
+                    s.wavelengths()
+                        .iter()
+                        .copied()
+                        .fold(f64::INFINITY, f64::min)
+                });
+                let settings = self.settings();
+                let p = accuracy::plan(
+                    &Roughness::of(hf),
+                    &settings,
+                    lambda_min,
+                    self.accuracy / 100.0,
+                )?;
+                eprintln!(
+                    "--subdivide auto: {n}×{n} {kernel} kernels a texel, position cut {cut}σ_c; predicted {total:.2}% from the FFT ground truth at λ ≥ {lambda_min:.3} µm (kernels {k:.2}%, cut {c:.2}%; target {target}%)",
+                    n = p.subdivide,
+                    kernel = settings.kernel,
+                    cut = p.position_cut,
+                    total = 100.0 * p.predicted.total,
+                    k = 100.0 * p.predicted.kernels,
+                    c = 100.0 * p.predicted.cut,
+                    target = self.accuracy,
+                );
+                let settings = WaveSettings {
+                    position_cut: p.position_cut,
+                    ..settings
+                };
+                return WaveBrdf::subdivided(hf, settings, p.subdivide);
+            }
+        };
+        WaveBrdf::subdivided(hf, self.settings(), n)
     }
 
     /// A note on stderr when the one wavelength asked for lies outside the
@@ -392,6 +464,7 @@ impl BrdfArgs {
             model: self.model,
             coherence: self.coherence,
             kernel: self.kernel,
+            ..WaveSettings::default()
         }
     }
 

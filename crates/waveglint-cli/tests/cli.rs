@@ -985,6 +985,90 @@ fn curvature_kernels_through_the_cli() {
     fails(&bad, 2, "unknown kernel", None);
 }
 
+/// `--subdivide auto` prints its plan (kernels, cut, prediction) and gives
+/// the BRDF of that plan: the same value as asking for it by hand; a target
+/// out of range is a usage error.
+#[test]
+fn automatic_subdivision_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let hf = surface(dir.path());
+    let eval = |extra: &[&str]| {
+        let mut args = vec![
+            "eval",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0.2,0.1",
+            "--outgoing=-0.2,-0.1",
+        ];
+        args.extend(extra);
+        waveglint(&args)
+    };
+    let o = eval(&["--subdivide", "auto", "--accuracy", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("--subdivide auto: "))
+        .expect(&err);
+    // "--subdivide auto: N×N linear kernels a texel, position cut Cσ_c; predicted …"
+    let n: String = line["--subdivide auto: ".len()..]
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    let cut = line
+        .split("position cut ")
+        .nth(1)
+        .unwrap()
+        .split('σ')
+        .next()
+        .unwrap();
+    assert!(
+        line.contains("predicted") && line.contains("target 3%"),
+        "{line}"
+    );
+    let auto: f64 = stdout(&o).trim().parse().unwrap();
+    // At 3% this smooth surface keeps the paper's cut, so asking for that
+    // subdivision by hand gives the same value.
+    assert_eq!(cut, "3", "{line}");
+    let by_hand = eval(&["--subdivide", &n]);
+    let by_hand: f64 = stdout(&by_hand).trim().parse().unwrap();
+    assert_eq!(auto, by_hand, "{line}");
+    // At 1% the cut widens, and the value moves with it.
+    let o = eval(&["--subdivide", "auto"]);
+    let line = stderr(&o);
+    assert!(
+        line.contains("position cut 3.") && line.contains("target 1%"),
+        "{line}"
+    );
+    let base = [
+        "eval",
+        "--heightfield",
+        &hf,
+        "--incident",
+        "0,0",
+        "--outgoing",
+        "0,0",
+    ];
+    for (extra, code, needle) in [
+        (
+            ["--subdivide", "0"],
+            2,
+            "expected auto or a whole number from 1 to 16",
+        ),
+        (["--subdivide", "sometimes"], 2, "not a kernel count"),
+        (
+            ["--accuracy", "0.1"],
+            2,
+            "is not an accuracy from 0.5% to 50%",
+        ),
+    ] {
+        let mut args = base.to_vec();
+        args.extend(extra);
+        fails(&args, code, needle, None);
+    }
+}
+
 /// `bench --scene NAME` measures Table 1 for one of the paper's other
 /// scenes (here at a tiny size) and names the scaling it applies; an
 /// unknown scene is a usage error.

@@ -45,6 +45,7 @@ impl PyWaveBrdf {
             model: model.parse::<Model>().map_err(to_py)?,
             coherence,
             kernel: kernel.parse::<GaborKernel>().map_err(to_py)?,
+            ..WaveSettings::default()
         };
         if !(1..=MAX_SUBDIVIDE).contains(&subdivide) {
             return Err(invalid(format!(

@@ -16,6 +16,7 @@ fn settings(model: Model, kernel: GaborKernel, coherence: f64) -> WaveSettings {
         model,
         coherence,
         kernel,
+        ..WaveSettings::default()
     }
 }
 

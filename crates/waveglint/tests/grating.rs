@@ -60,6 +60,7 @@ fn grating_orders_follow_the_grating_equation_and_bessel_strengths() {
                 model: Model::Rohs,
                 coherence: sigma_c,
                 kernel,
+                ..WaveSettings::default()
             },
         )
         .unwrap();

@@ -46,6 +46,7 @@ fn reciprocal_models_are_reciprocal() {
                 model,
                 coherence: 10.0,
                 kernel,
+                ..WaveSettings::default()
             },
         )
         .unwrap();

@@ -120,6 +120,7 @@ impl Builder {
                     model,
                     coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
                     kernel,
+                    ..WaveSettings::default()
                 };
                 let subdivide = e.integer_or("subdivide", 1)?;
                 if !(1..=8).contains(&subdivide) {

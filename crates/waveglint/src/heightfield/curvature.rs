@@ -80,6 +80,39 @@ impl Heightfield {
             (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1)) * 0.25 * inv_l2,
         ]
     }
+
+    /// The rms over the texels of the Frobenius norms of the Hessian and of
+    /// the third-derivative tensor, `(‖H″‖, ‖H‴‖)` in 1/µm and 1/µm²: what
+    /// a Gabor kernel's expansion leaves out (`wave::accuracy`). The third
+    /// derivatives are central differences of the second ones (`∂x H″xx`,
+    /// `∂y H″xx`, `∂x H″yy`, `∂y H″yy`); the norm counts each mixed one three
+    /// times, as the symmetric tensor holds it.
+    #[must_use]
+    pub fn curvature_rms(&self) -> (f64, f64) {
+        use rayon::prelude::*;
+        let (w, h) = (self.width() as isize, self.height() as isize);
+        let inv_2l = 0.5 / self.texel();
+        let (s2, s3) = (0..h)
+            .into_par_iter()
+            .map(|r| {
+                let (mut s2, mut s3) = (0.0, 0.0);
+                for c in 0..w {
+                    let [xx, yy, xy] = self.hessian(r, c);
+                    s2 += xx * xx + yy * yy + 2.0 * xy * xy;
+                    let (e, west) = (self.hessian(r, c + 1), self.hessian(r, c - 1));
+                    let (n, s) = (self.hessian(r + 1, c), self.hessian(r - 1, c));
+                    let xxx = (e[0] - west[0]) * inv_2l;
+                    let xxy = (n[0] - s[0]) * inv_2l;
+                    let xyy = (e[1] - west[1]) * inv_2l;
+                    let yyy = (n[1] - s[1]) * inv_2l;
+                    s3 += xxx * xxx + yyy * yyy + 3.0 * (xxy * xxy + xyy * xyy);
+                }
+                (s2, s3)
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let n = (w * h) as f64;
+        ((s2 / n).sqrt(), (s3 / n).sqrt())
+    }
 }
 
 #[cfg(test)]
@@ -111,6 +144,47 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// On a smooth surface (a cubic times a wide Gaussian, so the wrap adds
+    /// nothing) the rms norms match the derivatives of the function itself,
+    /// taken by differences at a tenth of a texel.
+    #[test]
+    fn curvature_rms_follows_the_surface_derivatives() {
+        let f = |x: f64, y: f64| {
+            let (u, v) = (x - 64.0, y - 64.0);
+            (-(u * u + v * v) / 200.0).exp() * (1e-4 * u * u * u - 2e-4 * u * u * v)
+        };
+        let hf = Heightfield::from_fn(128, 128, 1.0, f).unwrap();
+        let (h2, h3) = hf.curvature_rms();
+        let e = 0.1;
+        let second = |x: f64, y: f64| {
+            let g = |dx: f64, dy: f64| f(x + dx, y + dy);
+            [
+                (g(e, 0.0) - 2.0 * g(0.0, 0.0) + g(-e, 0.0)) / (e * e),
+                (g(0.0, e) - 2.0 * g(0.0, 0.0) + g(0.0, -e)) / (e * e),
+                (g(e, e) - g(e, -e) - g(-e, e) + g(-e, -e)) / (4.0 * e * e),
+            ]
+        };
+        let (mut s2, mut s3) = (0.0, 0.0);
+        for r in 0..128 {
+            for c in 0..128 {
+                let (x, y) = (c as f64 + 0.5, r as f64 + 0.5);
+                let m = second(x, y);
+                s2 += m[0] * m[0] + m[1] * m[1] + 2.0 * m[2] * m[2];
+                let (px, mx) = (second(x + e, y), second(x - e, y));
+                let (py, my) = (second(x, y + e), second(x, y - e));
+                let d = |a: f64, b: f64| (a - b) / (2.0 * e);
+                let (xxx, xxy) = (d(px[0], mx[0]), d(py[0], my[0]));
+                let (xyy, yyy) = (d(px[1], mx[1]), d(py[1], my[1]));
+                s3 += xxx * xxx + yyy * yyy + 3.0 * (xxy * xxy + xyy * xyy);
+            }
+        }
+        let n = 128.0 * 128.0;
+        let (e2, e3) = ((s2 / n).sqrt(), (s3 / n).sqrt());
+        // Texel differences of a smooth surface: close, not exact.
+        assert!((h2 / e2 - 1.0).abs() < 0.02, "{h2} vs {e2}");
+        assert!((h3 / e3 - 1.0).abs() < 0.04, "{h3} vs {e3}");
     }
 
     /// The spectral radius is the larger eigenvalue magnitude, checked on a

@@ -15,6 +15,7 @@
 //! pruning in `slope_box.rs`, the hierarchy in `hierarchy.rs`, one kernel's
 //! f64 term in `gabor.rs` and the order of a batch in `batch.rs`.
 
+pub mod accuracy;
 mod batch;
 mod brute;
 mod fft;
@@ -30,7 +31,7 @@ mod slope_box;
 pub use hierarchy::{Hierarchy, BLOCK};
 pub use kernel::GaborKernel;
 pub use kernel_lobe::KernelLobe;
-pub use query::{Query, WaveSettings, CUT_SIGMAS};
+pub use query::{Query, WaveSettings, CUT_SIGMAS, POSITION_CUTS};
 
 use std::fmt;
 use std::str::FromStr;

@@ -8,9 +8,12 @@ use crate::error::{Error, Result};
 use crate::optics::{Direction, Model};
 
 /// Gaussians are cut at this many standard deviations, in position (the
-/// coherence kernel) and in direction (each Gabor kernel's transform), as in
-/// the paper (§5).
+/// coherence kernel, unless [`WaveSettings::position_cut`] says otherwise)
+/// and in direction (each Gabor kernel's transform), as in the paper (§5).
 pub const CUT_SIGMAS: f64 = 3.0;
+
+/// The range [`WaveSettings::position_cut`] may take, in σ_c.
+pub const POSITION_CUTS: std::ops::RangeInclusive<f64> = 2.0..=6.0;
 
 /// What the BRDF of one coherence area depends on besides the query itself.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,6 +24,11 @@ pub struct WaveSettings {
     pub coherence: f64,
     /// The expansion of the height each Gabor kernel keeps.
     pub kernel: GaborKernel,
+    /// Kernels farther than this many σ_c from x_c are left out: the paper's
+    /// [`CUT_SIGMAS`] = 3, which costs about e^{−c²/2} = 1.1% relative L2
+    /// against the uncut sum (docs/physics.md, "Accuracy"); a larger cut for
+    /// a tighter `--accuracy` (`wave::accuracy`).
+    pub position_cut: f64,
 }
 
 impl Default for WaveSettings {
@@ -29,6 +37,7 @@ impl Default for WaveSettings {
             model: Model::Rohs,
             coherence: 10.0,
             kernel: GaborKernel::default(),
+            position_cut: CUT_SIGMAS,
         }
     }
 }
@@ -56,12 +65,21 @@ impl WaveSettings {
         }
     }
 
-    /// Checks that σ_c is a positive number.
+    /// Checks that σ_c is a positive number and the position cut lies in
+    /// [`POSITION_CUTS`].
     pub fn validate(&self) -> Result<()> {
         if !(self.coherence.is_finite() && self.coherence > 0.0) {
             return Err(Error::invalid(format!(
                 "coherence σ_c = {} µm is not a positive number",
                 self.coherence
+            )));
+        }
+        if !POSITION_CUTS.contains(&self.position_cut) {
+            return Err(Error::invalid(format!(
+                "position cut {} σ_c is not within {} to {} σ_c",
+                self.position_cut,
+                POSITION_CUTS.start(),
+                POSITION_CUTS.end()
             )));
         }
         Ok(())
@@ -131,7 +149,7 @@ pub(crate) struct TermConstants {
     pub dir_factor: f64,
     /// (l² / (√π σ_c))², the squared normalisation taken out of the sum.
     pub norm2: f64,
-    /// The radius of the position cut, CUT_SIGMAS·σ_c.
+    /// The radius of the position cut, `position_cut`·σ_c.
     pub radius: f64,
     /// `CUT_SIGMAS·λ/(2πσ_k)`: how far the directional cut reaches beyond a
     /// slope box (docs/physics.md, "Pruning").
@@ -179,7 +197,7 @@ impl TermConstants {
             inv_two_sigma_c2: 0.5 / (sc * sc),
             dir_factor: 2.0 * PI * PI * sigma_k * sigma_k / (lambda * lambda),
             norm2: norm * norm,
-            radius: CUT_SIGMAS * sc,
+            radius: settings.position_cut * sc,
             grow: CUT_SIGMAS / (2.0 * PI * sigma_k * inv_lambda),
             tau: match settings.kernel {
                 GaborKernel::Linear => None,
