@@ -9,7 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use waveglint::heightfield::{Brushed, Isotropic};
 use waveglint::optics::{Direction, Model};
-use waveglint::wave::{KernelLobe, WaveSettings};
+use waveglint::wave::{GaborKernel, KernelLobe, WaveSettings};
 use waveglint::Heightfield;
 
 fn dir(x: f64, y: f64) -> Direction {
@@ -279,9 +279,9 @@ fn chi2_p_value(lobe: &KernelLobe, at: At, samples: usize, seed: u64) -> f64 {
     p
 }
 
-/// Four χ² tests at an overall significance of 1% (Šidák's correction).
+/// Five χ² tests at an overall significance of 1% (Šidák's correction).
 fn chi2_threshold() -> f64 {
-    1.0 - 0.99f64.powf(1.0 / 4.0)
+    1.0 - 0.99f64.powf(1.0 / 5.0)
 }
 
 const CHI2_SAMPLES: usize = 400_000;
@@ -334,6 +334,29 @@ fn chi2_kirchhoff_oblique_brushed() {
         lambda: 0.6,
     };
     assert!(chi2_p_value(&lobe, at, CHI2_SAMPLES, 4) > chi2_threshold());
+}
+
+/// Curvature kernels on a strongly curved surface (correlation 4 texels):
+/// each kernel's Gaussian is an ellipse of its own.
+#[test]
+fn chi2_rohs_curvature() {
+    let hf = Isotropic {
+        rms_height: 0.3,
+        correlation: 4.0,
+    }
+    .generate(128, 128, 1.0, 15)
+    .unwrap();
+    let settings = WaveSettings {
+        kernel: GaborKernel::Curvature,
+        ..settings(Model::Rohs, 8.0)
+    };
+    let lobe = KernelLobe::new(&hf, settings).unwrap();
+    let at = At {
+        center: [20.5, 90.1],
+        wi: dir(0.25, -0.3),
+        lambda: 0.45,
+    };
+    assert!(chi2_p_value(&lobe, at, CHI2_SAMPLES, 5) > chi2_threshold());
 }
 
 /// ∫ p over ω_o's projected disc (quadrature) plus the fraction of samples
@@ -444,8 +467,9 @@ fn flat_surface_is_the_closed_form() {
 }
 
 /// density (pruned by blocks) equals density_brute (every kernel, slopes
-/// read afresh) to 1e-12 relative over random x_c (far outside the tile
-/// too), directions, wavelengths, models, σ_c and tiles smaller than Q.
+/// and Hessians read afresh) to 1e-12 relative over random x_c (far outside
+/// the tile too), directions, wavelengths, models, σ_c, both kernels and
+/// tiles smaller than Q.
 #[test]
 fn pruned_density_equals_the_oracle() {
     let rough = Isotropic {
@@ -457,14 +481,29 @@ fn pruned_density_equals_the_oracle() {
         brushed(32),
         rough.generate(21, 13, 0.7, 33).unwrap(),
         rough.generate(100, 60, 1.0, 34).unwrap(),
+        // Strongly curved (correlation 2 texels): curvature kernels' ellipses
+        // reach far beyond s_d, so their blocks' widening is what keeps them.
+        Isotropic {
+            rms_height: 0.3,
+            correlation: 2.0,
+        }
+        .generate(64, 64, 1.0, 36)
+        .unwrap(),
     ];
     let mut rng = Pcg64::seed_from_u64(35);
     let (mut nonzero, mut zero, mut worst) = (0, 0, 0.0f64);
     for hf in &surfaces {
-        for model in Model::ALL {
+        for (model, kernel) in Model::ALL
+            .into_iter()
+            .flat_map(|m| [(m, GaborKernel::Linear), (m, GaborKernel::Curvature)])
+        {
             for coherence in [10.0, 3.0] {
-                let lobe = KernelLobe::new(hf, settings(model, coherence)).unwrap();
-                for _ in 0..60 {
+                let settings = WaveSettings {
+                    kernel,
+                    ..settings(model, coherence)
+                };
+                let lobe = KernelLobe::new(hf, settings).unwrap();
+                for _ in 0..40 {
                     let scale = [10.0, 1e3, 1e7][rng.random_range(0..3)];
                     let center = [
                         (rng.random::<f64>() - 0.5) * scale,
@@ -487,7 +526,10 @@ fn pruned_density_equals_the_oracle() {
                     } else {
                         let rel = (fast - slow).abs() / slow;
                         worst = worst.max(rel);
-                        assert!(rel <= 1e-12, "{model} at {center:?}: {fast} vs {slow}");
+                        assert!(
+                            rel <= 1e-12,
+                            "{model} {kernel} at {center:?}: {fast} vs {slow}"
+                        );
                         nonzero += 1;
                     }
                 }
@@ -498,6 +540,45 @@ fn pruned_density_equals_the_oracle() {
     assert!(
         nonzero > 1000 && zero > 100,
         "{nonzero} nonzero, {zero} zero"
+    );
+}
+
+/// Where only the curvature widening keeps a block: on a bowl in x
+/// (H = ½h(x − 32)², H'' = diag(h, 0)), with Q ending at a block's edge so
+/// that the block's slope box ends at Q's steepest kernel, ω_o swept across
+/// the band that kernel lights only through its ellipse (beyond 3 s_d of
+/// its slope, within `3√(s_d² + ½σ_k²ξ3²h²)`): density equals
+/// density_brute at every step. Narrowing the widening by 3% fails it.
+#[test]
+fn curvature_widening_keeps_what_it_must() {
+    let h = 0.03;
+    let hf = Heightfield::from_fn(64, 64, 1.0, |x, _| 0.5 * h * (x - 32.0) * (x - 32.0)).unwrap();
+    let settings = WaveSettings {
+        kernel: GaborKernel::Curvature,
+        ..settings(Model::Rohs, 3.0)
+    };
+    let lobe = KernelLobe::new(&hf, settings).unwrap();
+    // Q spans 3σ_p = 6.36 µm about x_c = 33: texels 26 to 39, the last
+    // being the last of block 4 (columns 32–39); its slope is 7.5 h.
+    let (center, wi, lambda) = ([33.0, 32.0], dir(0.0, 0.0), 0.36);
+    let (xi3, edge) = (2.0, 2.0 * 7.5 * h);
+    let sd = lambda / (SQRT_2 * PI);
+    let reach = 3.0 * (sd * sd + 0.5 * 0.25 * xi3 * xi3 * h * h).sqrt();
+    let mut only_curved = 0;
+    for k in 0..=400 {
+        let t = 3.0 * sd + (1.01 * reach - 3.0 * sd) * f64::from(k) / 400.0;
+        let wo = dir(-(edge + t), 0.0);
+        let fast = lobe.density(center, wi, wo, lambda);
+        let slow = lobe.density_brute(center, wi, wo, lambda);
+        assert!(
+            (fast - slow).abs() <= 1e-12 * slow,
+            "t = {t}: {fast} vs {slow}"
+        );
+        only_curved += usize::from(slow > 0.0);
+    }
+    assert!(
+        only_curved > 300,
+        "{only_curved} steps lit by the widening alone"
     );
 }
 

@@ -39,9 +39,9 @@
 //! heightfield whatever `subdivide`: subdividing refines the full lobe's
 //! accuracy (paper Fig. 7), while narrower kernels would only widen the
 //! Gaussian lobe's diffraction blur, an artefact of the discretisation.
-//! Likewise `kernel` sets the full lobe's kernels; the kernel lobe keeps
-//! the linear kernels' Gaussians (a curvature kernel's |term|² is an
-//! anisotropic Gaussian in ψ̄, not yet sampled).
+//! `kernel` sets both: with curvature kernels the kernel lobe's Gaussians
+//! are theirs too, each an ellipse widened by its texel's Hessian
+//! (docs/kernel-lobe.md, "Curvature kernels").
 
 use glam::{DVec2, DVec3};
 use waveglint::optics::Direction;

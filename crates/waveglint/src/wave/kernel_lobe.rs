@@ -15,7 +15,12 @@
 //!   of the square `Q = {s : |s − x_c|_∞ ≤ 3σ_p}`, normalised over Q;
 //! - given k, ψ̄ is Gaussian about `−ξ3 H'_k` with standard deviation
 //!   `s_d = λ/(2√2 π σ_k)` in each axis, truncated to the disc
-//!   `|ψ̄ + ξ3 H'_k| ≤ 3 s_d`;
+//!   `|ψ̄ + ξ3 H'_k| ≤ 3 s_d`; for curvature kernels
+//!   ([`WaveSettings::kernel`]) with covariance
+//!   `Σ_k = s_d² I + ½ σ_k² ξ3² H''_k²` instead (`|T_k|²` of the curvature
+//!   term: curvature spreads a kernel's light as a curved mirror does),
+//!   truncated to the ellipse `dᵀΣ_k⁻¹d ≤ 9`, H''_k = [`Heightfield::hessian`]
+//!   as f32;
 //! - `ξ3` is the model's at the mirror direction, `c_o = c_i`: 2 for OHS and
 //!   R-OHS, `2c_i` for GHS, R-GHS and Kirchhoff (whose true ξ3 = c_i + c_o
 //!   depends on ω_o; MIS or the weight absorbs the difference);
@@ -24,13 +29,16 @@
 //!
 //! The density `p(ψ̄) = Σ_k P_k T(ψ̄ + ξ3 H'_k)`, with
 //! `T(d) = exp(−|d|²/2s_d²) / (2π s_d² (1 − e^{−9/2}))` for `|d| ≤ 3 s_d`
-//! and 0 beyond, is per unit ψ̄ area, which is per unit projected solid angle
+//! and 0 beyond (for curvature kernels `exp(−½dᵀΣ_k⁻¹d) / (2π √det Σ_k
+//! (1 − e^{−9/2}))` within the ellipse), is per unit ψ̄ area, which is per unit projected solid angle
 //! of ω_o (`dψ̄ = cos θ_o dω_o`). The lobe's BRDF is `f(ω_i, ω_o) = p(ψ̄)`
 //! in 1/sr, its pdf per solid angle `p(ψ̄) cos θ_o`, and a sample's weight
 //! `f cos θ_o / pdf` is exactly 1: the paper's "sampling weight of 1".
 //!
 //! [`KernelLobe::density`] skips whole 8×8 blocks of the tile whose slope box,
-//! mapped by `−ξ3` and grown by `3 s_d`, misses ψ̄; its oracle is
+//! mapped by `−ξ3` and grown by `3 s_d` (for curvature kernels by
+//! `3 √(s_d² + ½σ_k²ξ3²ρ²)`, ρ a bound on the block's Hessians' spectral
+//! radius: the largest standard deviation of its ellipses), misses ψ̄; its oracle is
 //! [`KernelLobe::density_brute`], every kernel of Q with slopes read afresh
 //! from the heightfield. The pruning is exact: a skipped block's terms would
 //! each have been 0 (the box test rounds as the terms do).
@@ -41,6 +49,7 @@ use std::f64::consts::{PI, SQRT_2, TAU};
 use rayon::prelude::*;
 
 use super::hierarchy::BLOCK;
+use super::kernel::GaborKernel;
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
 use crate::heightfield::{Heightfield, HeightfieldRef};
@@ -80,6 +89,8 @@ pub struct KernelLobe<'a> {
     boxes: Vec<[f64; 4]>,
     /// Blocks per row of the tile.
     blocks_across: usize,
+    /// For curvature kernels, their Hessians by the same blocks.
+    curvature: Option<Curvature>,
     /// `1 − e^{−9/2}`: the mass of a 2-D Gaussian within 3 standard deviations.
     disc_mass: f64,
 }
@@ -125,12 +136,15 @@ impl<'a> KernelLobe<'a> {
                 bx
             })
             .collect();
+        let curvature =
+            (settings.kernel == GaborKernel::Curvature).then(|| Curvature::new(&hf, blocks_across));
         Ok(Self {
             hf,
             settings,
             blocks,
             boxes,
             blocks_across,
+            curvature,
             disc_mass: -(-0.5 * CUT_SIGMAS * CUT_SIGMAS).exp_m1(),
         })
     }
@@ -175,13 +189,28 @@ impl<'a> KernelLobe<'a> {
             (pick(&s.rows, u[1]), pick(&s.cols, u[0]))
         });
         let (r, c) = q.wrap(&self.hf, row, col);
-        let block = &self.blocks[(r / BLOCK) * self.blocks_across + c / BLOCK];
-        let slope = [block.x[r % BLOCK][c % BLOCK], block.y[r % BLOCK][c % BLOCK]];
-        let rho = q.sd * (-2.0 * (-u[2] * self.disc_mass).ln_1p()).sqrt();
+        let b = (r / BLOCK) * self.blocks_across + c / BLOCK;
+        let (i, j) = (r % BLOCK, c % BLOCK);
+        let block = &self.blocks[b];
+        let slope = [block.x[i][j], block.y[i][j]];
+        let radius = (-2.0 * (-u[2] * self.disc_mass).ln_1p()).sqrt();
         let (sin, cos) = (TAU * u[3]).sin_cos();
+        // d = L z for z uniform in angle with the truncated Rayleigh radius,
+        // L L^T the kernel's covariance: s_d² I, or Σ_k's Cholesky factor.
+        let d = match &self.curvature {
+            None => [q.sd * radius * cos, q.sd * radius * sin],
+            Some(curv) => {
+                let [m11, m22, m12] = covariance(q.sd * q.sd, q.curvature, curv.blocks[b].at(i, j));
+                let l11 = m11.sqrt();
+                let l21 = m12 / l11;
+                let l22 = (m22 - l21 * l21).sqrt();
+                let (zx, zy) = (radius * cos, radius * sin);
+                [l11 * zx, l21 * zx + l22 * zy]
+            }
+        };
         let psi = [
-            rho * cos - q.xi3 * f64::from(slope[0]),
-            rho * sin - q.xi3 * f64::from(slope[1]),
+            d[0] - q.xi3 * f64::from(slope[0]),
+            d[1] - q.xi3 * f64::from(slope[1]),
         ];
         Direction::in_disc(psi[0] - incident.x, psi[1] - incident.y)
     }
@@ -230,7 +259,11 @@ impl<'a> KernelLobe<'a> {
             let first_block = (r0 / BLOCK) * self.blocks_across;
             for (k, run) in s.col_runs.iter().enumerate() {
                 let b = first_block + run.block;
-                if !w.misses(&self.boxes[b]) {
+                let cut2 = self
+                    .curvature
+                    .as_ref()
+                    .map_or(w.cut2, |c| w.curved_cut2(c.rho2[b]));
+                if !w.misses(&self.boxes[b], cut2) {
                     s.todo.push(Visit {
                         block: b,
                         run: k,
@@ -251,7 +284,15 @@ impl<'a> KernelLobe<'a> {
             let [ry, ny] = v.rows;
             for (i, &py) in s.rows[ry..ry + ny].iter().enumerate() {
                 let line = v.line + i;
-                w.accumulate::<FMA>(&mut acc, py, px, &block.x[line], &block.y[line]);
+                match &self.curvature {
+                    None => w.accumulate::<FMA>(&mut acc, py, px, &block.x[line], &block.y[line]),
+                    Some(c) => {
+                        let h = &c.blocks[v.block];
+                        let slopes = [&block.x[line], &block.y[line]];
+                        let hessians = [&h.xx[line], &h.yy[line], &h.xy[line]];
+                        w.accumulate_curved::<FMA>(&mut acc, py, px, slopes, hessians);
+                    }
+                }
             }
             total += acc.iter().sum::<f64>();
         }
@@ -278,7 +319,14 @@ impl<'a> KernelLobe<'a> {
             for (i, py) in s.rows.iter().enumerate() {
                 for (j, px) in s.cols.iter().enumerate() {
                     let (r, c) = w.frame.wrap(&self.hf, i, j);
-                    total += py * px * w.term::<false>(w.d2(kernel_slope(&self.hf, r, c)));
+                    let slope = kernel_slope(&self.hf, r, c);
+                    let term = if self.curvature.is_some() {
+                        let h = self.hf.hessian(r as isize, c as isize).map(|v| v as f32);
+                        w.curved_term::<false>(slope, h)
+                    } else {
+                        w.term::<false>(w.d2(slope))
+                    };
+                    total += py * px * term;
                 }
             }
             total * w.norm(self.disc_mass)
@@ -315,6 +363,11 @@ impl<'a> KernelLobe<'a> {
             xi3: self.settings.model.xi3(incident.z, incident.z),
             // σ_k = l/2: s_d = λ/(2√2 π σ_k) = λ/(√2 π l).
             sd: wavelength / (SQRT_2 * PI * l),
+            // ½ σ_k² ξ3², the weight of H''² in Σ_k.
+            curvature: {
+                let xi3 = self.settings.model.xi3(incident.z, incident.z);
+                0.125 * l * l * xi3 * xi3
+            },
         })
     }
 
@@ -362,6 +415,8 @@ struct Frame {
     xi3: f64,
     /// s_d, the directional standard deviation in ψ̄.
     sd: f64,
+    /// `½ σ_k² ξ3²`, the weight of `H''²` in a curvature kernel's Σ_k.
+    curvature: f64,
 }
 
 impl Frame {
@@ -422,11 +477,12 @@ impl Window {
         }
     }
 
-    /// Whether every term of a block with slope box `b` is 0. ψ̄ + ξ3 H' is
-    /// computed by [`offset`] as in [`Window::d2`]; rounding is monotone,
-    /// so each term's |d|² is at least the box's least |d|² as computed here.
+    /// Whether every term of a block with slope box `b` is 0, its terms
+    /// vanishing beyond `|d|² = cut2`. ψ̄ + ξ3 H' is computed by [`offset`]
+    /// as in [`Window::d2`]; rounding is monotone, so each term's |d|² is at
+    /// least the box's least |d|² as computed here.
     #[inline]
-    fn misses(&self, b: &[f64; 4]) -> bool {
+    fn misses(&self, b: &[f64; 4], cut2: f64) -> bool {
         let gap = |psi: f64, lo: f64, hi: f64| {
             let (lo, hi) = (
                 offset(psi, self.frame.xi3, lo),
@@ -442,12 +498,120 @@ impl Window {
         };
         let gx = gap(self.psi[0], b[0], b[1]);
         let gy = gap(self.psi[1], b[2], b[3]);
-        gx * gx + gy * gy > self.cut2
+        gx * gx + gy * gy > cut2
+    }
+
+    /// The `|d|²` beyond which every curvature term of a block vanishes,
+    /// for `rho2` ≥ its Hessians' squared spectral radii: `dᵀΣ⁻¹d ≥
+    /// |d|²/λ_max(Σ)` and `λ_max(Σ) ≤ s_d² + ½σ_k²ξ3²ρ²`; widened by 10⁻⁶
+    /// over the rounding of the terms' quadratic forms.
+    #[inline]
+    fn curved_cut2(&self, rho2: f64) -> f64 {
+        let f = &self.frame;
+        CUT_SIGMAS * CUT_SIGMAS * (f.sd * f.sd + f.curvature * rho2) * (1.0 + 1e-6)
+    }
+
+    /// A curvature kernel's term relative to a linear one's normalisation,
+    /// `(s_d²/√det Σ) exp(−½ dᵀΣ⁻¹d)` with `d = ψ̄ + ξ3 H'`, 0 where
+    /// `dᵀΣ⁻¹d > 9`; for H'' = 0 the linear term (to rounding).
+    #[inline(always)]
+    fn curved_term<const FMA: bool>(&self, slope: [f32; 2], h: [f32; 3]) -> f64 {
+        let dx = offset(self.psi[0], self.frame.xi3, f64::from(slope[0]));
+        let dy = offset(self.psi[1], self.frame.xi3, f64::from(slope[1]));
+        let s2 = self.frame.sd * self.frame.sd;
+        let [m11, m22, m12] = covariance(s2, self.frame.curvature, h);
+        let inv_det = 1.0 / (m11 * m22 - m12 * m12);
+        let q = (m22 * dx * dx - 2.0 * m12 * dx * dy + m11 * dy * dy) * inv_det;
+        let t = exp_neg::<FMA>(-0.5 * q) * s2 * inv_det.sqrt();
+        if q <= CUT_SIGMAS * CUT_SIGMAS {
+            t
+        } else {
+            0.0
+        }
+    }
+
+    /// [`Window::accumulate`] for curvature kernels: `slopes` = (H'x, H'y)
+    /// and `hessians` = (H''xx, H''yy, H''xy) of one row of a block.
+    #[inline(always)]
+    fn accumulate_curved<const FMA: bool>(
+        &self,
+        acc: &mut [f64; BLOCK],
+        py: f64,
+        px: &[f64; BLOCK],
+        slopes: [&[f32; BLOCK]; 2],
+        hessians: [&[f32; BLOCK]; 3],
+    ) {
+        for j in 0..BLOCK {
+            let h = [hessians[0][j], hessians[1][j], hessians[2][j]];
+            acc[j] += py * px[j] * self.curved_term::<FMA>([slopes[0][j], slopes[1][j]], h);
+        }
     }
 
     /// `1/(2π s_d² (1 − e^{−9/2}))`, the normalisation of T.
     fn norm(&self, disc_mass: f64) -> f64 {
         1.0 / (TAU * self.frame.sd * self.frame.sd * disc_mass)
+    }
+}
+
+/// `Σ_k = s_d² I + c H''²` as `[Σxx, Σyy, Σxy]`, for `c = ½σ_k²ξ3²` and
+/// `h` = `[H''xx, H''yy, H''xy]`.
+#[inline(always)]
+fn covariance(s2: f64, c: f64, h: [f32; 3]) -> [f64; 3] {
+    let [xx, yy, xy] = h.map(f64::from);
+    [
+        s2 + c * (xx * xx + xy * xy),
+        s2 + c * (yy * yy + xy * xy),
+        c * xy * (xx + yy),
+    ]
+}
+
+/// The Hessians of curvature kernels, by the blocks of [`KernelLobe::blocks`].
+struct Curvature {
+    blocks: Vec<HessianBlock>,
+    /// Per block, a bound on the square of its Hessians' spectral radii.
+    rho2: Vec<f64>,
+}
+
+impl Curvature {
+    fn new(hf: &Heightfield, blocks_across: usize) -> Self {
+        let (w, h) = (hf.width(), hf.height());
+        let mut blocks = vec![HessianBlock::default(); blocks_across * h.div_ceil(BLOCK)];
+        let rho2 = blocks
+            .par_iter_mut()
+            .enumerate()
+            .map(|(b, block)| {
+                let (r0, c0) = ((b / blocks_across) * BLOCK, (b % blocks_across) * BLOCK);
+                let mut rho: f64 = 0.0;
+                for r in r0..(r0 + BLOCK).min(h) {
+                    for c in c0..(c0 + BLOCK).min(w) {
+                        let m = hf.hessian(r as isize, c as isize).map(|v| v as f32);
+                        let (i, j) = (r - r0, c - c0);
+                        (block.xx[i][j], block.yy[i][j], block.xy[i][j]) = (m[0], m[1], m[2]);
+                        let [xx, yy, xy] = m.map(f64::from);
+                        let half_diff = 0.5 * (xx - yy);
+                        rho = rho.max(0.5 * (xx + yy).abs() + half_diff.hypot(xy));
+                    }
+                }
+                // Above the rounding of the eigenvalues as the terms see them.
+                rho * rho * (1.0 + 1e-6)
+            })
+            .collect();
+        Self { blocks, rho2 }
+    }
+}
+
+/// The Hessians of an 8×8 block of the tile (0 past the tile's edges).
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct HessianBlock {
+    xx: [[f32; BLOCK]; BLOCK],
+    yy: [[f32; BLOCK]; BLOCK],
+    xy: [[f32; BLOCK]; BLOCK],
+}
+
+impl HessianBlock {
+    fn at(&self, i: usize, j: usize) -> [f32; 3] {
+        [self.xx[i][j], self.yy[i][j], self.xy[i][j]]
     }
 }
 
@@ -711,6 +875,49 @@ fn runs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A curvature kernel's term is `|T_k|²` of the curvature Gabor term
+    /// (`gabor::curvature_factor`, checked there against quadrature) for a
+    /// bowl, a saddle and a ridge, inside the ellipse; 0 outside it.
+    #[test]
+    fn curved_terms_are_the_curvature_kernels_intensity() {
+        use super::super::gabor::curvature_factor;
+        let hf = Heightfield::flat(16, 16, 1.0).unwrap();
+        let settings = WaveSettings {
+            kernel: GaborKernel::Curvature,
+            ..WaveSettings::default()
+        };
+        let lobe = KernelLobe::new(&hf, settings).unwrap();
+        let wi = Direction::from_xy(0.2, -0.1).unwrap();
+        let wo = Direction::from_xy(-0.15, 0.12).unwrap();
+        let lambda = 0.5;
+        let w = lobe.window([5.0, 5.0], wi, wo, lambda).unwrap();
+        let (sigma_k, k, xi3) = (0.5, TAU / lambda, w.frame.xi3);
+        let kappa = 0.5 * k * k * sigma_k * sigma_k;
+        let tau = sigma_k * sigma_k * k * xi3;
+        let mut inside = 0;
+        for (h, slope) in [
+            ([0.05f32, 0.03, 0.01], [-0.02f32, 0.01]),
+            ([0.08, -0.06, 0.02], [0.03, -0.05]),
+            ([0.0, 0.3, 0.0], [0.01, 0.04]),
+            ([0.2, 0.1, -0.05], [0.1, 0.1]),
+        ] {
+            let e = [
+                w.psi[0] + xi3 * f64::from(slope[0]),
+                w.psi[1] + xi3 * f64::from(slope[1]),
+            ];
+            let want = curvature_factor(kappa, tau, e, h.map(f64::from)).norm_sqr();
+            let got = w.curved_term::<false>(slope, h);
+            // |T|² ≤ exp(−q/2), so above e^{−9/2} the term lies inside the cut.
+            if want > (-4.5f64).exp() * 1.01 {
+                inside += 1;
+                assert!((got - want).abs() <= 1e-12 * want, "{h:?}: {got} vs {want}");
+            }
+        }
+        assert_eq!(inside, 4);
+        // Far outside the ellipse.
+        assert_eq!(w.curved_term::<false>([0.5, 0.5], [0.05, 0.03, 0.01]), 0.0);
+    }
 
     #[test]
     fn runs_cover_the_axis_within_blocks() {
