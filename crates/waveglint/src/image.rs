@@ -30,15 +30,7 @@ pub fn write_srgb_png(path: &Path, width: usize, height: usize, rgb: &[[f32; 3]]
         .iter()
         .flat_map(|p| p.map(|c| (srgb_encode(c) * 255.0 + 0.5) as u8))
         .collect();
-    let bytes = encode_png(
-        path,
-        width,
-        height,
-        png::ColorType::Rgb,
-        png::BitDepth::Eight,
-        &data,
-    )?;
-    write_atomic(path, &bytes)
+    write_rgb8_png(path, width, height, &data)
 }
 
 /// The sRGB transfer function of a linear value, clamped to [0, 1].
@@ -71,13 +63,19 @@ pub fn write_heatmap_png(path: &Path, width: usize, height: usize, values: &[f64
             viridis(t)
         })
         .collect();
+    write_rgb8_png(path, width, height, &data)
+}
+
+/// Writes 8-bit RGB samples (row-major, three bytes a pixel) as a PNG,
+/// atomically: the one encoding of every colour image written here.
+pub(crate) fn write_rgb8_png(path: &Path, width: usize, height: usize, rgb: &[u8]) -> Result<()> {
     let bytes = encode_png(
         path,
         width,
         height,
         png::ColorType::Rgb,
         png::BitDepth::Eight,
-        &data,
+        rgb,
     )?;
     write_atomic(path, &bytes)
 }

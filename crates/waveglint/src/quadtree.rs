@@ -152,6 +152,38 @@ impl Quadtree {
     pub fn level_size(&self, level: usize) -> (usize, usize) {
         (self.levels[level].cols, self.levels[level].rows)
     }
+
+    /// Asserts, for tests, that the tree covers `hf`'s leaf blocks and that
+    /// the box `bound(r, c)` of every texel (`[min x, max x, min y, max y]`,
+    /// in f64) lies inside the box of every node above the texel, up to a
+    /// root of one node: the bound that makes a hierarchy's pruning
+    /// conservative.
+    #[cfg(test)]
+    pub fn assert_bounds_inside(&self, hf: &Heightfield, bound: impl Fn(isize, isize) -> [f64; 4]) {
+        assert_eq!(self.level_size(0), Self::leaf_grid(hf));
+        for r in 0..hf.height() {
+            for c in 0..hf.width() {
+                let e = bound(r as isize, c as isize);
+                for lv in 0..self.depth() {
+                    let side = LEAF << lv;
+                    let b = self.level_box(lv, r / side, c / side).map(f64::from);
+                    assert!(
+                        b[0] <= e[0] && e[1] <= b[1] && b[2] <= e[2] && e[3] <= b[3],
+                        "texel ({r},{c}) bound {e:?} outside level {lv} box {b:?}"
+                    );
+                }
+            }
+        }
+        assert_eq!(self.level_size(self.depth() - 1), (1, 1));
+    }
+}
+
+/// For the hierarchies' tests: a smooth 37 × 21 heightfield of 0.7 µm
+/// texels, whose sides are not multiples of the leaf (5 × 3 leaf blocks,
+/// the last column and row of them partial).
+#[cfg(test)]
+pub(crate) fn odd_heightfield() -> Heightfield {
+    Heightfield::from_fn(37, 21, 0.7, |x, y| (0.3 * x).sin() * (0.2 * y).cos()).unwrap()
 }
 
 /// The parent level of `child`.

@@ -147,28 +147,11 @@ mod tests {
     /// grid whose sides are not multiples of the leaf.
     #[test]
     fn boxes_are_conservative_on_odd_sizes() {
-        let hf =
-            Heightfield::from_fn(37, 21, 0.7, |x, y| (0.3 * x).sin() * (0.2 * y).cos()).unwrap();
+        let hf = crate::quadtree::odd_heightfield();
         let k = FootprintConstants::new(4.0, 0.01, 3.0, hf.texel());
         let h = NormalHierarchy::build(&hf, &k);
-        assert_eq!(h.tree.level_size(0), (5, 3));
-        for r in 0..21 {
-            for c in 0..37 {
-                let e = element_reach(&Element::fit(&hf, r, c), &k);
-                for lv in 0..h.depth() {
-                    let side = LEAF << lv;
-                    let b = h.tree.level_box(lv, r as usize / side, c as usize / side);
-                    assert!(
-                        b[0] as f64 <= e[0]
-                            && e[1] <= b[1] as f64
-                            && b[2] as f64 <= e[2]
-                            && e[3] <= b[3] as f64,
-                        "texel ({r},{c}) reach {e:?} outside level {lv} box {b:?}"
-                    );
-                }
-            }
-        }
-        assert_eq!(h.tree.level_size(h.depth() - 1), (1, 1));
+        h.tree
+            .assert_bounds_inside(&hf, |r, c| element_reach(&Element::fit(&hf, r, c), &k));
     }
 
     #[test]

@@ -101,9 +101,9 @@ impl Isotropic {
         check_grid(width, height, texel)?;
         positive("isotropic rms_height", self.rms_height)?;
         positive("isotropic correlation", self.correlation)?;
-        let mut rng = Pcg64::seed_from_u64(seed);
-        let data = self.field(width, height, texel, &mut rng)?;
-        Heightfield::new(width, height, texel, data)
+        seeded([width, height], texel, seed, None, |rng| {
+            self.field(width, height, texel, rng)
+        })
     }
 
     /// The heights, drawing the noise from `rng`. The amplitude filter is
@@ -182,20 +182,16 @@ impl Brushed {
         }
         let noise = noise_layer(self.noise_rms, self.noise_correlation, "brushed")?;
 
-        let mut rng = Pcg64::seed_from_u64(seed);
         let (s, c) = self.direction_deg.to_radians().sin_cos();
         let ka = PI * PI * self.length_along * self.length_along / 2.0;
         let kc = PI * PI * self.length_across * self.length_across / 2.0;
-        let mut data =
-            gaussian_field(width, height, texel, self.rms_height, &mut rng, |fx, fy| {
+        seeded([width, height], texel, seed, noise, |rng| {
+            gaussian_field(width, height, texel, self.rms_height, rng, |fx, fy| {
                 let along = fx * c + fy * s;
                 let across = -fx * s + fy * c;
                 (-(ka * along * along + kc * across * across)).exp()
-            })?;
-        if let Some(noise) = noise {
-            add(&mut data, &noise.field(width, height, texel, &mut rng)?);
-        }
-        Heightfield::new(width, height, texel, data)
+            })
+        })
     }
 }
 
@@ -269,26 +265,24 @@ impl Scratched {
         positive("scratch length", self.length)?;
         let noise = noise_layer(self.noise_rms, self.noise_correlation, "scratched")?;
 
-        let mut rng = Pcg64::seed_from_u64(seed);
         let period = [width as f64 * texel, height as f64 * texel];
-        let mut data = vec![0.0f32; width * height];
-        for _ in 0..self.count {
-            let scratch = Scratch {
-                depth: self.depth * (0.5 + rng.random::<f64>()),
-                width: self.width * (0.5 + rng.random::<f64>()),
-                half_length: 0.5 * self.length * (0.5 + rng.random::<f64>()),
-                centre: [
-                    rng.random::<f64>() * period[0],
-                    rng.random::<f64>() * period[1],
-                ],
-                dir: (rng.random::<f64>() * PI).sin_cos(),
-            };
-            scratch.carve(&mut data, width, height, texel);
-        }
-        if let Some(noise) = noise {
-            add(&mut data, &noise.field(width, height, texel, &mut rng)?);
-        }
-        Heightfield::new(width, height, texel, data)
+        seeded([width, height], texel, seed, noise, |rng| {
+            let mut data = vec![0.0f32; width * height];
+            for _ in 0..self.count {
+                let scratch = Scratch {
+                    depth: self.depth * (0.5 + rng.random::<f64>()),
+                    width: self.width * (0.5 + rng.random::<f64>()),
+                    half_length: 0.5 * self.length * (0.5 + rng.random::<f64>()),
+                    centre: [
+                        rng.random::<f64>() * period[0],
+                        rng.random::<f64>() * period[1],
+                    ],
+                    dir: (rng.random::<f64>() * PI).sin_cos(),
+                };
+                scratch.carve(&mut data, width, height, texel);
+            }
+            Ok(data)
+        })
     }
 }
 
@@ -342,6 +336,25 @@ impl Scratch {
             }
         }
     }
+}
+
+/// The `width`×`height` heightfield of texels of `texel` µm whose
+/// `heights` are drawn from the `Pcg64` of `seed`, plus the isotropic
+/// `noise` layer (if any) drawn after them from the same generator: every
+/// generator's last step, one sequence of draws a seed.
+fn seeded(
+    [width, height]: [usize; 2],
+    texel: f64,
+    seed: u64,
+    noise: Option<Isotropic>,
+    heights: impl FnOnce(&mut Pcg64) -> Result<Vec<f32>>,
+) -> Result<Heightfield> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let mut data = heights(&mut rng)?;
+    if let Some(noise) = noise {
+        add(&mut data, &noise.field(width, height, texel, &mut rng)?);
+    }
+    Heightfield::new(width, height, texel, data)
 }
 
 /// The interval of x with `|x·k + offset| ≤ bound` (all x if k = 0 and the

@@ -3,9 +3,8 @@
 use std::path::Path;
 
 use super::Heightfield;
-use crate::atomic::write_atomic;
 use crate::error::Result;
-use crate::image::encode_png;
+use crate::image::write_rgb8_png;
 
 /// Longest side of a preview image in pixels; larger grids are box-filtered.
 const MAX_PREVIEW_SIDE: usize = 2048;
@@ -32,8 +31,7 @@ pub fn write_preview_png(hf: &Heightfield, path: &Path) -> Result<()> {
         rgb.extend_from_slice(&viridis(t));
     }
 
-    let bytes = encode_png(path, w, h, png::ColorType::Rgb, png::BitDepth::Eight, &rgb)?;
-    write_atomic(path, &bytes)
+    write_rgb8_png(path, w, h, &rgb)
 }
 
 /// Means of `factor`×`factor` boxes of texels, row-major, with the size of the

@@ -96,12 +96,6 @@ impl Hierarchy {
     pub(crate) fn leaf_box(&self, col: usize, row: usize) -> SlopeBox {
         self.tree.node_box(Node { level: 0, col, row })
     }
-
-    /// Number of levels, leaves included.
-    #[cfg(test)]
-    fn depth(&self) -> usize {
-        self.tree.depth()
-    }
 }
 
 /// The slope boxes of the leaf blocks in block row `br`, from the f32
@@ -142,27 +136,15 @@ mod tests {
     /// every node above it.
     #[test]
     fn boxes_are_conservative_on_odd_sizes() {
-        let hf =
-            Heightfield::from_fn(37, 21, 0.7, |x, y| (0.3 * x).sin() * (0.2 * y).cos()).unwrap();
+        let hf = crate::quadtree::odd_heightfield();
         let h = Hierarchy::build(&hf);
-        assert_eq!(h.tree.level_size(0), (5, 3));
-        for r in 0..21 {
-            for c in 0..37 {
-                // The f32 central differences, written out here, not read
-                // from the stencil the boxes are built with.
-                let inv_2l = (0.5 / hf.texel()) as f32;
-                let sx = (hf.at(r, c + 1) - hf.at(r, c - 1)) * inv_2l;
-                let sy = (hf.at(r + 1, c) - hf.at(r - 1, c)) * inv_2l;
-                for lv in 0..h.depth() {
-                    let side = BLOCK << lv;
-                    let b = h.tree.level_box(lv, r as usize / side, c as usize / side);
-                    assert!(
-                        b[0] <= sx && sx <= b[1] && b[2] <= sy && sy <= b[3],
-                        "texel ({r},{c}) slope ({sx},{sy}) outside level {lv} box {b:?}"
-                    );
-                }
-            }
-        }
-        assert_eq!(h.tree.level_size(h.depth() - 1), (1, 1));
+        h.tree.assert_bounds_inside(&hf, |r, c| {
+            // The f32 central differences, written out here, not read from
+            // the stencil the boxes are built with.
+            let inv_2l = (0.5 / hf.texel()) as f32;
+            let sx = f64::from((hf.at(r, c + 1) - hf.at(r, c - 1)) * inv_2l);
+            let sy = f64::from((hf.at(r + 1, c) - hf.at(r - 1, c)) * inv_2l);
+            [sx, sx, sy, sy]
+        });
     }
 }

@@ -201,20 +201,31 @@ impl<'a> KernelLobe<'a> {
         outgoing: Direction,
         wavelength: f64,
     ) -> f64 {
-        let Some(w) = self.window(center, incident, outgoing, wavelength) else {
+        self.density_in::<false>(self.window(center, incident, outgoing, wavelength))
+    }
+
+    /// [`KernelLobe::density`] (`BRUTE` false) or
+    /// [`KernelLobe::density_brute`] in `window`: 0 for none (invalid
+    /// input), else the sum over the kernels of Q times T's normalisation.
+    fn density_in<const BRUTE: bool>(&self, window: Option<Window>) -> f64 {
+        let Some(w) = window else {
             return 0.0;
         };
         SCRATCH.with_borrow_mut(|s| {
             s.fill(self, &w.frame);
-            s.fill_runs(self, &w.frame);
-            let total = simd::dispatch(
-                Simd::Avx512,
-                Sum {
-                    lobe: self,
-                    w: &w,
-                    s,
-                },
-            );
+            let total = if BRUTE {
+                self.sum_brute(&w, s)
+            } else {
+                s.fill_runs(self, &w.frame);
+                simd::dispatch(
+                    Simd::Avx512,
+                    Sum {
+                        lobe: self,
+                        w: &w,
+                        s,
+                    },
+                )
+            };
             total * w.norm(self.disc_mass)
         })
     }
@@ -269,20 +280,20 @@ impl<'a> KernelLobe<'a> {
         outgoing: Direction,
         wavelength: f64,
     ) -> f64 {
-        let Some(w) = self.window(center, incident, outgoing, wavelength) else {
-            return 0.0;
-        };
-        SCRATCH.with_borrow_mut(|s| {
-            s.fill(self, &w.frame);
-            let mut total = 0.0;
-            for (i, py) in s.rows.iter().enumerate() {
-                for (j, px) in s.cols.iter().enumerate() {
-                    let (r, c) = w.frame.wrap(&self.hf, i, j);
-                    total += py * px * w.term::<false>(w.d2(kernel_slope(&self.hf, r, c)));
-                }
+        self.density_in::<true>(self.window(center, incident, outgoing, wavelength))
+    }
+
+    /// `Σ_k P_k exp(−|ψ̄ + ξ3 H'_k|²/2s_d²)` over every kernel of Q, in
+    /// order, each slope read afresh: [`KernelLobe::density_brute`]'s sum.
+    fn sum_brute(&self, w: &Window, s: &Scratch) -> f64 {
+        let mut total = 0.0;
+        for (i, py) in s.rows.iter().enumerate() {
+            for (j, px) in s.cols.iter().enumerate() {
+                let (r, c) = w.frame.wrap(&self.hf, i, j);
+                total += py * px * w.term::<false>(w.d2(kernel_slope(&self.hf, r, c)));
             }
-            total * w.norm(self.disc_mass)
-        })
+        }
+        total
     }
 
     /// The per-query quantities of x_c, ω_i and λ; `None` for invalid input.

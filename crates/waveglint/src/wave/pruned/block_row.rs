@@ -164,6 +164,15 @@ fn add(sum: &mut [f64; 2], s: [f64; 2]) {
     sum[1] += s[1];
 }
 
+/// Group `g`'s `W` lanes of part `part` (`SLOPE_X`, …) of a leaf's table
+/// `block`: its rows `g·W/BLOCK` onwards, as the leaf loops hold them.
+#[inline(always)]
+pub(super) fn part_lanes<const W: usize>(block: &[f32], part: usize, g: usize) -> &[f32; W] {
+    block[part * BLOCK2 + g * W..][..W]
+        .try_into()
+        .expect("W wide")
+}
+
 /// One block row of [`disc_tabled`]: what its leaves share, with lanes as
 /// the leaf loops hold them (lane i of group g: row `r0 + g·W/BLOCK +
 /// i / BLOCK`, column `i % BLOCK` of the leaf).
@@ -199,6 +208,74 @@ impl<const W: usize> BlockRow<'_, W> {
         direction_meets_box(self.t, self.tree.leaf_box(bc, self.r0 / BLOCK), self.grow)
     }
 
+    /// Lane i's x offset from the leaf's first column, `(i % BLOCK)·l`.
+    #[inline(always)]
+    pub(super) fn offsets(&self) -> [f32; W] {
+        let lf = self.x.1 as f32;
+        std::array::from_fn(|i| (i % BLOCK) as f32 * lf)
+    }
+
+    /// Per group of the leaf loops' rows (lane i of group g: row
+    /// `g·W/BLOCK + i / BLOCK` of the block row), each lane's dy², and
+    /// whether any of the group's rows meets the disc.
+    #[inline(always)]
+    pub(super) fn group_dy2(&self) -> ([[f32; W]; BLOCK], [bool; BLOCK]) {
+        let group = W / BLOCK;
+        let mut dy2 = [[f32::INFINITY; W]; BLOCK];
+        let mut live = [false; BLOCK];
+        for g in 0..BLOCK / group {
+            for sub in 0..group {
+                let k = g * group + sub;
+                live[g] |= self.dy2[k] <= self.r2;
+                dy2[g][sub * BLOCK..][..BLOCK].fill(self.dy2[k]);
+            }
+        }
+        (dy2, live)
+    }
+
+    /// Writes the rows' factors of set `set` of [`Axes`] into `q` by lane
+    /// as [`BlockRow::group_dy2`] spreads dy², per group real and imaginary
+    /// parts. In place: returned by value, the spectral kernel's lanes were
+    /// no longer vectorised (twice the instructions at AVX2).
+    // An iterator over `q` in place of the index changed the code of both
+    // SIMD levels' kernels, so the index stays.
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    pub(super) fn group_factors(&self, set: usize, q: &mut [[[f32; W]; 2]; BLOCK]) {
+        let group = W / BLOCK;
+        for g in 0..BLOCK / group {
+            for sub in 0..group {
+                let k = g * group + sub;
+                for (part, lanes) in q[g].iter_mut().enumerate() {
+                    lanes[sub * BLOCK..][..BLOCK].fill(self.q[set][k][part]);
+                }
+            }
+        }
+    }
+
+    /// Lane i's dx² from x_c in the leaf whose first column is `c0`,
+    /// `(dx0 + offset_i)²`; ∞ for columns past the heightfield's edge, which
+    /// thus never pass the disc test.
+    #[inline(always)]
+    pub(super) fn dx2(&self, c0: usize, offset: &[f32; W]) -> [f32; W] {
+        let (x, l, w) = self.x;
+        let n = (w - c0).min(BLOCK);
+        let dx0 = ((c0 as f64 + 0.5) * l - x) as f32;
+        let mut dx2 = [0f32; W];
+        for i in 0..W {
+            let dx = dx0 + offset[i];
+            dx2[i] = dx * dx;
+        }
+        if n < BLOCK {
+            for (i, d) in dx2.iter_mut().enumerate() {
+                if i % BLOCK >= n {
+                    *d = f32::INFINITY;
+                }
+            }
+        }
+        dx2
+    }
+
     /// `Σ_k T_k` over the row's leaves that pass the slope-box test, and the
     /// number of kernels, in plain lanes: per texel
     /// `amp = 2^{−(a ξ3 H'x + a ψ̄x)² − (a ξ3 H'y + a ψ̄y)²}` inside the disc
@@ -208,23 +285,10 @@ impl<const W: usize> BlockRow<'_, W> {
     #[inline(always)]
     pub(super) fn sum_lanes(&self) -> ([f64; 2], u64) {
         let group = W / BLOCK;
-        let (x, l, w) = self.x;
-        let lf = l as f32;
-        let offset: [f32; W] = std::array::from_fn(|i| (i % BLOCK) as f32 * lf);
-        // Per group of rows: dy² and the rows' factors by lane, and whether
-        // any of its rows meets the disc.
-        let mut dy2 = [[f32::INFINITY; W]; BLOCK];
-        let mut q = [[[0f32; W]; BLOCK]; 2];
-        let mut live = [false; BLOCK];
-        for g in 0..BLOCK / group {
-            for sub in 0..group {
-                let k = g * group + sub;
-                live[g] |= self.dy2[k] <= self.r2;
-                dy2[g][sub * BLOCK..][..BLOCK].fill(self.dy2[k]);
-                q[0][g][sub * BLOCK..][..BLOCK].fill(self.q[0][k][0]);
-                q[1][g][sub * BLOCK..][..BLOCK].fill(self.q[0][k][1]);
-            }
-        }
+        let offset = self.offsets();
+        let (dy2, live) = self.group_dy2();
+        let mut q = [[[0f32; W]; 2]; BLOCK];
+        self.group_factors(0, &mut q);
         let [ax, bx, by] = self.a;
         let mut count = [0f32; W];
         let (mut acc_re, mut acc_im) = ([0f32; W], [0f32; W]);
@@ -233,34 +297,15 @@ impl<const W: usize> BlockRow<'_, W> {
                 continue;
             }
             let c0 = bc * BLOCK;
-            let n = (w - c0).min(BLOCK);
-            let dx0 = ((c0 as f64 + 0.5) * l - x) as f32;
-            let mut dx2 = [0f32; W];
-            for i in 0..W {
-                let dx = dx0 + offset[i];
-                dx2[i] = dx * dx;
-            }
-            if n < BLOCK {
-                // Columns past the heightfield's edge never pass the disc test.
-                for (i, d) in dx2.iter_mut().enumerate() {
-                    if i % BLOCK >= n {
-                        *d = f32::INFINITY;
-                    }
-                }
-            }
+            let dx2 = self.dx2(c0, &offset);
             let block = self.tb.block(c0, self.r0);
-            let rows_of = |part: usize, g: usize| -> &[f32; W] {
-                block[part * BLOCK2 + g * W..][..W]
-                    .try_into()
-                    .expect("W wide")
-            };
             let (mut re, mut im) = ([0f32; W], [0f32; W]);
             for g in 0..BLOCK / group {
                 if !live[g] {
                     continue;
                 }
-                let [sx, sy, pr, pi] =
-                    [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM].map(|part| rows_of(part, g));
+                let [sx, sy, pr, pi] = [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM]
+                    .map(|part| part_lanes::<W>(block, part, g));
                 for i in 0..W {
                     let ex = ax.mul_add(sx[i], bx);
                     let ey = ax.mul_add(sy[i], by);
@@ -271,7 +316,7 @@ impl<const W: usize> BlockRow<'_, W> {
                     };
                     count[i] += inside;
                     let amp = inside * lanes::exp2(-ex.mul_add(ex, ey * ey));
-                    let rotated = [q[0][g][i], q[1][g][i]];
+                    let rotated = [q[g][0][i], q[g][1][i]];
                     complex_mul_add(
                         [&mut re[i], &mut im[i]],
                         rotated,

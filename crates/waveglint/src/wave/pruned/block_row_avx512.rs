@@ -20,30 +20,42 @@ const HIGH_ROW: __mmask16 = 0xff00;
 
 /// `_mm512_shuffle_f32x4` selector of 128-bit blocks 0, 1, 0, 1: the low
 /// 8 lanes twice, one leaf's columns for both rows of a group.
-const LOW_HALF_TWICE: i32 = 0b01_00_01_00;
+pub(super) const LOW_HALF_TWICE: i32 = 0b01_00_01_00;
 
 /// The four lane comparisons of the slope-box test all hold.
 const ALL_GAPS: __mmask8 = 0b1111;
 
+/// Group g's 16 lanes of a per-row value `v` of rows 2g and 2g + 1: the
+/// first in the low half, the second in the high.
+#[inline]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,popcnt")]
+pub(super) fn pair(v: [f32; 2]) -> __m512 {
+    _mm512_mask_mov_ps(_mm512_set1_ps(v[0]), HIGH_ROW, _mm512_set1_ps(v[1]))
+}
+
 impl<const W: usize> BlockRow<'_, W> {
+    /// Lane i's x offset from its leaf's first column, `(i % BLOCK)·l`:
+    /// both rows of a group hold the same columns.
+    #[inline]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,popcnt")]
+    pub(super) fn offsets_avx512(&self) -> __m512 {
+        _mm512_mul_ps(
+            _mm512_setr_ps(
+                0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0,
+            ),
+            _mm512_set1_ps(self.x.1 as f32),
+        )
+    }
+
     /// See the module docs; for `W = 16`.
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,popcnt")]
     pub(super) fn sum_avx512(&self, _: Avx512) -> ([f64; 2], u64) {
         const C: [f32; 6] = EXP2_FRACTION;
         let (x, l, w) = self.x;
-        let lf = l as f32;
-        let offset = _mm512_mul_ps(
-            _mm512_setr_ps(
-                0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0,
-            ),
-            _mm512_set1_ps(lf),
-        );
-        let groups = BLOCK / 2;
-        // Group g's lanes: row 2g in the low half, row 2g + 1 in the high.
-        let pair =
-            |v: [f32; 2]| _mm512_mask_mov_ps(_mm512_set1_ps(v[0]), HIGH_ROW, _mm512_set1_ps(v[1]));
+        let offset = self.offsets_avx512();
         let dy2: [__m512; 4] =
             std::array::from_fn(|g| pair([self.dy2[2 * g], self.dy2[2 * g + 1]]));
+        let groups = BLOCK / 2;
         let qr: [__m512; 4] =
             std::array::from_fn(|g| pair([self.q[0][2 * g][0], self.q[0][2 * g + 1][0]]));
         let qi: [__m512; 4] =

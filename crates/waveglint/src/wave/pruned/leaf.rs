@@ -103,6 +103,49 @@ impl<const W: usize> TermInputs<W> {
     }
 }
 
+/// What the rows of a leaf block's columns `c0..c1` share against the
+/// disc of radius `r` around x_c: the texel size, x_c's y, r², the first
+/// column's x offset from x_c and the nearest column's, which alone decides
+/// whether a row has a texel centre in the disc (`nearest2`).
+struct Span {
+    l: f64,
+    lf: f32,
+    y: f64,
+    r2: f32,
+    dx0: f32,
+    nearest: f32,
+}
+
+impl Span {
+    #[inline(always)]
+    fn new(hf: &Heightfield, [c0, c1]: [usize; 2], center: [f64; 2], r: f64) -> Self {
+        let l = hf.texel();
+        let lf = l as f32;
+        let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
+        Self {
+            l,
+            lf,
+            y: center[1],
+            r2: (r * r) as f32,
+            dx0,
+            nearest: dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf),
+        }
+    }
+
+    /// Row `row`'s offset from x_c along y.
+    #[inline(always)]
+    fn dy(&self, row: usize) -> f32 {
+        ((row as f64 + 0.5) * self.l - self.y) as f32
+    }
+
+    /// The squared distance from x_c of the nearest texel centre of a row
+    /// `dy` from x_c: the row meets the disc where it is at most r².
+    #[inline(always)]
+    fn nearest2(&self, dy: f32) -> f32 {
+        self.nearest * self.nearest + dy * dy
+    }
+}
+
 /// Adds the terms of one leaf block's texels within `r` of `center` to the
 /// lane accumulators of each wavelength in `active`; returns how many texels
 /// it evaluated. Rows go eight texels at a time: the wavelength-independent
@@ -121,23 +164,19 @@ pub(super) fn leaf<const CURVED: bool>(
     (active, active_steps): (&[usize], u64),
     lanes: &mut [Lanes],
 ) -> u64 {
-    let l = hf.texel();
-    let lf = l as f32;
-    let r2 = (r * r) as f32;
-    let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
-    let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
+    let span = Span::new(hf, [c0, c1], center, r);
     let mut count = [0f32; BLOCK];
     let mut pairs = RowPairs::<BLOCK>::default();
     for row in r0..r1 {
-        let dy = ((row as f64 + 0.5) * l - center[1]) as f32;
+        let dy = span.dy(row);
         // Skip rows whose nearest texel centre misses the disc.
-        if nearest * nearest + dy * dy > r2 {
+        if span.nearest2(dy) > span.r2 {
             continue;
         }
         let x = RowInputs::read::<CURVED>(hf, row, [c0, c1]);
         let dy = [dy; BLOCK];
         let inputs = [&x.h, &x.sx, &x.sy, &x.valid, &dy];
-        let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
+        let t = TermInputs::new(c, inputs, (span.dx0, span.lf), span.r2, &mut count);
         if CURVED {
             let k = CurvedInputs::new(c, [&x.sx, &x.sy], &x.m);
             curved::add_terms(c, active, &t, &k, lanes);
@@ -188,17 +227,13 @@ pub(super) fn leaf_pairs(
     active_steps: u64,
     lanes: &mut [Lanes],
 ) -> u64 {
-    let l = hf.texel();
-    let lf = l as f32;
-    let r2 = (r * r) as f32;
-    let dx0 = ((c0 as f64 + 0.5) * l - center[0]) as f32;
-    let nearest = dx0.max(0.0).min(dx0 + (c1 - c0 - 1) as f32 * lf);
+    let span = Span::new(hf, [c0, c1], center, r);
     let mut count = [0f32; MAX_LANES];
     let mut pairs = RowPairs::<MAX_LANES>::default();
     for pair in 0..(r1 - r0).div_ceil(2) {
         let first = r0 + 2 * pair;
-        let inside = |row: usize, dy: f32| row < r1 && nearest * nearest + dy * dy <= r2;
-        let dys = [first, first + 1].map(|row| ((row as f64 + 0.5) * l - center[1]) as f32);
+        let inside = |row: usize, dy: f32| row < r1 && span.nearest2(dy) <= span.r2;
+        let dys = [span.dy(first), span.dy(first + 1)];
         let (in_a, in_b) = (inside(first, dys[0]), inside(first + 1, dys[1]));
         if !(in_a || in_b) {
             continue;
@@ -222,7 +257,7 @@ pub(super) fn leaf_pairs(
         );
         let dy = join(&[dys[0]; BLOCK], &[dys[1]; BLOCK]);
         let inputs = [&h, &sx, &sy, &valid, &dy];
-        let t = TermInputs::new(c, inputs, (dx0, lf), r2, &mut count);
+        let t = TermInputs::new(c, inputs, (span.dx0, span.lf), span.r2, &mut count);
         pairs.push(p, active_steps, StepStart::from_paths(p, c, &t), lanes);
     }
     pairs.finish(p, active_steps, lanes);

@@ -19,9 +19,9 @@
 //! (`tests/fast_path.rs`), and the lane widths against each other
 //! (`lane_widths_agree`).
 
-use super::block_row::BlockRow;
+use super::block_row::{part_lanes, BlockRow};
 
-use super::tables::{BLOCK2, PHASOR_IM, PHASOR_RE, SLOPE_X, SLOPE_Y, STEP_IM, STEP_RE};
+use super::tables::{PHASOR_IM, PHASOR_RE, SLOPE_X, SLOPE_Y, STEP_IM, STEP_RE};
 use crate::simd::lanes::{self, complex_mul};
 use crate::wave::hierarchy::BLOCK;
 use crate::wave::slope_box::box_excess;
@@ -56,25 +56,12 @@ impl<const W: usize> BlockRow<'_, W> {
     pub(super) fn sum_steps_lanes(&self, steps: &Steps, sums: &mut [[f64; 2]]) -> u64 {
         let group = W / BLOCK;
         let groups = BLOCK / group;
-        let (x, l, w) = self.x;
-        let lf = l as f32;
-        let offset: [f32; W] = std::array::from_fn(|i| (i % BLOCK) as f32 * lf);
-        // Per group of rows: dy² and both sets of the rows' factors by lane,
-        // and whether any of its rows meets the disc.
-        let mut dy2 = [[f32::INFINITY; W]; BLOCK];
+        let offset = self.offsets();
+        let (dy2, live) = self.group_dy2();
+        // Both sets of the rows' factors: at k_0 and at Δ.
         let mut rows = [[[[0f32; W]; 2]; BLOCK]; 2];
-        let mut live = [false; BLOCK];
-        for g in 0..groups {
-            for sub in 0..group {
-                let k = g * group + sub;
-                live[g] |= self.dy2[k] <= self.r2;
-                dy2[g][sub * BLOCK..][..BLOCK].fill(self.dy2[k]);
-                for (set, factors) in rows.iter_mut().enumerate() {
-                    for (part, lanes) in factors[g].iter_mut().enumerate() {
-                        lanes[sub * BLOCK..][..BLOCK].fill(self.q[set][k][part]);
-                    }
-                }
-            }
+        for (set, factors) in rows.iter_mut().enumerate() {
+            self.group_factors(set, factors);
         }
         let [ax, bx, by] = self.a;
         let [r1, r2] = steps.ratios;
@@ -89,24 +76,8 @@ impl<const W: usize> BlockRow<'_, W> {
                 continue;
             }
             let c0 = bc * BLOCK;
-            let n_cols = (w - c0).min(BLOCK);
-            let dx0 = ((c0 as f64 + 0.5) * l - x) as f32;
-            let mut dx2 = [0f32; W];
-            for i in 0..W {
-                let dx = dx0 + offset[i];
-                // Columns past the heightfield's edge never pass the disc test.
-                dx2[i] = if i % BLOCK < n_cols {
-                    dx * dx
-                } else {
-                    f32::INFINITY
-                };
-            }
+            let dx2 = self.dx2(c0, &offset);
             let block = self.tb.block(c0, self.r0);
-            let rows_of = |part: usize, g: usize| -> &[f32; W] {
-                block[part * BLOCK2 + g * W..][..W]
-                    .try_into()
-                    .expect("W wide")
-            };
             let cols = [self.axes.cols(0, c0), self.axes.cols(1, c0)];
             // Each live group's first term z, step factor w and ratio q.
             let mut z = [[[0f32; W]; 2]; BLOCK];
@@ -115,7 +86,7 @@ impl<const W: usize> BlockRow<'_, W> {
             for g in (0..groups).filter(|&g| live[g]) {
                 let [sx, sy, pr, pi, sr, si] =
                     [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM, STEP_RE, STEP_IM]
-                        .map(|part| rows_of(part, g));
+                        .map(|part| part_lanes::<W>(block, part, g));
                 for i in 0..W {
                     let ex = ax.mul_add(sx[i], bx);
                     let ey = ax.mul_add(sy[i], by);

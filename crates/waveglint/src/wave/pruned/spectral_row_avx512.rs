@@ -9,17 +9,12 @@
 use std::arch::x86_64::*;
 
 use super::block_row::BlockRow;
+use super::block_row_avx512::{pair, LOW_HALF_TWICE};
 use super::spectral_row::{Steps, TABLED_STEPS};
 use super::tables::{BLOCK2, PHASOR_IM, PHASOR_RE, SLOPE_X, SLOPE_Y, STEP_IM, STEP_RE};
 use crate::simd::lanes::{EXP2_FLOOR, EXP2_FRACTION, EXP2_TAYLOR};
 use crate::simd::Avx512;
 use crate::wave::hierarchy::BLOCK;
-
-/// The lanes of the second row of a group (`block_row_avx512.rs`).
-const HIGH_ROW: __mmask16 = 0xff00;
-
-/// `_mm512_shuffle_f32x4` selector of 128-bit blocks 0, 1, 0, 1.
-const LOW_HALF_TWICE: i32 = 0b01_00_01_00;
 
 /// A complex value in two registers of 16 lanes, real and imaginary parts.
 type Complex = [__m512; 2];
@@ -30,16 +25,7 @@ impl<const W: usize> BlockRow<'_, W> {
     pub(super) fn sum_steps_avx512(&self, _: Avx512, steps: &Steps, sums: &mut [[f64; 2]]) -> u64 {
         let n = steps.grows.len();
         let (x, l, w) = self.x;
-        let lf = l as f32;
-        let offset = _mm512_mul_ps(
-            _mm512_setr_ps(
-                0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0,
-            ),
-            _mm512_set1_ps(lf),
-        );
-        // Group g's lanes: row 2g in the low half, row 2g + 1 in the high.
-        let pair =
-            |v: [f32; 2]| _mm512_mask_mov_ps(_mm512_set1_ps(v[0]), HIGH_ROW, _mm512_set1_ps(v[1]));
+        let offset = self.offsets_avx512();
         let dy2: [__m512; 4] =
             std::array::from_fn(|g| pair([self.dy2[2 * g], self.dy2[2 * g + 1]]));
         let rows: [[Complex; 4]; 2] = std::array::from_fn(|set| {
