@@ -52,6 +52,7 @@ use super::hierarchy::BLOCK;
 use super::kernel::GaborKernel;
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
+use crate::heightfield::curvature::spectral_radius;
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::optics::Direction;
 use crate::simd::lanes::round_f64;
@@ -230,20 +231,31 @@ impl<'a> KernelLobe<'a> {
         outgoing: Direction,
         wavelength: f64,
     ) -> f64 {
-        let Some(w) = self.window(center, incident, outgoing, wavelength) else {
+        self.density_in::<false>(self.window(center, incident, outgoing, wavelength))
+    }
+
+    /// [`KernelLobe::density`] (`BRUTE` false) or
+    /// [`KernelLobe::density_brute`] in `window`: 0 for none (invalid
+    /// input), else the sum over the kernels of Q times T's normalisation.
+    fn density_in<const BRUTE: bool>(&self, window: Option<Window>) -> f64 {
+        let Some(w) = window else {
             return 0.0;
         };
         SCRATCH.with_borrow_mut(|s| {
             s.fill(self, &w.frame);
-            s.fill_runs(self, &w.frame);
-            let total = simd::dispatch(
-                Simd::Avx512,
-                Sum {
-                    lobe: self,
-                    w: &w,
-                    s,
-                },
-            );
+            let total = if BRUTE {
+                self.sum_brute(&w, s)
+            } else {
+                s.fill_runs(self, &w.frame);
+                simd::dispatch(
+                    Simd::Avx512,
+                    Sum {
+                        lobe: self,
+                        w: &w,
+                        s,
+                    },
+                )
+            };
             total * w.norm(self.disc_mass)
         })
     }
@@ -310,27 +322,27 @@ impl<'a> KernelLobe<'a> {
         outgoing: Direction,
         wavelength: f64,
     ) -> f64 {
-        let Some(w) = self.window(center, incident, outgoing, wavelength) else {
-            return 0.0;
-        };
-        SCRATCH.with_borrow_mut(|s| {
-            s.fill(self, &w.frame);
-            let mut total = 0.0;
-            for (i, py) in s.rows.iter().enumerate() {
-                for (j, px) in s.cols.iter().enumerate() {
-                    let (r, c) = w.frame.wrap(&self.hf, i, j);
-                    let slope = kernel_slope(&self.hf, r, c);
-                    let term = if self.curvature.is_some() {
-                        let h = self.hf.hessian(r as isize, c as isize).map(|v| v as f32);
-                        w.curved_term::<false>(slope, h)
-                    } else {
-                        w.term::<false>(w.d2(slope))
-                    };
-                    total += py * px * term;
-                }
+        self.density_in::<true>(self.window(center, incident, outgoing, wavelength))
+    }
+
+    /// `Σ_k P_k T_k` over every kernel of Q, in order, each slope (and
+    /// Hessian) read afresh: [`KernelLobe::density_brute`]'s sum.
+    fn sum_brute(&self, w: &Window, s: &Scratch) -> f64 {
+        let mut total = 0.0;
+        for (i, py) in s.rows.iter().enumerate() {
+            for (j, px) in s.cols.iter().enumerate() {
+                let (r, c) = w.frame.wrap(&self.hf, i, j);
+                let slope = kernel_slope(&self.hf, r, c);
+                let term = if self.curvature.is_some() {
+                    let h = self.hf.hessian(r as isize, c as isize).map(|v| v as f32);
+                    w.curved_term::<false>(slope, h)
+                } else {
+                    w.term::<false>(w.d2(slope))
+                };
+                total += py * px * term;
             }
-            total * w.norm(self.disc_mass)
-        })
+        }
+        total
     }
 
     /// The per-query quantities of x_c, ω_i and λ; `None` for invalid input.
@@ -587,13 +599,11 @@ impl Curvature {
                         let m = hf.hessian(r as isize, c as isize).map(|v| v as f32);
                         let (i, j) = (r - r0, c - c0);
                         (block.xx[i][j], block.yy[i][j], block.xy[i][j]) = (m[0], m[1], m[2]);
-                        let [xx, yy, xy] = m.map(f64::from);
-                        let half_diff = 0.5 * (xx - yy);
-                        rho = rho.max(0.5 * (xx + yy).abs() + half_diff.hypot(xy));
+                        rho = rho.max(f64::from(spectral_radius(m)));
                     }
                 }
-                // Above the rounding of the eigenvalues as the terms see them.
-                rho * rho * (1.0 + 1e-6)
+                // Above the f32 rounding of the radius and of the terms' Σ.
+                rho * rho * (1.0 + 1e-5)
             })
             .collect();
         Self { blocks, rho2 }
