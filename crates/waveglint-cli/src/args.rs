@@ -369,8 +369,9 @@ impl BrdfArgs {
     /// The BRDF of `hf` with these settings; with `--subdivide auto`, the
     /// kernels and position cut of [`accuracy::plan`], which it prints.
     pub fn brdf<'a>(&self, hf: &'a Heightfield) -> waveglint::Result<WaveBrdf<'a>> {
-        let n = match self.subdivide {
-            Subdivide::Fixed(n) => n,
+        let settings = self.settings();
+        let (settings, n) = match self.subdivide {
+            Subdivide::Fixed(n) => (settings, n),
             Subdivide::Auto => {
                 let lambda_min = self.sampling().map_or(self.wavelength, |s| {
                     s.wavelengths()
@@ -378,7 +379,6 @@ impl BrdfArgs {
                         .copied()
                         .fold(f64::INFINITY, f64::min)
                 });
-                let settings = self.settings();
                 let p = accuracy::plan(
                     &Roughness::of(hf),
                     &settings,
@@ -399,10 +399,10 @@ impl BrdfArgs {
                     position_cut: p.position_cut,
                     ..settings
                 };
-                return WaveBrdf::subdivided(hf, settings, p.subdivide);
+                (settings, p.subdivide)
             }
         };
-        WaveBrdf::subdivided(hf, self.settings(), n)
+        WaveBrdf::subdivided(hf, settings, n)
     }
 
     /// A note on stderr when the one wavelength asked for lies outside the

@@ -383,7 +383,7 @@ fn median(runs: u32, mut f: impl FnMut() -> waveglint::Result<()>) -> waveglint:
 }
 
 /// The median of some timings (the upper one of an even count).
-fn median_of(mut t: Vec<f64>) -> f64 {
+pub(crate) fn median_of(mut t: Vec<f64>) -> f64 {
     t.sort_by(f64::total_cmp);
     t[t.len() / 2]
 }

@@ -8,6 +8,7 @@ use std::path::Path;
 use std::process::{Child, ChildStdout, Command, Stdio};
 use std::time::Instant;
 
+use super::bench::median_of;
 use waveglint_render::prepared::PreparedScene;
 use waveglint_render::{render_prepared, RenderSettings, Scene, Wavelengths};
 
@@ -142,12 +143,6 @@ impl Drop for Mitsuba {
     }
 }
 
-fn median(t: &[f64]) -> f64 {
-    let mut t = t.to_vec();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
-}
-
 pub fn run(runs: u32) -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::env::temp_dir().join(format!("waveglint-bench-path-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
@@ -226,11 +221,11 @@ fn compare(dir: &Path, runs: u32) -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .position(|(l, _)| l.ends_with("scalar_rgb"));
     for (k, (label, c)) in contenders.iter().enumerate() {
-        let secs = median(&times[k]);
+        let secs = median_of(times[k].clone());
         let speed = match scalar {
             Some(j) if j != k => {
-                let ratios: Vec<f64> = times[j].iter().zip(&times[k]).map(|(a, b)| a / b).collect();
-                format!("   {:5.2}× scalar_rgb", median(&ratios))
+                let ratios = times[j].iter().zip(&times[k]).map(|(a, b)| a / b).collect();
+                format!("   {:5.2}× scalar_rgb", median_of(ratios))
             }
             _ => String::new(),
         };
@@ -246,7 +241,7 @@ fn compare(dir: &Path, runs: u32) -> Result<(), Box<dyn std::error::Error>> {
     }
     println!(
         "  (medians; our preparation for the render's wavelengths, left out above: {:.3} s)",
-        median(&prepare)
+        median_of(prepare)
     );
     Ok(())
 }

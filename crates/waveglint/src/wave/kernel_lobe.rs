@@ -362,6 +362,9 @@ impl<'a> KernelLobe<'a> {
             center[1].rem_euclid(extent[1]),
         ];
         let sigma_p = self.settings.coherence / SQRT_2;
+        // The model's ξ3 at the mirror direction, c_o = c_i: 2 for OHS and
+        // R-OHS, 2c_i for GHS, R-GHS and Kirchhoff.
+        let xi3 = self.settings.model.xi3(incident.z, incident.z);
         let half = CUT_SIGMAS * sigma_p;
         Some(Frame {
             local,
@@ -370,16 +373,11 @@ impl<'a> KernelLobe<'a> {
                 ((local[0] - half) / l).floor() as isize,
                 ((local[1] - half) / l).floor() as isize,
             ],
-            // The model's ξ3 at the mirror direction, c_o = c_i: 2 for OHS
-            // and R-OHS, 2c_i for GHS, R-GHS and Kirchhoff.
-            xi3: self.settings.model.xi3(incident.z, incident.z),
+            xi3,
             // σ_k = l/2: s_d = λ/(2√2 π σ_k) = λ/(√2 π l).
             sd: wavelength / (SQRT_2 * PI * l),
             // ½ σ_k² ξ3², the weight of H''² in Σ_k.
-            curvature: {
-                let xi3 = self.settings.model.xi3(incident.z, incident.z);
-                0.125 * l * l * xi3 * xi3
-            },
+            curvature: 0.125 * l * l * xi3 * xi3,
         })
     }
 
