@@ -23,8 +23,8 @@
          relative to this file. -->
     <default name="assets" value="assets"/>
     <!-- Texels of the heightfield tile (1 µm each). The paper's maps are
-         8192² (8.2 mm). -->
-    <default name="hf_size" value="2048"/>
+         8192² (8.2 mm), used here. -->
+    <default name="hf_size" value="8192"/>
     <default name="light_x" value="0.28"/>
     <default name="light_y" value="0.17"/>
     <default name="light_z" value="0.19"/>

@@ -21,8 +21,9 @@
          relative to this file. -->
     <default name="assets" value="assets"/>
     <!-- Texels of the heightfield tile (1 µm each). The paper's maps are
-         8192² (8.2 mm); 2048² (2 mm) repeats about 125 times around the body. -->
-    <default name="hf_size" value="2048"/>
+         8192² (8.2 mm), used here: it repeats about 31 times around the
+         body, where a 2048² tile would repeat 125 times. -->
+    <default name="hf_size" value="8192"/>
     <default name="light_x" value="-0.22"/>
     <default name="light_y" value="-0.32"/>
     <default name="light_z" value="0.16"/>

@@ -341,6 +341,8 @@ fn demo_writes_what_it_promises() {
         &out.to_string_lossy(),
         "--size",
         "128",
+        "--patch-size",
+        "128",
         "--resolution",
         "32",
         "--width",
@@ -1084,11 +1086,15 @@ fn bench_measures_table1_of_a_paper_scene() {
         "1",
         "--runs",
         "1",
+        "-D",
+        "hf_size=64",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
-        out.contains("Table 1, cutlery") && out.contains("scaled to 1280×720"),
+        out.contains("Table 1, cutlery")
+            && out.contains("scaled to 1280×720")
+            && out.contains("64² heightfield"),
         "{out}"
     );
     assert_eq!(

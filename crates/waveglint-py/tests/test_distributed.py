@@ -19,7 +19,7 @@ except ImportError:  # pragma: no cover
 
 import waveglint.distributed as wd
 
-SIZE = {"width": "96", "height": "54"}
+SIZE = {"width": "96", "height": "54", "hf_size": "1024"}
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +86,7 @@ def test_a_killed_worker_does_not_change_the_frame(client, repo, single, tmp_pat
 
 def test_frames_of_an_animation_equal_waveglint_animate(client, repo, waveglint_bin, tmp_path):
     scene = repo / "scenes" / "patch_isotropic.xml"
-    small = {"width": "48", "height": "27"}
+    small = {"width": "48", "height": "27", "hf_size": "1024"}
     cli = tmp_path / "cli"
     defines = [a for k, v in small.items() for a in ("-D", f"{k}={v}")]
     subprocess.run(

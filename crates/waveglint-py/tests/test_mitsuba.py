@@ -48,15 +48,16 @@ def blocks(img: np.ndarray, b: int) -> np.ndarray:
 
 
 def test_patch_renders_in_mitsuba_as_in_waveglint(tmp_path, repo, waveglint_bin):
-    # The same scene file, 64×36 at its 4 samples a pixel on the regular grid.
+    # The same scene file, 64×36 at its 4 samples a pixel on the regular
+    # grid, on a 1024² tile (the paper's 8192² takes seconds to make).
     scene = repo / "scenes" / "patch_isotropic.xml"
     ours_path = tmp_path / "ours.exr"
     subprocess.run(
-        [str(waveglint_bin), "render", str(scene), "-D", "width=64", "-D", "height=36", "-o", str(ours_path)],
+        [str(waveglint_bin), "render", str(scene), "-D", "width=64", "-D", "height=36", "-D", "hf_size=1024", "-o", str(ours_path)],
         check=True, capture_output=True,
     )
     use("scalar_rgb")
-    theirs = np.array(mi.render(mi.load_file(str(scene), width="64", height="36")), dtype=np.float64)[..., :3]
+    theirs = np.array(mi.render(mi.load_file(str(scene), width="64", height="36", hf_size="1024")), dtype=np.float64)[..., :3]
     ours = read_exr(ours_path)
     assert theirs.shape == ours.shape == (36, 64, 3)
     # Measured: channel totals within 0.8%, 16×16-pixel blocks within 2.9%

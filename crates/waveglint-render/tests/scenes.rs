@@ -129,9 +129,10 @@ fn default_names_include_included_files() {
     for n in ["light_x", "light2_z", "hf_size", "assets", "brush_angle"] {
         assert!(names.iter().any(|m| m == n), "{n} missing from {names:?}");
     }
-    // patch_isotropic.xml declares none itself; patch_common.xml, which it
-    // includes, declares the light's intensity.
+    // patch_isotropic.xml declares its tile's size; patch_common.xml, which
+    // it includes, declares the light's intensity.
     let names = default_names(&scene_file("patch_isotropic"), &[]).unwrap();
     assert!(names.iter().any(|m| m == "intensity"), "{names:?}");
+    assert!(names.iter().any(|m| m == "hf_size"), "{names:?}");
     assert!(!names.iter().any(|m| m == "light_x"));
 }

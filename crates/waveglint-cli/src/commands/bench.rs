@@ -40,6 +40,9 @@ pub struct BenchArgs {
     /// Samples per pixel of Table 1's "Indirect + env." column
     #[arg(long, default_value_t = 64, value_parser = crate::args::count(1, 65536, "a sample count"))]
     pub spp_indirect: u32,
+    /// Override a Table 1 scene's `<default>`: -D name=value (repeatable), e.g. -D hf_size=2048
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = crate::commands::render::define)]
+    pub define: Vec<(String, String)>,
 }
 
 pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
@@ -147,6 +150,19 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
+/// The sizes of a scene's heightfields, e.g. "8192²" (texels).
+fn tiles(scene: &waveglint_render::Scene) -> String {
+    let sizes: Vec<String> = scene
+        .surfaces
+        .iter()
+        .map(|h| match (h.width(), h.height()) {
+            (w, h) if w == h => format!("{w}²"),
+            (w, h) => format!("{w}×{h}"),
+        })
+        .collect();
+    sizes.join(", ")
+}
+
 /// Table 1 of the paper for Patch (isotropic heightfield, 4 samples per
 /// pixel on the regular grid): the time of each column — Direct, Indirect +
 /// env. and All for geometric optics, one wavelength and 8 — median of
@@ -159,7 +175,7 @@ fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::env::temp_dir().join(format!("waveglint-bench-{}", std::process::id()));
     let scenes = crate::patch::write_scenes(&dir)?;
     let lit = crate::patch::write_studio_variant(&dir, &scenes[0])?;
-    let defines = [
+    let mut defines = vec![
         ("width".to_string(), a.scene_width.to_string()),
         (
             "height".to_string(),
@@ -167,16 +183,17 @@ fn table1(a: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         ),
         ("spp".to_string(), "4".to_string()),
     ];
+    defines.extend(a.define.iter().cloned());
     let t = Instant::now();
     let patch = Scene::load(&scenes[0], &defines)?;
     let load = t.elapsed().as_secs_f64();
-    let mut path_defines = defines.to_vec();
+    let mut path_defines = defines.clone();
     path_defines.push(("integrator".to_string(), "path".to_string()));
     let studio = Scene::load(&lit, &path_defines)?;
     let _ = std::fs::remove_dir_all(&dir);
     println!(
-        "Table 1, Patch (isotropic 1024² heightfield, R-OHS, σ_c = 10 µm, aluminium): {}×{}, 4 spp direct, {} spp indirect + env. (Patch + studio); scene load {load:.2} s; median of {} runs",
-        patch.film.width, patch.film.height, a.spp_indirect, a.runs
+        "Table 1, Patch (isotropic {} heightfield, R-OHS, σ_c = 10 µm, aluminium): {}×{}, 4 spp direct, {} spp indirect + env. (Patch + studio); scene load {load:.2} s; median of {} runs",
+        tiles(&patch), patch.film.width, patch.film.height, a.spp_indirect, a.runs
     );
     // Spectral: the CLI's and the renderer's default, 8 bins equal in wavenumber.
     let spectral =
@@ -292,10 +309,11 @@ fn paper_table1(a: &BenchArgs, name: &str) -> Result<(), Box<dyn std::error::Err
         .find(|p| p.file_stem().is_some_and(|s| s == name))
         .ok_or("the scene was not written")?;
     let (w, h) = (a.scene_width, (a.scene_width * 9 / 16).max(1));
-    let defines = [
+    let mut defines = vec![
         ("width".to_string(), w.to_string()),
         ("height".to_string(), h.to_string()),
     ];
+    defines.extend(a.define.iter().cloned());
     let t = Instant::now();
     let scene = Scene::load(path, &defines);
     let load = t.elapsed().as_secs_f64();
@@ -306,8 +324,8 @@ fn paper_table1(a: &BenchArgs, name: &str) -> Result<(), Box<dyn std::error::Err
     let pixels = 1280.0 * 720.0 / f64::from(w * h);
     let samples = f64::from(paper_spp) / f64::from(a.spp_indirect);
     println!(
-        "Table 1, {name}: measured at {w}×{h}, {spp} spp direct, {} spp indirect + env., median of {} runs (scene load {load:.2} s); scaled to 1280×720 (×{pixels:.1}) and {paper_spp} spp indirect (×{samples:.1})",
-        a.spp_indirect, a.runs
+        "Table 1, {name}: measured at {w}×{h}, {spp} spp direct, {} spp indirect + env., {} heightfield, median of {} runs (scene load {load:.2} s); scaled to 1280×720 (×{pixels:.1}) and {paper_spp} spp indirect (×{samples:.1})",
+        a.spp_indirect, tiles(&scene), a.runs
     );
     let spectral =
         SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())?;

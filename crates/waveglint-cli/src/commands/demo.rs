@@ -28,6 +28,9 @@ pub struct DemoArgs {
     /// Lobe resolution
     #[arg(long, default_value_t = 256, value_parser = crate::args::resolution)]
     pub resolution: usize,
+    /// Heightfield tile of the Patch gallery, in texels: the paper's 8192²; smaller loads faster but shows the tile's period
+    #[arg(long, default_value_t = 8192, value_parser = crate::args::resolution)]
+    pub patch_size: usize,
     /// Width of the Patch gallery's renders (1280 for the paper's size)
     #[arg(long, default_value_t = 384, value_parser = crate::args::count(8, 8192, "a width in pixels"))]
     pub width: u32,
@@ -179,6 +182,7 @@ fn gallery(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
         ("width".to_string(), a.width.to_string()),
         ("height".to_string(), height.to_string()),
         ("spp".to_string(), a.spp.to_string()),
+        ("hf_size".to_string(), a.patch_size.to_string()),
     ];
     let rows = [
         (
@@ -201,18 +205,18 @@ fn gallery(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
         ),
     ];
     let mut html = format!(
-        "<h2>The Patch scene (paper Fig. 12)</h2>\n<p>A 5 cm aluminium patch seen from 45° elevation, a point light opposite; {}×{height} pixels, {} samples per pixel on a regular sub-pixel grid, PNG exposure {GALLERY_EXPOSURE}. The scenes are in <code>scenes/</code>; the full size is <code>waveglint render scenes/patch_isotropic.xml -o patch.exr --png patch.png --exposure {GALLERY_EXPOSURE}</code>. Look for a round highlight (isotropic), a vertical streak (brushed) and a spider web of lines (scratched), with colour in the spectral row only. Each image opens at full size.</p>\n",
-        a.width, a.spp
+        "<h2>The Patch scene (paper Fig. 12)</h2>\n<p>A 5 cm aluminium patch seen from 45° elevation, a point light opposite; {}×{height} pixels, {} samples per pixel on a regular sub-pixel grid, heightfields of {}² µm, PNG exposure {GALLERY_EXPOSURE}. The scenes are in <code>scenes/</code>; the full size is <code>waveglint render scenes/patch_isotropic.xml -o patch.exr --png patch.png --exposure {GALLERY_EXPOSURE}</code>. Look for a round highlight (isotropic), a vertical streak (brushed) and a spider web of lines (scratched), with colour in the spectral row only. Each image opens at full size.</p>\n",
+        a.width, a.spp, a.patch_size
     );
-    for (label, key, wavelengths, optics) in rows {
-        html.push_str(&format!(
-            "<h3>{label}</h3>\n<div class=\"grid three wide\">\n"
-        ));
-        for (surface, path) in crate::patch::SURFACES.iter().zip(&scenes) {
-            let scene = Scene::load(path, &defines)?;
+    // Each surface is loaded once (an 8192² heightfield takes seconds to
+    // make) and rendered in every row's mode.
+    let mut thumbs = vec![String::new(); rows.len()];
+    for (surface, path) in crate::patch::SURFACES.iter().zip(&scenes) {
+        let scene = Scene::load(path, &defines)?;
+        for ((label, key, wavelengths, optics), cell) in rows.iter().zip(&mut thumbs) {
             let settings = RenderSettings {
                 wavelengths: wavelengths.clone(),
-                optics,
+                optics: *optics,
                 ..RenderSettings::default()
             };
             let pixels = u64::from(scene.film.width) * u64::from(scene.film.height);
@@ -228,12 +232,16 @@ fn gallery(a: &DemoArgs) -> Result<String, Box<dyn std::error::Error>> {
                 "  Patch {surface:<10} {label:<26} {secs:6.1} s  {}",
                 a.out.join(format!("{name}.png")).display()
             );
-            html.push_str(&thumb(
+            cell.push_str(&thumb(
                 &format!("{name}.png"),
                 &format!("{surface}, {secs:.1} s"),
             ));
         }
-        html.push_str("</div>\n");
+    }
+    for ((label, ..), cells) in rows.iter().zip(thumbs) {
+        html.push_str(&format!(
+            "<h3>{label}</h3>\n<div class=\"grid three wide\">\n{cells}</div>\n"
+        ));
     }
     Ok(html)
 }
