@@ -37,6 +37,12 @@ impl Shading<'_, '_> {
             .eval_at(wi, self.wo, self.uv, &self.geometry, lobe)
     }
 
+    /// [`Shading::eval`] and [`Shading::pdf`] of `wi` at once.
+    pub fn eval_pdf(&self, wi: DVec3, lobe: bsdf::Lobe) -> Result<(SampledSpectrum, f64)> {
+        self.bsdf
+            .eval_pdf_at(wi, self.wo, self.uv, &self.geometry, lobe)
+    }
+
     /// The BSDF's density of drawing `wi` (shading frame) here.
     #[must_use]
     pub fn pdf(&self, wi: DVec3) -> f64 {

@@ -76,6 +76,13 @@ fn check_bsdf(
             s.pdf
         );
         let f = p.eval(s.wi, wo, uv, Lobe::Kernels).unwrap();
+        // eval_pdf is exactly both.
+        let (f2, pdf2) = p.eval_pdf(s.wi, wo, uv, Lobe::Kernels).unwrap();
+        assert_eq!(
+            (f2.get(0).to_bits(), pdf2.to_bits()),
+            (f.get(0).to_bits(), pdf.to_bits()),
+            "{name}: eval_pdf"
+        );
         let want = f.get(0) * s.wi.z / pdf;
         let got = s.weight().get(0);
         assert!(

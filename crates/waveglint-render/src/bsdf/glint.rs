@@ -84,15 +84,34 @@ impl GlintBsdf<'_> {
     /// `f(ω_i, ω_o) F(λ, θ_d)` of `lobe` at texture coordinates `uv`.
     #[must_use]
     pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> SampledSpectrum {
-        let fresnel = self.fresnel.eval(cos_d(wi, wo), uv);
-        if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
-            return fresnel * 0.0;
-        }
-        let center = self.center(uv);
-        let f = match lobe {
-            Lobe::Full => self.brdf.eval(center, direction(wi), direction(wo)),
-            Lobe::Kernels => self.kernels.f(center, wi, wo),
+        let f = if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
+            0.0
+        } else {
+            let center = self.center(uv);
+            match lobe {
+                Lobe::Full => self.brdf.eval(center, direction(wi), direction(wo)),
+                Lobe::Kernels => self.kernels.f(center, wi, wo),
+            }
         };
+        self.with_fresnel(f, wi, wo, uv)
+    }
+
+    /// [`GlintBsdf::eval`] and [`GlintBsdf::pdf`] at once; for the kernel
+    /// lobe from one evaluation of its sum.
+    #[must_use]
+    pub fn eval_pdf(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> (SampledSpectrum, f64) {
+        match lobe {
+            Lobe::Full => (self.eval(wi, wo, uv, lobe), self.pdf(wi, wo, uv)),
+            Lobe::Kernels => {
+                let (f, pdf) = self.kernels.f_pdf(self.center(uv), wi, wo);
+                (self.with_fresnel(f, wi, wo, uv), pdf)
+            }
+        }
+    }
+
+    /// `f F(λ, θ_d)`, 0 for an f that is not a positive number.
+    fn with_fresnel(&self, f: f64, wi: DVec3, wo: DVec3, uv: DVec2) -> SampledSpectrum {
+        let fresnel = self.fresnel.eval(cos_d(wi, wo), uv);
         if !f.is_finite() || f <= 0.0 {
             return fresnel * 0.0;
         }

@@ -72,6 +72,12 @@ impl<'s> Kernels<'s> {
     /// The density of [`Kernels::sample`] per solid angle of ω_i: p(ψ̄) cos θ_i
     /// (dψ̄ = cos θ_i dω_i).
     pub fn pdf(&self, center: [f64; 2], wi: DVec3, wo: DVec3) -> f64 {
-        self.f(center, wi, wo) * wi.z.max(0.0)
+        self.f_pdf(center, wi, wo).1
+    }
+
+    /// [`Kernels::f`] and [`Kernels::pdf`] from one evaluation of the sum.
+    pub fn f_pdf(&self, center: [f64; 2], wi: DVec3, wo: DVec3) -> (f64, f64) {
+        let f = self.f(center, wi, wo);
+        (f, f * wi.z.max(0.0))
     }
 }

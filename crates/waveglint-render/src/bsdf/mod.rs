@@ -331,6 +331,38 @@ impl Prepared<'_> {
         })
     }
 
+    /// [`Prepared::eval`] and [`Prepared::pdf`] of one ω_i at once, as
+    /// Mitsuba 3's `eval_pdf`: `wave` and `glint` then sum their kernel lobe
+    /// once for both.
+    pub fn eval_pdf(
+        &self,
+        wi: DVec3,
+        wo: DVec3,
+        uv: DVec2,
+        lobe: Lobe,
+    ) -> Result<(SampledSpectrum, f64)> {
+        self.eval_pdf_at(wi, wo, uv, &Geometry::FLAT, lobe)
+    }
+
+    /// [`Prepared::eval_pdf`] on a surface of geometry `geo`.
+    pub fn eval_pdf_at(
+        &self,
+        wi: DVec3,
+        wo: DVec3,
+        uv: DVec2,
+        geo: &Geometry,
+        lobe: Lobe,
+    ) -> Result<(SampledSpectrum, f64)> {
+        match self {
+            Prepared::Wave(w) => w.eval_pdf(wi, wo, uv, lobe),
+            Prepared::Glint(g) => Ok(g.eval_pdf(wi, wo, uv, lobe)),
+            _ => Ok((
+                self.eval_at(wi, wo, uv, geo, lobe)?,
+                self.pdf_at(wi, wo, uv, geo),
+            )),
+        }
+    }
+
     /// ω_i drawn for ω_o from four uniform numbers (the first two choose a
     /// kernel of a `wave` or `glint` surface, the first a lobe of the others,
     /// the last two a direction);

@@ -137,6 +137,27 @@ impl WaveBsdf<'_> {
         Ok(f * self.fresnel.eval(cos_d(wi, wo), uv))
     }
 
+    /// [`WaveBsdf::eval`] and [`WaveBsdf::pdf`] at once; for the kernel
+    /// lobe from one evaluation of its sum.
+    pub fn eval_pdf(
+        &self,
+        wi: DVec3,
+        wo: DVec3,
+        uv: DVec2,
+        lobe: Lobe,
+    ) -> Result<(SampledSpectrum, f64)> {
+        let n = self.wavelengths.len();
+        match lobe {
+            Lobe::Full => Ok((self.eval(wi, wo, uv, lobe)?, self.pdf(wi, wo, uv))),
+            _ if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE => Ok((SampledSpectrum::zero(n), 0.0)),
+            Lobe::Kernels => {
+                let (f, pdf) = self.kernels.f_pdf(self.center(uv), wi, wo);
+                let f = SampledSpectrum::splat(n, f) * self.fresnel.eval(cos_d(wi, wo), uv);
+                Ok((f, pdf))
+            }
+        }
+    }
+
     /// ω_i from the kernel lobe (`Kernels::sample_bsdf`); the weight is F.
     #[must_use]
     pub fn sample(&self, wo: DVec3, uv: DVec2, u: [f64; 4]) -> Option<BsdfSample> {

@@ -91,8 +91,7 @@ impl Direct {
                 if !ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
                     continue;
                 }
-                let f = sh.eval(wi, Lobe::Kernels)?;
-                let bsdf_pdf = sh.pdf(wi);
+                let (f, bsdf_pdf) = sh.eval_pdf(wi, Lobe::Kernels)?;
                 let w = power_heuristic(pdf * frac_e, bsdf_pdf * frac_b) / ne;
                 other += f * ds.radiance * (wi.z.abs() * w / pdf);
             }

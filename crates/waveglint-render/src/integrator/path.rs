@@ -137,8 +137,8 @@ impl Path {
                             && !ds.radiance.is_black()
                             && ps.unoccluded(p, sh.ng, ds.wi, ds.distance)
                         {
-                            let f = sh.eval(wi, Lobe::Kernels)?;
-                            let w = power_heuristic(pdf, sh.pdf(wi));
+                            let (f, bsdf_pdf) = sh.eval_pdf(wi, Lobe::Kernels)?;
+                            let w = power_heuristic(pdf, bsdf_pdf);
                             other += beta * f * ds.radiance * (wi.z.abs() * w / pdf);
                         }
                     }

@@ -702,6 +702,10 @@ impl Kernel for Sum<'_, '_> {
 struct Scratch {
     cols: Vec<f64>,
     rows: Vec<f64>,
+    /// The (x_c in the tile, σ_p, l) that `cols` and `rows` hold the
+    /// weights of, as bits: a path vertex asks for one x_c three times (its
+    /// sample, the sample's density, an emitter sample's density).
+    filled: Option<[u64; 4]>,
     /// Q's columns in runs within blocks of the tile, for [`KernelLobe::sum`].
     col_runs: Vec<ColumnRun>,
     /// The blocks [`KernelLobe::sum`] evaluates.
@@ -761,10 +765,17 @@ thread_local! {
 
 impl Scratch {
     /// Px and Py of the query (see [`axis_weights`]).
+    /// Px and Py depend on nothing else (`first` follows from them), so
+    /// they are kept for the next query of the same x_c.
     fn fill(&mut self, lobe: &KernelLobe, q: &Frame) {
         let l = lobe.hf.texel();
+        let key = [q.local[0], q.local[1], q.sigma_p, l].map(f64::to_bits);
+        if self.filled == Some(key) {
+            return;
+        }
         axis_weights(&mut self.cols, q.local[0], q.first[0], q.sigma_p, l);
         axis_weights(&mut self.rows, q.local[1], q.first[1], q.sigma_p, l);
+        self.filled = Some(key);
     }
 
     /// The column runs of Q, after [`Scratch::fill`].
@@ -925,6 +936,53 @@ mod tests {
         assert_eq!(inside, 4);
         // Far outside the ellipse.
         assert_eq!(w.curved_term::<false>([0.5, 0.5], [0.05, 0.03, 0.01]), 0.0);
+    }
+
+    /// The position weights one query leaves in the thread's scratch are
+    /// reused only for the same x_c, σ_c and texel: each density here,
+    /// asked right after another lobe's or another x_c's on this thread,
+    /// equals the same query on a fresh thread bit for bit.
+    #[test]
+    fn kept_weights_serve_only_their_own_query() {
+        let hf = crate::heightfield::Isotropic::default()
+            .generate(64, 64, 1.0, 5)
+            .unwrap();
+        let coarse =
+            Heightfield::from_fn(64, 64, 2.0, |x, y| 0.3 * (0.1 * x + 0.2 * y).sin()).unwrap();
+        let lobes = [
+            KernelLobe::new(&hf, WaveSettings::default()).unwrap(),
+            KernelLobe::new(
+                &hf,
+                WaveSettings {
+                    coherence: 6.0,
+                    ..WaveSettings::default()
+                },
+            )
+            .unwrap(),
+            KernelLobe::new(&coarse, WaveSettings::default()).unwrap(),
+        ];
+        let wi = Direction::from_xy(0.2, 0.1).unwrap();
+        let wo = Direction::from_xy(-0.15, -0.05).unwrap();
+        let queries = [
+            (0, [20.0, 30.0]),
+            (1, [20.0, 30.0]),
+            (2, [20.0, 30.0]),
+            (0, [20.5, 30.0]),
+            (0, [20.0, 30.0]),
+        ];
+        let fresh: Vec<f64> = queries
+            .iter()
+            .map(|&(k, c)| {
+                std::thread::scope(|t| t.spawn(|| lobes[k].density(c, wi, wo, 0.5)).join().unwrap())
+            })
+            .collect();
+        for (&(k, c), want) in queries.iter().zip(&fresh) {
+            assert_eq!(
+                lobes[k].density(c, wi, wo, 0.5).to_bits(),
+                want.to_bits(),
+                "lobe {k} at {c:?}"
+            );
+        }
     }
 
     #[test]
