@@ -299,9 +299,15 @@ fn paper_row(name: &str) -> (u32, [f64; 3], f64, [f64; 3]) {
 /// `--scene-width` with the scene's own direct samples (the paper's) and
 /// `--spp-indirect`, then scaled to 1280×720 and the paper's indirect
 /// samples by pixel and sample count (render time is linear in both), and
-/// set beside the paper's figures.
+/// set beside the paper's figures. The preparation for a mode's
+/// wavelengths and optics (hierarchies, tables: seconds for 8192²) is timed
+/// apart, once per mode, and added to each scaled figure unscaled: it does
+/// not grow with pixels or samples.
 fn paper_table1(a: &BenchArgs, name: &str) -> Result<(), Box<dyn std::error::Error>> {
-    use waveglint_render::{render, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths};
+    use waveglint_render::prepared::PreparedScene;
+    use waveglint_render::{
+        render_prepared, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths,
+    };
     let dir = std::env::temp_dir().join(format!("waveglint-bench-{}", std::process::id()));
     let paths = crate::paper_scenes::write_scenes(&dir)?;
     let path = paths
@@ -346,19 +352,21 @@ fn paper_table1(a: &BenchArgs, name: &str) -> Result<(), Box<dyn std::error::Err
             SurfaceOptics::Wave,
         ),
     ];
-    let time = |settings: RenderSettings| -> Result<f64, Box<dyn std::error::Error>> {
-        let mut runs = Vec::new();
-        for _ in 0..a.runs {
-            let t = Instant::now();
-            render(&scene, settings.clone(), None, &|_| {})?;
-            runs.push(t.elapsed().as_secs_f64());
-        }
-        Ok(median_of(runs))
-    };
+    let time =
+        |ps: &PreparedScene, settings: RenderSettings| -> Result<f64, Box<dyn std::error::Error>> {
+            let mut runs = Vec::new();
+            for _ in 0..a.runs {
+                let t = Instant::now();
+                render_prepared(ps, &settings, None, &|_| {})?;
+                runs.push(t.elapsed().as_secs_f64());
+            }
+            Ok(median_of(runs))
+        };
     println!(
         "  {:<16} {:>22} {:>22} {:>22}",
         "", "Direct: measured, scaled (paper)", "Indirect + env.", "All"
     );
+    let mut preparations = Vec::new();
     for (k, (label, wavelengths, optics)) in modes.into_iter().enumerate() {
         let settings = RenderSettings {
             wavelengths,
@@ -370,10 +378,14 @@ fn paper_table1(a: &BenchArgs, name: &str) -> Result<(), Box<dyn std::error::Err
             passes,
             ..settings.clone()
         };
-        let d = time(pass(Passes::Direct))?;
-        let i = time(pass(Passes::Indirect))?;
-        let all = time(settings.clone())?;
-        let (d_full, i_full) = (d * pixels, i * pixels * samples);
+        let t = Instant::now();
+        let ps = PreparedScene::new(&scene, &settings)?;
+        let prep = t.elapsed().as_secs_f64();
+        preparations.push(format!("{label} {prep:.2} s"));
+        let d = time(&ps, pass(Passes::Direct))?;
+        let i = time(&ps, pass(Passes::Indirect))?;
+        let all = time(&ps, settings.clone())?;
+        let (d_full, i_full) = (prep + d * pixels, i * pixels * samples);
         let min = |s: f64| s / 60.0;
         println!(
             "  {label:<16} {d:6.2} s, {:6.2} min ({:5.2} min)   {i:6.2} s, {:7.1} min ({:5.1} min)   {all:6.2} s, {:7.1} min ({:5.1} min)",
@@ -385,7 +397,8 @@ fn paper_table1(a: &BenchArgs, name: &str) -> Result<(), Box<dyn std::error::Err
             min(paper_all[k])
         );
     }
-    println!("  (the paper's Indirect + env. column is one figure for all three modes; scaled All = scaled Direct + scaled Indirect)");
+    println!("  (the paper's Indirect + env. column is one figure for all three modes; measured: the renders after the preparation; scaled Direct adds the preparation, scaled All = scaled Direct + scaled Indirect)");
+    println!("  preparation, once a mode: {}", preparations.join(", "));
     Ok(())
 }
 
