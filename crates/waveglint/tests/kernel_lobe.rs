@@ -403,6 +403,7 @@ fn density_and_rejections_account_for_all_mass() {
 /// normalised over that disc (of area integral λ²/(4πσ_k²) (1 − e^{−9/2})),
 /// about the mirror direction; the mass it loses below the horizon is the
 /// part of that disc outside the unit disc, by the angle subtended there.
+/// The density's exponentials are f32 ones: 10⁻⁶ relative.
 #[test]
 fn flat_surface_is_the_closed_form() {
     let hf = Heightfield::flat(24, 24, 1.0).unwrap();
@@ -429,7 +430,7 @@ fn flat_surface_is_the_closed_form() {
             let want = if p2 <= cut { (-a * p2).exp() / z } else { 0.0 };
             let got = lobe.density([rng.random::<f64>() * 1e4, 3.0], wi, wo, lambda);
             assert!(
-                (got - want).abs() <= 1e-12 * want,
+                (got - want).abs() <= 1e-6 * want,
                 "{model}: {got} vs {want}"
             );
         }
@@ -467,9 +468,12 @@ fn flat_surface_is_the_closed_form() {
 }
 
 /// density (pruned by blocks) equals density_brute (every kernel, slopes
-/// and Hessians read afresh) to 1e-12 relative over random x_c (far outside
-/// the tile too), directions, wavelengths, models, σ_c, both kernels and
-/// tiles smaller than Q.
+/// and Hessians read afresh, all in f64) over random x_c (far outside the
+/// tile too), directions, wavelengths, models, σ_c, both kernels and tiles
+/// smaller than Q: to 1e-12 relative for curvature kernels, to 1e-6 for
+/// linear ones, whose terms take their exponential in f32 (the cut is the
+/// oracle's, in f64, so a pruning error shows as a whole term, e^{−9/2}
+/// of its peak at least).
 #[test]
 fn pruned_density_equals_the_oracle() {
     let rough = Isotropic {
@@ -526,8 +530,12 @@ fn pruned_density_equals_the_oracle() {
                     } else {
                         let rel = (fast - slow).abs() / slow;
                         worst = worst.max(rel);
+                        let bound = match kernel {
+                            GaborKernel::Linear => 1e-6,
+                            GaborKernel::Curvature => 1e-12,
+                        };
                         assert!(
-                            rel <= 1e-12,
+                            rel <= bound,
                             "{model} {kernel} at {center:?}: {fast} vs {slow}"
                         );
                         nonzero += 1;

@@ -5,7 +5,7 @@
 //! `Σ_k |T_k|²`, a mixture of Gaussians in ψ̄ (docs/kernel-lobe.md derives
 //! it). [`KernelLobe`] is that mixture, normalised, cut at three standard
 //! deviations in position and in direction, defined so that its sampler and
-//! its density agree to rounding:
+//! its density agree (to rounding, and the f32 exponentials' 10⁻⁷):
 //!
 //! - one kernel per texel `k = (r, c)` of the tiled plane, centre
 //!   `m_k = ((c + ½)l, (r + ½)l)`, slope `H'_k` = [`Heightfield::slope`] of
@@ -41,7 +41,9 @@
 //! radius: the largest standard deviation of its ellipses), misses ψ̄; its oracle is
 //! [`KernelLobe::density_brute`], every kernel of Q with slopes read afresh
 //! from the heightfield. The pruning is exact: a skipped block's terms would
-//! each have been 0 (the box test rounds as the terms do).
+//! each have been 0 (the box test rounds as the terms' f64 |d|² do). Linear
+//! kernels' exponentials are f32 ones ([`lanes::exp2`]): the density is the
+//! oracle's to a few 10⁻⁷ relative, curvature kernels' to rounding.
 
 use std::cell::RefCell;
 use std::f64::consts::{PI, SQRT_2, TAU};
@@ -55,7 +57,7 @@ use crate::error::{Error, Result};
 use crate::heightfield::curvature::spectral_radius;
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::optics::Direction;
-use crate::simd::lanes::round_f64;
+use crate::simd::lanes::{self, round_f64};
 use crate::simd::{self, Kernel, Level, Simd};
 
 /// The most kernels [`KernelLobe`] takes along one side of Q (`6σ_p/l + 1`):
@@ -76,7 +78,7 @@ pub const MAX_KERNELS_PER_SIDE: usize = 4096;
 /// // BRDF f = p(ψ̄) in 1/sr, pdf per solid angle p(ψ̄) cos θ_o: weight 1.
 /// let f = lobe.density([20.0, 30.0], wi, wo, 0.5);
 /// assert!(f > 0.0);
-/// assert!((f - lobe.density_brute([20.0, 30.0], wi, wo, 0.5)).abs() <= 1e-12 * f);
+/// assert!((f - lobe.density_brute([20.0, 30.0], wi, wo, 0.5)).abs() <= 1e-6 * f);
 /// # Ok::<(), waveglint::Error>(())
 /// ```
 pub struct KernelLobe<'a> {
@@ -220,8 +222,9 @@ impl<'a> KernelLobe<'a> {
     /// area (per unit projected solid angle of ω_o): the lobe's BRDF
     /// `f(ω_i, ω_o)` in 1/sr at x_c = `center` (µm) and λ = `wavelength` (µm).
     /// 8×8 blocks whose slope box, mapped by `−ξ3` and grown by `3 s_d`,
-    /// misses ψ̄ are skipped; equal to [`KernelLobe::density_brute`] to
-    /// rounding. 0 for invalid input (a non-finite centre, λ not a positive
+    /// misses ψ̄ are skipped; equal to [`KernelLobe::density_brute`] to a
+    /// few 10⁻⁷ relative (linear kernels' f32 exponentials; curvature
+    /// kernels' to rounding). 0 for invalid input (a non-finite centre, λ not a positive
     /// number, a direction not above the surface).
     #[must_use]
     pub fn density(
@@ -285,28 +288,45 @@ impl<'a> KernelLobe<'a> {
                 }
             }
         }
+        // Every block asked for at once (a query's are a few dozen, 512 bytes
+        // each): on a large tile they come from memory, and the misses then
+        // overlap instead of one block's following another's.
+        for v in &s.todo {
+            prefetch(&self.blocks[v.block]);
+        }
         let mut total = 0.0;
-        for (k, v) in s.todo.iter().enumerate() {
-            if let Some(next) = s.todo.get(k + 1) {
-                prefetch(&self.blocks[next.block]);
-            }
+        for v in &s.todo {
             let block = &self.blocks[v.block];
-            let px = &s.col_runs[v.run].px;
-            let mut acc = [0.0; BLOCK];
+            let run = &s.col_runs[v.run];
             let [ry, ny] = v.rows;
-            for (i, &py) in s.rows[ry..ry + ny].iter().enumerate() {
-                let line = v.line + i;
-                match &self.curvature {
-                    None => w.accumulate::<FMA>(&mut acc, py, px, &block.x[line], &block.y[line]),
-                    Some(c) => {
-                        let h = &c.blocks[v.block];
+            let rows = s.rows[ry..ry + ny].iter().enumerate();
+            match &self.curvature {
+                None => {
+                    let mut acc = [0.0f32; BLOCK];
+                    for (i, &py) in rows {
+                        let line = v.line + i;
+                        w.accumulate(
+                            &mut acc,
+                            py as f32,
+                            &run.px32,
+                            &block.x[line],
+                            &block.y[line],
+                        );
+                    }
+                    total += acc.iter().map(|&a| f64::from(a)).sum::<f64>();
+                }
+                Some(c) => {
+                    let h = &c.blocks[v.block];
+                    let mut acc = [0.0; BLOCK];
+                    for (i, &py) in rows {
+                        let line = v.line + i;
                         let slopes = [&block.x[line], &block.y[line]];
                         let hessians = [&h.xx[line], &h.yy[line], &h.xy[line]];
-                        w.accumulate_curved::<FMA>(&mut acc, py, px, slopes, hessians);
+                        w.accumulate_curved::<FMA>(&mut acc, py, &run.px, slopes, hessians);
                     }
+                    total += acc.iter().sum::<f64>();
                 }
             }
-            total += acc.iter().sum::<f64>();
         }
         total
     }
@@ -398,6 +418,7 @@ impl<'a> KernelLobe<'a> {
             psi: [incident.x + outgoing.x, incident.y + outgoing.y],
             cut2: (CUT_SIGMAS * sd) * (CUT_SIGMAS * sd),
             inv_2s2: 0.5 / (sd * sd),
+            neg_log2e_inv_2s2: -std::f64::consts::LOG2_E * 0.5 / (sd * sd),
             frame,
         })
     }
@@ -447,6 +468,8 @@ struct Window {
     cut2: f64,
     /// 1/(2 s_d²).
     inv_2s2: f64,
+    /// −log₂e/(2 s_d²): the f32 terms' exponent in base 2 per unit |d|².
+    neg_log2e_inv_2s2: f64,
 }
 
 impl Window {
@@ -471,19 +494,27 @@ impl Window {
     }
 
     /// `acc[j] += py px[j] term(d2(H'_j))` for one row of a block, lane
-    /// by lane so that the compiler keeps the row in one vector (two with
-    /// AVX2); the rows of a block are independent, so their exponentials overlap.
+    /// by lane so that the compiler keeps the row in one f32 vector; the
+    /// rows of a block are independent, so their exponentials overlap.
+    /// |d|² and the cut are computed in f64 as in [`Window::term`] (so a
+    /// term is 0 exactly where the oracle's is, and where the box test
+    /// skips), the exponential in f32 ([`lanes::exp2`], 2.1·10⁻⁷ relative)
+    /// and the products and sums in f32: the density is the oracle's to a
+    /// few 10⁻⁷ relative, for a third of the f64 term's cost.
     #[inline(always)]
-    fn accumulate<const FMA: bool>(
+    fn accumulate(
         &self,
-        acc: &mut [f64; BLOCK],
-        py: f64,
-        px: &[f64; BLOCK],
+        acc: &mut [f32; BLOCK],
+        py: f32,
+        px: &[f32; BLOCK],
         hx: &[f32; BLOCK],
         hy: &[f32; BLOCK],
     ) {
         for j in 0..BLOCK {
-            acc[j] += py * px[j] * self.term::<FMA>(self.d2([hx[j], hy[j]]));
+            let d2 = self.d2([hx[j], hy[j]]);
+            let t = lanes::exp2((d2 * self.neg_log2e_inv_2s2) as f32);
+            let t = if d2 <= self.cut2 { t } else { 0.0 };
+            acc[j] += py * px[j] * t;
         }
     }
 
@@ -757,6 +788,8 @@ struct ColumnRun {
     block: usize,
     /// Px of the block's columns: those of the run, 0 for the others.
     px: [f64; BLOCK],
+    /// The same in f32, for linear kernels' terms.
+    px32: [f32; BLOCK],
 }
 
 thread_local! {
@@ -785,7 +818,8 @@ impl Scratch {
             let (block, lane) = (col / BLOCK, col % BLOCK);
             let mut px = [0.0; BLOCK];
             px[lane..lane + len].copy_from_slice(&self.cols[j..j + len]);
-            self.col_runs.push(ColumnRun { block, px });
+            let px32 = px.map(|p| p as f32);
+            self.col_runs.push(ColumnRun { block, px, px32 });
         }
     }
 }
