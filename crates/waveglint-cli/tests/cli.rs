@@ -1118,3 +1118,104 @@ fn missing_scene_assets_say_how_to_make_them() {
     ];
     fails(&args, 1, "waveglint scene generate", Some(&out));
 }
+
+/// `<string name="subdivide" value="auto"/>` in a scene: `render` prints
+/// the plan, and the frame equals the one rendered with the subdivision it
+/// names by hand (at this target the plan keeps the paper's position cut,
+/// so nothing else differs). An accuracy no plan reaches fails in one line.
+#[test]
+fn automatic_subdivision_in_a_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |subdivide: &str, rms: f64| {
+        let f = p(dir.path(), &format!("auto-{}-{rms}.xml", subdivide.len()));
+        let text = format!(
+            r#"<scene version="3.0.0">
+    <integrator type="direct"/>
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <transform name="to_world"><lookat origin="0, -0.085, 0.085" target="0, 0, 0" up="0, 0, 1"/></transform>
+        <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="16"/><rfilter type="box"/></film>
+        <sampler type="stratified"><integer name="sample_count" value="1"/><boolean name="jitter" value="false"/></sampler>
+    </sensor>
+    <emitter type="point"><point name="position" x="0" y="0.085" z="0.085"/><rgb name="intensity" value="0.002"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.025"/></transform>
+        <bsdf type="wave">
+            <float name="uv_scale" value="50000"/>
+            <string name="heightfield" value="isotropic"/>
+            <integer name="size" value="64"/>
+            <float name="rms_height" value="{rms}"/>
+            <float name="correlation" value="6"/>
+            {subdivide}
+        </bsdf>
+    </shape>
+</scene>"#
+        );
+        std::fs::write(&f, text).unwrap();
+        f
+    };
+    let render = |file: &str, out: &str| {
+        waveglint(&[
+            "render",
+            file,
+            "--wavelength",
+            "0.5",
+            "-o",
+            &p(dir.path(), out),
+        ])
+    };
+    let auto = scene(
+        r#"<string name="subdivide" value="auto"/><float name="accuracy" value="5"/>"#,
+        0.3,
+    );
+    let o = render(&auto, "auto.exr");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("material 0: subdivide auto: "))
+        .expect(&err);
+    let n: String = line["material 0: subdivide auto: ".len()..]
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    assert!(
+        line.contains("position cut 3σ_c") && line.contains("predicted"),
+        "{line}"
+    );
+    assert_ne!(
+        n, "1",
+        "a subdivision that changes nothing tests nothing: {line}"
+    );
+    let fixed = scene(&format!(r#"<integer name="subdivide" value="{n}"/>"#), 0.3);
+    let o = render(&fixed, "fixed.exr");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let read = |f: &str| {
+        waveglint_render::Image::read_exr(Path::new(&p(dir.path(), f)))
+            .unwrap()
+            .0
+            .rgb
+    };
+    assert_eq!(read("auto.exr"), read("fixed.exr"), "{line}");
+    let one = scene(r#"<integer name="subdivide" value="1"/>"#, 0.3);
+    assert!(render(&one, "one.exr").status.success());
+    assert_ne!(read("auto.exr"), read("one.exr"));
+    // 0.5% is beyond 16×16 linear kernels on a rougher surface.
+    let hard = scene(
+        r#"<string name="subdivide" value="auto"/><float name="accuracy" value="0.5"/>"#,
+        1.5,
+    );
+    fails(
+        &[
+            "render",
+            &hard,
+            "--wavelength",
+            "0.36",
+            "-o",
+            &p(dir.path(), "hard.exr"),
+        ],
+        1,
+        "no subdivision up to 16×16",
+        Some(&p(dir.path(), "hard.exr")),
+    );
+}

@@ -194,7 +194,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
                     coherence: 10.0,
                     ..WaveSettings::default()
                 },
-                subdivide: 1,
+                subdivide: waveglint_render::bsdf::Subdivide::Fixed(1),
                 fresnel: perfect(),
             });
             let domain = Domain::Disc {

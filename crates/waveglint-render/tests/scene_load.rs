@@ -7,7 +7,7 @@ use glam::{DVec2, DVec3};
 use waveglint::optics::{Metal, Model};
 use waveglint::wave::GaborKernel;
 use waveglint::Heightfield;
-use waveglint_render::bsdf::{Bsdf, Distribution, Ior, Material};
+use waveglint_render::bsdf::{Bsdf, Distribution, Ior, Material, Subdivide};
 use waveglint_render::camera::Camera;
 use waveglint_render::emitter::{Emitter, PointLight};
 use waveglint_render::filter::Filter;
@@ -902,10 +902,14 @@ fn wave_defaults_models_and_parameters() {
         "<bsdf type=\"twosided\">{}</bsdf>",
         wave(r#"<string name="material" value="none"/>"#)
     )));
+    shapes.push(rect(&wave(r#"<string name="subdivide" value="auto"/>"#)));
+    shapes.push(rect(&wave(
+        r#"<string name="subdivide" value="auto"/><float name="accuracy" value="5"/>"#,
+    )));
     let s = load(&scene(&shapes.join("\n")));
-    assert_eq!(s.materials.len(), 9);
+    assert_eq!(s.materials.len(), 11);
     // Each wave bsdf has its own nested heightfield.
-    assert_eq!(s.surfaces.len(), 9);
+    assert_eq!(s.surfaces.len(), 11);
     let w = |i: usize| match &material(&s, i).bsdf {
         Bsdf::Wave(w) => w.clone(),
         other => panic!("shape {i}: {other:?}"),
@@ -915,7 +919,7 @@ fn wave_defaults_models_and_parameters() {
     let d = w(0);
     assert_eq!(d.settings.model, Model::Rohs);
     assert_eq!(d.settings.coherence, 10.0);
-    assert_eq!(d.subdivide, 1);
+    assert_eq!(d.subdivide, Subdivide::Fixed(1));
     assert_eq!(d.settings.kernel, GaborKernel::Linear);
     assert_eq!(d.micro.uv_scale, 10_000.0);
     assert_eq!(d.fresnel.ior, Ior::Metal(Metal::Al));
@@ -936,7 +940,9 @@ fn wave_defaults_models_and_parameters() {
     let g = w(7);
     assert_eq!(g.settings.coherence, 4.5);
     assert_eq!(g.micro.uv_scale, 50_000.0);
-    assert_eq!(g.subdivide, 3);
+    assert_eq!(g.subdivide, Subdivide::Fixed(3));
+    assert_eq!(w(9).subdivide, Subdivide::Auto(0.01));
+    assert_eq!(w(10).subdivide, Subdivide::Auto(0.05));
     assert_eq!(g.settings.kernel, GaborKernel::Curvature);
     assert_eq!(g.fresnel.ior, Ior::Metal(Metal::Ag));
     assert_eq!(
@@ -1771,6 +1777,23 @@ fn bad_values() {
         &scene(&rect(&wave(r#"<integer name="subdivide" value="9"/>"#))),
         "type=\"wave\"",
         &["subdivide = 9"],
+    );
+    fails_at(
+        &scene(&rect(&wave(r#"<string name="subdivide" value="many"/>"#))),
+        "type=\"wave\"",
+        &["subdivide = \"many\"", "auto"],
+    );
+    fails_at(
+        &scene(&rect(&wave(
+            r#"<string name="subdivide" value="auto"/><float name="accuracy" value="0.1"/>"#,
+        ))),
+        "type=\"wave\"",
+        &["accuracy = 0.1%", "0.5% to 50%"],
+    );
+    fails_at(
+        &scene(&rect(&wave(r#"<float name="accuracy" value="2"/>"#))),
+        "type=\"wave\"",
+        &["accuracy applies to subdivide = auto only"],
     );
     fails_at(
         &scene(&rect(&wave(r#"<string name="kernel" value="cubic"/>"#))),

@@ -57,3 +57,17 @@ fn two_by_two_kernels_per_texel_reach_six_percent_on_a_rough_surface() {
         );
     }
 }
+
+/// A subdivision whose kernels would exceed 2²⁸ is refused with a sentence
+/// that names the sizes, before anything is allocated (5 × 4096 a side
+/// would be 1.6 GiB of heights).
+#[test]
+fn oversized_subdivisions_are_refused() {
+    let hf = waveglint::Heightfield::flat(4096, 4096, 1.0).unwrap();
+    let err = hf.subdivided(5).unwrap_err().to_string();
+    assert!(
+        err.contains("20480×20480 kernels") && err.contains("268435456"),
+        "{err}"
+    );
+    assert!(hf.subdivided(17).is_err());
+}

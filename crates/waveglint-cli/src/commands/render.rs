@@ -199,12 +199,38 @@ pub fn render_part(
     Ok(image)
 }
 
+/// For each `wave` BSDF with `subdivide` `auto`, the kernels and position
+/// cut its plan picks at the render's wavelengths and the predicted error,
+/// on stderr (as `lobe --subdivide auto` prints them).
+fn print_plans(scene: &Scene, settings: &RenderSettings) -> waveglint_render::Result<()> {
+    for (i, m) in scene.materials.iter().enumerate() {
+        let waveglint_render::bsdf::Bsdf::Wave(w) = &m.bsdf else {
+            continue;
+        };
+        let hf = &scene.surfaces[w.micro.surface];
+        let wavelengths = settings.wavelengths.values();
+        if let (_, n, Some(p)) = w.plan(hf, wavelengths)? {
+            let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
+            eprintln!(
+                "material {i}: subdivide auto: {n}×{n} {kernel} kernels a texel, position cut {cut}σ_c; predicted {total:.2}% from the FFT ground truth at λ ≥ {lambda_min:.3} µm (kernels {k:.2}%, cut {c:.2}%)",
+                kernel = w.settings.kernel,
+                cut = p.position_cut,
+                total = 100.0 * p.predicted.total,
+                k = 100.0 * p.predicted.kernels,
+                c = 100.0 * p.predicted.cut,
+            );
+        }
+    }
+    Ok(())
+}
+
 pub fn run(a: RenderArgs) -> Result<(), Failure> {
     let t0 = Instant::now();
     let scene = load_scene(&a.scene, &a.flags.define)?;
     let t_load = t0.elapsed().as_secs_f64();
     let crop = crop_of(&a.flags, &scene.film)?;
     let settings = a.flags.settings()?;
+    print_plans(&scene, &settings)?;
     let part = part_of(&a.flags, &scene, &settings, crop);
     let bar = progress::bar(u64::from(crop.width) * u64::from(crop.height), "render");
     let t1 = Instant::now();

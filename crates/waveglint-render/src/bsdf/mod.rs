@@ -59,7 +59,7 @@ pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
 pub use roughplastic::RoughPlastic;
 pub use thindielectric::ThinDielectric;
-pub use wave::Wave;
+pub use wave::{Subdivide, Wave};
 
 use glam::{DVec2, DVec3};
 use waveglint::Heightfield;

@@ -17,7 +17,8 @@
 //! | uv_scale             | float           | 10000    | µm of surface per unit of uv                              |
 //! | model                | string          | rohs     | ohs, ghs, rohs, rghs, kirchhoff                           |
 //! | coherence            | float           | 10       | σ_c, the coherence kernel's standard deviation, in µm     |
-//! | subdivide            | integer         | 1        | n×n Gabor kernels per texel (paper Fig. 7)                |
+//! | subdivide            | integer, string | 1        | n×n Gabor kernels per texel (paper Fig. 7), 1 to 8; or `auto`: the fewest that `accuracy` predicts enough ([`Wave::plan`]) |
+//! | accuracy             | float           | 1        | with `subdivide` `auto`: the largest relative L2 error from the FFT ground truth, in per cent (0.5 to 50) |
 //! | kernel               | string          | linear   | linear (the paper's) or curvature (docs/physics.md, "Curvature kernels") |
 //! | material             | string          | Al       | Al, Ag, Au, Cu, Fe or none                                |
 //! | eta, k               | float, spectrum | —        | complex IOR instead of `material`                         |
@@ -45,7 +46,9 @@
 
 use glam::{DVec2, DVec3};
 use waveglint::optics::Direction;
+use waveglint::wave::accuracy::{self, Plan, Roughness};
 use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
+use waveglint::Heightfield;
 
 use super::kernels::Kernels;
 use super::{BsdfSample, FresnelSpectrum, Glint, Lobe, PrepareContext};
@@ -63,19 +66,53 @@ pub const MIN_COSINE: f64 = 1e-4;
 pub struct Wave {
     pub micro: Microgeometry,
     pub settings: WaveSettings,
-    pub subdivide: usize,
+    pub subdivide: Subdivide,
     pub fresnel: ConductorFresnel,
 }
 
+/// How many Gabor kernels a texel side a `wave` BSDF uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Subdivide {
+    /// n×n, 1 to 8.
+    Fixed(usize),
+    /// The fewest whose predicted error from the FFT ground truth is below
+    /// this fraction ([`accuracy::plan`]).
+    Auto(f64),
+}
+
 impl Wave {
+    /// The settings and kernels a texel side this BSDF renders with at
+    /// `wavelengths` (µm): its own for [`Subdivide::Fixed`]; for
+    /// [`Subdivide::Auto`] those of [`accuracy::plan`] at the shortest
+    /// wavelength (more kernels, a wider position cut), with the plan.
+    pub fn plan(
+        &self,
+        hf: &Heightfield,
+        wavelengths: &[f64],
+    ) -> Result<(WaveSettings, usize, Option<Plan>)> {
+        match self.subdivide {
+            Subdivide::Fixed(n) => Ok((self.settings, n, None)),
+            Subdivide::Auto(target) => {
+                let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
+                let p = accuracy::plan(&Roughness::of(hf), &self.settings, lambda_min, target)?;
+                let settings = WaveSettings {
+                    position_cut: p.position_cut,
+                    ..self.settings
+                };
+                Ok((settings, p.subdivide, Some(p)))
+            }
+        }
+    }
+
     /// Builds the pruning hierarchy over the heightfield of `self.micro`
     /// (subdivided as asked), the per-texel phase tables of the render's
     /// wavelengths ([`WaveBrdf::with_wavelengths`]: OHS and R-OHS, within its
     /// memory budget), and the kernel lobe on the same kernels.
     pub(super) fn prepare<'s>(&'s self, ctx: &PrepareContext<'_, 's>) -> Result<WaveBsdf<'s>> {
         let hf = &ctx.surfaces[self.micro.surface];
-        let brdf = WaveBrdf::subdivided(hf, self.settings, self.subdivide)?
-            .with_wavelengths(ctx.wavelengths.values());
+        let (settings, n, _) = self.plan(hf, ctx.wavelengths.values())?;
+        let brdf =
+            WaveBrdf::subdivided(hf, settings, n)?.with_wavelengths(ctx.wavelengths.values());
         Ok(WaveBsdf {
             wave: self,
             brdf,

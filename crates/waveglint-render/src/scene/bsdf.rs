@@ -6,13 +6,13 @@ use std::sync::Arc;
 
 use glam::DVec3;
 use waveglint::optics::{Metal, Model};
-use waveglint::wave::{GaborKernel, WaveSettings};
+use waveglint::wave::{accuracy, GaborKernel, WaveSettings};
 
 use crate::bsdf::ior::named_ior;
 use crate::bsdf::{
     Bsdf, BumpMap, Conductor, ConductorFresnel, Dielectric, Diffuse, Distribution, Glint, Ior,
     Mask, Material, Microfacet, Microgeometry, NormalMap, Plastic, RoughConductor, RoughDielectric,
-    RoughPlastic, ThinDielectric, Wave,
+    RoughPlastic, Subdivide, ThinDielectric, Wave,
 };
 use crate::error::Result;
 use crate::scene::heightfield;
@@ -105,7 +105,7 @@ impl Builder {
             }
             "wave" => {
                 let source = heightfield::Source::of(e)?;
-                let own = ["uv_scale", "model", "coherence", "subdivide", "kernel"];
+                let own = ["uv_scale", "model", "coherence", "subdivide", "accuracy", "kernel"];
                 e.check_known(&with_fresnel(&[&source.parameters()[..], &own].concat()))?;
                 let micro = self.microgeometry(e, source)?;
                 let model: Model = e
@@ -122,14 +122,11 @@ impl Builder {
                     kernel,
                     ..WaveSettings::default()
                 };
-                let subdivide = e.integer_or("subdivide", 1)?;
-                if !(1..=8).contains(&subdivide) {
-                    return Err(e.error_for("subdivide", format!("subdivide = {subdivide} is not within 1 to 8")));
-                }
+                let subdivide = wave_subdivide(e)?;
                 Bsdf::Wave(Wave {
                     micro,
                     settings,
-                    subdivide: subdivide as usize,
+                    subdivide,
                     fresnel: fresnel(e, "Al", colour(e, "specular_reflectance", 1.0)?.into())?,
                 })
             }
@@ -406,6 +403,41 @@ const MICROFACET: [&str; 5] = [
     "alpha_v",
     "sample_visible",
 ];
+
+/// `subdivide` of a `wave` BSDF: an integer from 1 to 8 (1 by default), or
+/// the string `auto` with `accuracy` in per cent (1 by default, 0.5 to 50),
+/// which only `auto` reads.
+fn wave_subdivide(e: &Element) -> Result<Subdivide> {
+    let accuracy = e.float("accuracy")?;
+    if let Some(Value::String(s)) = e.property("subdivide").map(|p| &p.value) {
+        if s != "auto" {
+            return Err(e.error_for(
+                "subdivide",
+                format!("subdivide = \"{s}\" is neither auto nor an integer"),
+            ));
+        }
+        let percent = accuracy.unwrap_or(1.0);
+        let (lo, hi) = (
+            100.0 * accuracy::TARGETS.start(),
+            100.0 * accuracy::TARGETS.end(),
+        );
+        if !(lo..=hi).contains(&percent) {
+            return Err(e.error_for(
+                "accuracy",
+                format!("accuracy = {percent}% is not within {lo}% to {hi}%"),
+            ));
+        }
+        return Ok(Subdivide::Auto(percent / 100.0));
+    }
+    if accuracy.is_some() {
+        return Err(e.error_for("accuracy", "accuracy applies to subdivide = auto only"));
+    }
+    let n = e.integer_or("subdivide", 1)?;
+    if !(1..=8).contains(&n) {
+        return Err(e.error_for("subdivide", format!("subdivide = {n} is not within 1 to 8")));
+    }
+    Ok(Subdivide::Fixed(n as usize))
+}
 
 /// A microfacet distribution from `distribution` (beckmann), `alpha` (0.1)
 /// and `alpha_u`, `alpha_v` (alpha); `sample_visible` is accepted and must

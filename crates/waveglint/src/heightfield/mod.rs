@@ -209,18 +209,28 @@ impl Heightfield {
 
     /// The bicubic interpolant resampled at n×n sub-texels per texel: a grid of
     /// `n·width × n·height` texels of side `l/n` covering the same period
-    /// (paper Fig. 7, finer Gabor kernels). `n = 1` returns a copy.
+    /// (paper Fig. 7, finer Gabor kernels). `n = 1` returns a copy. Refused
+    /// before allocating when the result would exceed the 2²⁸ texels a
+    /// heightfield file may hold.
     pub fn subdivided(&self, n: usize) -> Result<Self> {
         if n == 0 || n > 16 {
             return Err(Error::invalid(format!(
                 "subdivision {n} is out of range; expected 1 to 16 kernels per texel side"
             )));
         }
+        let (w, h) = (self.width * n, self.height * n);
+        if w.checked_mul(h).is_none_or(|t| t > io::MAX_TEXELS) {
+            return Err(Error::invalid(format!(
+                "{n}×{n} kernels a texel of a {}×{} heightfield would be {w}×{h} kernels; at most {} are supported",
+                self.width,
+                self.height,
+                io::MAX_TEXELS
+            )));
+        }
         if n == 1 {
             return Ok(self.clone());
         }
         use rayon::prelude::*;
-        let (w, h) = (self.width * n, self.height * n);
         let step = self.texel / n as f64;
         let mut data = vec![0f32; w * h];
         data.par_chunks_mut(w).enumerate().for_each(|(r, row)| {
