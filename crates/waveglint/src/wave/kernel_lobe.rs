@@ -42,7 +42,7 @@
 //! [`KernelLobe::density_brute`], every kernel of Q with slopes read afresh
 //! from the heightfield. The pruning is exact: a skipped block's terms would
 //! each have been 0 (the box test rounds as the terms' f64 |d|² do). Linear
-//! kernels' exponentials are f32 ones ([`lanes::exp2`]): the density is the
+//! kernels' exponentials are f32 ones (`simd::lanes::exp2`): the density is the
 //! oracle's to a few 10⁻⁷ relative, curvature kernels' to rounding.
 
 use std::cell::RefCell;
