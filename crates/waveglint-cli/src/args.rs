@@ -108,7 +108,9 @@ pub fn output_folder(s: &str) -> Result<PathBuf, String> {
     if !existing.is_dir() {
         return Err(format!("{} is not a folder", existing.display()));
     }
-    waveglint::atomic::check_writable(&existing.join("probe")).map_err(|_| {
+    // A name no folder of the user's is likely to have: the check refuses a
+    // folder of that name (a folder called "probe" used to fail it).
+    waveglint::atomic::check_writable(&existing.join(".waveglint-write-probe")).map_err(|_| {
         format!(
             "{s} cannot be written: the folder {} is not writable",
             existing.display()
@@ -477,6 +479,21 @@ impl BrdfArgs {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An output folder is accepted in a writable folder whatever that
+    /// folder holds, a subfolder named `probe` included; a file where the
+    /// folder should be is refused.
+    #[test]
+    fn output_folders_in_writable_folders() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("probe")).unwrap();
+        let new = dir.path().join("out");
+        assert_eq!(output_folder(&new.to_string_lossy()), Ok(new));
+        let file = dir.path().join("file");
+        std::fs::write(&file, b"x").unwrap();
+        let inside = file.join("out");
+        assert!(output_folder(&inside.to_string_lossy()).is_err());
+    }
 
     #[test]
     fn parses_values() {
