@@ -155,17 +155,30 @@ pub fn subdivide(s: &str) -> Result<Subdivide, String> {
     }
 }
 
+/// What a plan of [`accuracy::plan`] chose and predicts, as `lobe`, `eval`
+/// and `render` print it: "N×N linear kernels a texel, position cut Cσ_c;
+/// predicted …".
+pub fn describe_plan(p: &accuracy::Plan, kernel: GaborKernel) -> String {
+    format!(
+        "{n}×{n} {kernel} kernels a texel, position cut {cut}σ_c; predicted {total:.2}% from the FFT ground truth at λ ≥ {lambda:.3} µm (kernels {k:.2}%, cut {c:.2}%)",
+        n = p.subdivide,
+        cut = p.position_cut,
+        lambda = p.lambda_min,
+        total = 100.0 * p.predicted.total,
+        k = 100.0 * p.predicted.kernels,
+        c = 100.0 * p.predicted.cut,
+    )
+}
+
 /// A target of [`accuracy::plan`] in per cent.
 pub fn percent(s: &str) -> Result<f64, String> {
-    let (lo, hi) = (
-        100.0 * accuracy::TARGETS.start(),
-        100.0 * accuracy::TARGETS.end(),
-    );
-    match s.trim().parse::<f64>() {
-        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
-        Ok(v) => Err(format!("{v}% is not an accuracy from {lo}% to {hi}%")),
-        Err(_) => Err(format!("'{s}' is not a number")),
-    }
+    let v = s
+        .trim()
+        .parse::<f64>()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    accuracy::target_from_percent(v)
+        .map(|_| v)
+        .map_err(|e| e.to_string())
 }
 
 /// A wavelength in µm inside the visible range that renders need (the CIE
@@ -388,14 +401,9 @@ impl BrdfArgs {
                     self.accuracy / 100.0,
                 )?;
                 eprintln!(
-                    "--subdivide auto: {n}×{n} {kernel} kernels a texel, position cut {cut}σ_c; predicted {total:.2}% from the FFT ground truth at λ ≥ {lambda_min:.3} µm (kernels {k:.2}%, cut {c:.2}%; target {target}%)",
-                    n = p.subdivide,
-                    kernel = settings.kernel,
-                    cut = p.position_cut,
-                    total = 100.0 * p.predicted.total,
-                    k = 100.0 * p.predicted.kernels,
-                    c = 100.0 * p.predicted.cut,
-                    target = self.accuracy,
+                    "--subdivide auto: {}; target {}%",
+                    describe_plan(&p, settings.kernel),
+                    self.accuracy
                 );
                 let settings = WaveSettings {
                     position_cut: p.position_cut,

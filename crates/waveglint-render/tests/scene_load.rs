@@ -5,6 +5,7 @@ use std::path::Path;
 
 use glam::{DVec2, DVec3};
 use waveglint::optics::{Metal, Model};
+use waveglint::wave::accuracy::Roughness;
 use waveglint::wave::GaborKernel;
 use waveglint::Heightfield;
 use waveglint_render::bsdf::{Bsdf, Distribution, Ior, Material, Subdivide};
@@ -941,8 +942,10 @@ fn wave_defaults_models_and_parameters() {
     assert_eq!(g.settings.coherence, 4.5);
     assert_eq!(g.micro.uv_scale, 50_000.0);
     assert_eq!(g.subdivide, Subdivide::Fixed(3));
-    assert_eq!(w(9).subdivide, Subdivide::Auto(0.01));
-    assert_eq!(w(10).subdivide, Subdivide::Auto(0.05));
+    for (i, target) in [(9, 0.01), (10, 0.05)] {
+        let roughness = Roughness::of(&s.surfaces[i]);
+        assert_eq!(w(i).subdivide, Subdivide::Auto { target, roughness });
+    }
     assert_eq!(g.settings.kernel, GaborKernel::Curvature);
     assert_eq!(g.fresnel.ior, Ior::Metal(Metal::Ag));
     assert_eq!(
@@ -1788,7 +1791,7 @@ fn bad_values() {
             r#"<string name="subdivide" value="auto"/><float name="accuracy" value="0.1"/>"#,
         ))),
         "type=\"wave\"",
-        &["accuracy = 0.1%", "0.5% to 50%"],
+        &["accuracy", "0.1% is not an accuracy from 0.5% to 50%"],
     );
     fails_at(
         &scene(&rect(&wave(r#"<float name="accuracy" value="2"/>"#))),

@@ -207,17 +207,10 @@ fn print_plans(scene: &Scene, settings: &RenderSettings) -> waveglint_render::Re
         let waveglint_render::bsdf::Bsdf::Wave(w) = &m.bsdf else {
             continue;
         };
-        let hf = &scene.surfaces[w.micro.surface];
-        let wavelengths = settings.wavelengths.values();
-        if let (_, n, Some(p)) = w.plan(hf, wavelengths)? {
-            let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
+        if let (_, _, Some(p)) = w.plan(settings.wavelengths.values())? {
             eprintln!(
-                "material {i}: subdivide auto: {n}×{n} {kernel} kernels a texel, position cut {cut}σ_c; predicted {total:.2}% from the FFT ground truth at λ ≥ {lambda_min:.3} µm (kernels {k:.2}%, cut {c:.2}%)",
-                kernel = w.settings.kernel,
-                cut = p.position_cut,
-                total = 100.0 * p.predicted.total,
-                k = 100.0 * p.predicted.kernels,
-                c = 100.0 * p.predicted.cut,
+                "material {i}: subdivide auto: {}",
+                crate::args::describe_plan(&p, w.settings.kernel)
             );
         }
     }

@@ -48,7 +48,6 @@ use glam::{DVec2, DVec3};
 use waveglint::optics::Direction;
 use waveglint::wave::accuracy::{self, Plan, Roughness};
 use waveglint::wave::{Optics, WaveBrdf, WaveSettings};
-use waveglint::Heightfield;
 
 use super::kernels::Kernels;
 use super::{BsdfSample, FresnelSpectrum, Glint, Lobe, PrepareContext};
@@ -76,8 +75,9 @@ pub enum Subdivide {
     /// n×n, 1 to 8.
     Fixed(usize),
     /// The fewest whose predicted error from the FFT ground truth is below
-    /// this fraction ([`accuracy::plan`]).
-    Auto(f64),
+    /// `target` (a fraction, [`accuracy::plan`]), for a surface of
+    /// `roughness` (measured once, when the scene loads).
+    Auto { target: f64, roughness: Roughness },
 }
 
 impl Wave {
@@ -85,16 +85,12 @@ impl Wave {
     /// `wavelengths` (µm): its own for [`Subdivide::Fixed`]; for
     /// [`Subdivide::Auto`] those of [`accuracy::plan`] at the shortest
     /// wavelength (more kernels, a wider position cut), with the plan.
-    pub fn plan(
-        &self,
-        hf: &Heightfield,
-        wavelengths: &[f64],
-    ) -> Result<(WaveSettings, usize, Option<Plan>)> {
+    pub fn plan(&self, wavelengths: &[f64]) -> Result<(WaveSettings, usize, Option<Plan>)> {
         match self.subdivide {
             Subdivide::Fixed(n) => Ok((self.settings, n, None)),
-            Subdivide::Auto(target) => {
+            Subdivide::Auto { target, roughness } => {
                 let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
-                let p = accuracy::plan(&Roughness::of(hf), &self.settings, lambda_min, target)?;
+                let p = accuracy::plan(&roughness, &self.settings, lambda_min, target)?;
                 let settings = WaveSettings {
                     position_cut: p.position_cut,
                     ..self.settings
@@ -110,7 +106,7 @@ impl Wave {
     /// memory budget), and the kernel lobe on the same kernels.
     pub(super) fn prepare<'s>(&'s self, ctx: &PrepareContext<'_, 's>) -> Result<WaveBsdf<'s>> {
         let hf = &ctx.surfaces[self.micro.surface];
-        let (settings, n, _) = self.plan(hf, ctx.wavelengths.values())?;
+        let (settings, n, _) = self.plan(ctx.wavelengths.values())?;
         let brdf =
             WaveBrdf::subdivided(hf, settings, n)?.with_wavelengths(ctx.wavelengths.values());
         Ok(WaveBsdf {
@@ -153,25 +149,10 @@ impl WaveBsdf<'_> {
 
     /// `f(ω_i, ω_o; λ) F(λ, θ_d)` of `lobe` at texture coordinates `uv`.
     pub fn eval(&self, wi: DVec3, wo: DVec3, uv: DVec2, lobe: Lobe) -> Result<SampledSpectrum> {
-        let n = self.wavelengths.len();
-        if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
-            return Ok(SampledSpectrum::zero(n));
+        match lobe {
+            Lobe::Full => self.full(wi, wo, uv),
+            Lobe::Kernels => Ok(self.kernel_lobe(wi, wo, uv).0),
         }
-        let center = self.center(uv);
-        let f = match lobe {
-            Lobe::Full => {
-                let f = self.brdf.eval_spectral(
-                    Optics::Wave,
-                    center,
-                    direction(wi),
-                    direction(wo),
-                    &self.wavelengths,
-                )?;
-                SampledSpectrum::from_fn(n, |j| f[j])
-            }
-            Lobe::Kernels => SampledSpectrum::splat(n, self.kernels.f(center, wi, wo)),
-        };
-        Ok(f * self.fresnel.eval(cos_d(wi, wo), uv))
     }
 
     /// [`WaveBsdf::eval`] and [`WaveBsdf::pdf`] at once; for the kernel
@@ -183,16 +164,41 @@ impl WaveBsdf<'_> {
         uv: DVec2,
         lobe: Lobe,
     ) -> Result<(SampledSpectrum, f64)> {
-        let n = self.wavelengths.len();
         match lobe {
-            Lobe::Full => Ok((self.eval(wi, wo, uv, lobe)?, self.pdf(wi, wo, uv))),
-            _ if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE => Ok((SampledSpectrum::zero(n), 0.0)),
-            Lobe::Kernels => {
-                let (f, pdf) = self.kernels.f_pdf(self.center(uv), wi, wo);
-                let f = SampledSpectrum::splat(n, f) * self.fresnel.eval(cos_d(wi, wo), uv);
-                Ok((f, pdf))
-            }
+            Lobe::Full => Ok((self.full(wi, wo, uv)?, self.pdf(wi, wo, uv))),
+            Lobe::Kernels => Ok(self.kernel_lobe(wi, wo, uv)),
         }
+    }
+
+    /// The full lobe, `f_r(λ) F(λ, θ_d)` at every wavelength of the render
+    /// from one pruned query; 0 below the horizon.
+    fn full(&self, wi: DVec3, wo: DVec3, uv: DVec2) -> Result<SampledSpectrum> {
+        let n = self.wavelengths.len();
+        if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
+            return Ok(SampledSpectrum::zero(n));
+        }
+        let f = self.brdf.eval_spectral(
+            Optics::Wave,
+            self.center(uv),
+            direction(wi),
+            direction(wo),
+            &self.wavelengths,
+        )?;
+        Ok(SampledSpectrum::from_fn(n, |j| f[j]) * self.fresnel.eval(cos_d(wi, wo), uv))
+    }
+
+    /// The kernel lobe's `f F(λ, θ_d)` and its pdf, from one sum; 0 below
+    /// the horizon.
+    fn kernel_lobe(&self, wi: DVec3, wo: DVec3, uv: DVec2) -> (SampledSpectrum, f64) {
+        let n = self.wavelengths.len();
+        if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
+            return (SampledSpectrum::zero(n), 0.0);
+        }
+        let (f, pdf) = self.kernels.f_pdf(self.center(uv), wi, wo);
+        (
+            SampledSpectrum::splat(n, f) * self.fresnel.eval(cos_d(wi, wo), uv),
+            pdf,
+        )
     }
 
     /// ω_i from the kernel lobe (`Kernels::sample_bsdf`); the weight is F.

@@ -6,7 +6,9 @@ use std::sync::Arc;
 
 use glam::DVec3;
 use waveglint::optics::{Metal, Model};
-use waveglint::wave::{accuracy, GaborKernel, WaveSettings};
+use waveglint::wave::accuracy::{self, Roughness};
+use waveglint::wave::{GaborKernel, WaveSettings};
+use waveglint::Heightfield;
 
 use crate::bsdf::ior::named_ior;
 use crate::bsdf::{
@@ -122,7 +124,7 @@ impl Builder {
                     kernel,
                     ..WaveSettings::default()
                 };
-                let subdivide = wave_subdivide(e)?;
+                let subdivide = wave_subdivide(e, &self.surfaces[micro.surface])?;
                 Bsdf::Wave(Wave {
                     micro,
                     settings,
@@ -406,8 +408,8 @@ const MICROFACET: [&str; 5] = [
 
 /// `subdivide` of a `wave` BSDF: an integer from 1 to 8 (1 by default), or
 /// the string `auto` with `accuracy` in per cent (1 by default, 0.5 to 50),
-/// which only `auto` reads.
-fn wave_subdivide(e: &Element) -> Result<Subdivide> {
+/// which only `auto` reads; for `auto`, the roughness of its surface `hf`.
+fn wave_subdivide(e: &Element, hf: &Heightfield) -> Result<Subdivide> {
     let accuracy = e.float("accuracy")?;
     if let Some(Value::String(s)) = e.property("subdivide").map(|p| &p.value) {
         if s != "auto" {
@@ -416,18 +418,12 @@ fn wave_subdivide(e: &Element) -> Result<Subdivide> {
                 format!("subdivide = \"{s}\" is neither auto nor an integer"),
             ));
         }
-        let percent = accuracy.unwrap_or(1.0);
-        let (lo, hi) = (
-            100.0 * accuracy::TARGETS.start(),
-            100.0 * accuracy::TARGETS.end(),
-        );
-        if !(lo..=hi).contains(&percent) {
-            return Err(e.error_for(
-                "accuracy",
-                format!("accuracy = {percent}% is not within {lo}% to {hi}%"),
-            ));
-        }
-        return Ok(Subdivide::Auto(percent / 100.0));
+        let target = accuracy::target_from_percent(accuracy.unwrap_or(1.0))
+            .map_err(|err| e.error_for("accuracy", err))?;
+        return Ok(Subdivide::Auto {
+            target,
+            roughness: Roughness::of(hf),
+        });
     }
     if accuracy.is_some() {
         return Err(e.error_for("accuracy", "accuracy applies to subdivide = auto only"));

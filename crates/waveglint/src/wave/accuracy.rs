@@ -55,6 +55,26 @@ pub struct Prediction {
     pub cut: f64,
 }
 
+/// `percent`, an accuracy as the CLI and scenes give it, as a target of
+/// [`plan`] (a fraction): an error unless within [`TARGETS`].
+pub fn target_from_percent(percent: f64) -> Result<f64> {
+    let target = percent / 100.0;
+    if TARGETS.contains(&target) {
+        Ok(target)
+    } else {
+        Err(out_of_range(percent))
+    }
+}
+
+/// The error for an accuracy of `percent` outside [`TARGETS`].
+fn out_of_range(percent: f64) -> Error {
+    Error::invalid(format!(
+        "{percent}% is not an accuracy from {}% to {}%",
+        100.0 * TARGETS.start(),
+        100.0 * TARGETS.end()
+    ))
+}
+
 /// What [`plan`] chose: n×n kernels a texel and the position cut, with the
 /// error it predicts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +82,8 @@ pub struct Plan {
     pub subdivide: usize,
     /// In σ_c; to be set as [`WaveSettings::position_cut`].
     pub position_cut: f64,
+    /// The shortest wavelength (µm) it was planned for.
+    pub lambda_min: f64,
     pub predicted: Prediction,
 }
 
@@ -125,12 +147,7 @@ pub fn plan(
     target: f64,
 ) -> Result<Plan> {
     if !TARGETS.contains(&target) {
-        return Err(Error::invalid(format!(
-            "accuracy {}% is not within {}% to {}%",
-            100.0 * target,
-            100.0 * TARGETS.start(),
-            100.0 * TARGETS.end()
-        )));
+        return Err(out_of_range(100.0 * target));
     }
     let floor = cut_error(*POSITION_CUTS.end());
     for n in 1..=MAX_SUBDIVISION {
@@ -149,6 +166,7 @@ pub fn plan(
         return Ok(Plan {
             subdivide: n,
             position_cut,
+            lambda_min,
             predicted: roughness.predict(&chosen, n, lambda_min),
         });
     }
