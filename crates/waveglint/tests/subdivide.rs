@@ -64,7 +64,11 @@ fn two_by_two_kernels_per_texel_reach_six_percent_on_a_rough_surface() {
 #[test]
 fn oversized_subdivisions_are_refused() {
     let hf = waveglint::Heightfield::flat(4096, 4096, 1.0).unwrap();
-    let err = hf.subdivided(5).unwrap_err().to_string();
+    // Not unwrap_err: on failure it would print all 4·10⁸ heights.
+    let Err(err) = hf.subdivided(5) else {
+        panic!("a 20480×20480 subdivision was allowed");
+    };
+    let err = err.to_string();
     assert!(
         err.contains("20480×20480 kernels") && err.contains("268435456"),
         "{err}"
