@@ -304,8 +304,12 @@ impl<const W: usize> BlockRow<'_, W> {
                 if !live[g] {
                     continue;
                 }
-                let [sx, sy, pr, pi] = [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM]
-                    .map(|part| part_lanes::<W>(block, part, g));
+                // Not `[..].map(..)`: that stayed a call per group (8% of a
+                // tabled query's time, BENCHMARKS.md).
+                let sx = part_lanes::<W>(block, SLOPE_X, g);
+                let sy = part_lanes::<W>(block, SLOPE_Y, g);
+                let pr = part_lanes::<W>(block, PHASOR_RE, g);
+                let pi = part_lanes::<W>(block, PHASOR_IM, g);
                 for i in 0..W {
                     let ex = ax.mul_add(sx[i], bx);
                     let ey = ax.mul_add(sy[i], by);

@@ -84,9 +84,13 @@ impl<const W: usize> BlockRow<'_, W> {
             let mut wf = [[[0f32; W]; 2]; BLOCK];
             let mut qf = [[0f32; W]; BLOCK];
             for g in (0..groups).filter(|&g| live[g]) {
-                let [sx, sy, pr, pi, sr, si] =
-                    [SLOPE_X, SLOPE_Y, PHASOR_RE, PHASOR_IM, STEP_RE, STEP_IM]
-                        .map(|part| part_lanes::<W>(block, part, g));
+                // Part by part, not `[..].map(..)`, as in `BlockRow::sum_lanes`.
+                let sx = part_lanes::<W>(block, SLOPE_X, g);
+                let sy = part_lanes::<W>(block, SLOPE_Y, g);
+                let pr = part_lanes::<W>(block, PHASOR_RE, g);
+                let pi = part_lanes::<W>(block, PHASOR_IM, g);
+                let sr = part_lanes::<W>(block, STEP_RE, g);
+                let si = part_lanes::<W>(block, STEP_IM, g);
                 for i in 0..W {
                     let ex = ax.mul_add(sx[i], bx);
                     let ey = ax.mul_add(sy[i], by);
