@@ -6,10 +6,11 @@ use std::sync::{Arc, OnceLock};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyAny;
+use pyo3::types::{PyAny, PyDict};
 use waveglint::geometric::{GeometricBrdf, GeometricSettings};
 use waveglint::lobe::{Lobe, LobeGrid};
 use waveglint::optics::{Direction, Model, SpectralSampling};
+use waveglint::wave::accuracy::{self, Plan, Roughness};
 use waveglint::wave::{GaborKernel, KernelLobe, Optics, Query, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
@@ -26,32 +27,56 @@ pub struct PyWaveBrdf {
     hf: Arc<Heightfield>,
     brdf: WaveBrdf<'static>,
     subdivide: usize,
+    /// What `subdivide = "auto"` chose ([`accuracy::plan`]).
+    plan: Option<Plan>,
     /// The Gaussian lobe of the kernels, built on first use (sampling).
     kernels: OnceLock<Result<KernelLobe<'static>, String>>,
 }
 
 #[pymethods]
 impl PyWaveBrdf {
+    /// `subdivide` None: the kernels and position cut of [`accuracy::plan`]
+    /// for `accuracy` per cent at wavelengths down to `shortest_wavelength`
+    /// µm (`subdivide = "auto"` in Python).
     #[new]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         hf: &PyHeightfield,
         model: &str,
         coherence: f64,
-        subdivide: usize,
+        subdivide: Option<usize>,
         kernel: &str,
+        accuracy: Option<f64>,
+        shortest_wavelength: f64,
     ) -> PyResult<Self> {
-        let settings = WaveSettings {
+        let mut settings = WaveSettings {
             model: model.parse::<Model>().map_err(to_py)?,
             coherence,
             kernel: kernel.parse::<GaborKernel>().map_err(to_py)?,
             ..WaveSettings::default()
         };
-        if !(1..=MAX_SUBDIVIDE).contains(&subdivide) {
-            return Err(invalid(format!(
-                "subdivide = {subdivide} is not within 1 to {MAX_SUBDIVIDE}"
-            )));
-        }
+        let (subdivide, plan) = match (subdivide, accuracy) {
+            (Some(n), None) if (1..=MAX_SUBDIVIDE).contains(&n) => (n, None),
+            (Some(n), None) => {
+                return Err(invalid(format!(
+                    "subdivide = {n} is not within 1 to {MAX_SUBDIVIDE}"
+                )))
+            }
+            (Some(_), Some(_)) => {
+                return Err(invalid("accuracy applies to subdivide = \"auto\" only"))
+            }
+            (None, percent) => {
+                let target =
+                    accuracy::target_from_percent(percent.unwrap_or(1.0)).map_err(to_py)?;
+                settings.validate().map_err(to_py)?;
+                let roughness = py.detach(|| Roughness::of(&hf.hf));
+                let p = accuracy::plan(&roughness, &settings, shortest_wavelength, target)
+                    .map_err(to_py)?;
+                settings.position_cut = p.position_cut;
+                (p.subdivide, Some(p))
+            }
+        };
         let hf = Arc::clone(&hf.hf);
         let shared = Arc::clone(&hf);
         let brdf = py
@@ -61,6 +86,7 @@ impl PyWaveBrdf {
             hf,
             brdf,
             subdivide,
+            plan,
             kernels: OnceLock::new(),
         })
     }
@@ -87,6 +113,25 @@ impl PyWaveBrdf {
     #[getter]
     fn subdivide(&self) -> usize {
         self.subdivide
+    }
+    #[getter]
+    fn position_cut(&self) -> f64 {
+        self.brdf.settings().position_cut
+    }
+    /// What `subdivide = "auto"` chose and predicts, None for a fixed count.
+    #[getter]
+    fn plan<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(p) = &self.plan else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("subdivide", p.subdivide)?;
+        d.set_item("position_cut", p.position_cut)?;
+        d.set_item("shortest_wavelength", p.lambda_min)?;
+        d.set_item("predicted", p.predicted.total)?;
+        d.set_item("predicted_kernels", p.predicted.kernels)?;
+        d.set_item("predicted_cut", p.predicted.cut)?;
+        Ok(Some(d))
     }
 
     /// f_r (1/sr) of N queries at K wavelengths, (N, K): x_c (N, 2) in µm,

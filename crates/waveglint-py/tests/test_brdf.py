@@ -179,3 +179,51 @@ def test_bad_settings_raise_value_errors(hf):
         wg.WaveBrdf(hf, subdivide=9)
     with pytest.raises(TypeError):
         wg.WaveBrdf(np.zeros((4, 4)))
+
+
+def test_automatic_subdivision_is_the_command_lines_plan(tmp_path, waveglint_bin):
+    # A rough surface (correlation 4 µm), where 1% needs more than one
+    # linear kernel a texel; the CLI plans the same from a file, its own way.
+    hf = wg.Heightfield.generate("isotropic", size=64, seed=3, correlation=4.0, rms_height=0.25)
+    path = tmp_path / "rough.npy"
+    hf.save(path)
+    for accuracy in (1.0, 3.0):
+        out = subprocess.run(
+            [str(waveglint_bin), "eval", "--heightfield", str(path), "--incident", "0.2,0.1",
+             "--outgoing", "-0.25,-0.05", "--center", "30,20", "--wavelength", "0.6",
+             "--subdivide", "auto", "--accuracy", str(accuracy)],
+            check=True, capture_output=True, text=True,
+        )
+        line = next(l for l in out.stderr.splitlines() if l.startswith("--subdivide auto: "))
+        n = int(line[len("--subdivide auto: "):].split("×")[0])
+        cut = float(line.split("position cut ")[1].split("σ")[0])
+        brdf = wg.WaveBrdf(hf, subdivide="auto", accuracy=accuracy, shortest_wavelength=0.6)
+        plan = brdf.plan
+        assert (brdf.subdivide, plan["subdivide"], brdf.position_cut, plan["position_cut"]) == (n, n, cut, cut), line
+        assert plan["shortest_wavelength"] == 0.6
+        assert plan["predicted"] <= accuracy / 100, plan
+        f = brdf.eval((30.0, 20.0), (0.2, 0.1), (-0.25, -0.05), 0.6)
+        assert f == pytest.approx(float(out.stdout.split()[-1]), rel=1e-9), line
+    assert wg.WaveBrdf(hf, subdivide="auto").subdivide > 1
+    # A fixed count has no plan and keeps the paper's cut.
+    fixed = wg.WaveBrdf(hf, subdivide=2)
+    assert fixed.plan is None and fixed.position_cut == 3.0
+    # By default it plans for the shortest of the renderer's 8 bins.
+    shortest = float(np.min(wg.spectral_wavelengths(8, "wavenumber")))
+    assert wg.WaveBrdf(hf, subdivide="auto").plan["shortest_wavelength"] == shortest
+
+
+@pytest.mark.parametrize(
+    "kwargs, words",
+    [
+        ({"subdivide": "many"}, 'whole number or "auto"'),
+        ({"subdivide": 2, "accuracy": 1.0}, 'applies to subdivide = "auto" only'),
+        ({"subdivide": 2, "shortest_wavelength": 0.4}, 'applies to subdivide = "auto" only'),
+        ({"subdivide": "auto", "accuracy": 0.1}, "is not an accuracy from 0.5% to 50%"),
+        ({"subdivide": "auto", "shortest_wavelength": -0.4}, "is not a positive number"),
+    ],
+)
+def test_bad_automatic_subdivision_raises_value_errors(hf, kwargs, words):
+    with pytest.raises(ValueError) as e:
+        wg.WaveBrdf(hf, **kwargs)
+    assert words in str(e.value)

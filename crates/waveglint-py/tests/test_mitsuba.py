@@ -179,10 +179,41 @@ def test_bsdf_values_are_the_librarys(tmp_path):
     assert np.array(bsdf.eval(ctx, si, mi.Vector3f(0.0, 0.0, -1.0))).max() == 0.0
 
 
+def test_automatic_subdivision_in_the_plugin(tmp_path):
+    # subdivide = "auto" plans as the package does: for the renderer's 8 bins
+    # in RGB variants, from Mitsuba's 360 nm up in spectral ones.
+    hf = wg.Heightfield.generate("isotropic", size=64, seed=3, correlation=4.0, rms_height=0.25)
+    hf.save(tmp_path / "rough.npy")
+    props = {"type": "wave", "filename": str(tmp_path / "rough.npy"), "uv_scale": 64.0,
+             "material": "none", "subdivide": "auto", "accuracy": 1.0}
+    use("scalar_rgb")
+    bsdf = mi.load_dict(props)
+    brdf = wg.WaveBrdf(hf, subdivide="auto", accuracy=1.0)
+    assert brdf.subdivide > 1
+    si = mi.SurfaceInteraction3f()
+    si.uv = mi.Point2f(0.25, 0.5)
+    wo_view = np.array([-0.2, -0.1, np.sqrt(0.95)])
+    wi_light = np.array([0.22, 0.08, np.sqrt(1 - 0.22**2 - 0.08**2)])
+    si.wi = mi.Vector3f(*wo_view)
+    value = np.array(bsdf.eval(mi.BSDFContext(), si, mi.Vector3f(*wi_light)))
+    lam = wg.spectral_wavelengths(8, "wavenumber")
+    f = brdf.eval((16.0, 32.0), wi_light, wo_view, lam)
+    np.testing.assert_allclose(value, wg.spectrum_to_rgb(f, lam) * wi_light[2], rtol=1e-5)
+    # Fixed at the plan's count it would differ: the plan also widened the cut.
+    fixed = wg.WaveBrdf(hf, subdivide=brdf.subdivide).eval((16.0, 32.0), wi_light, wo_view, lam)
+    assert brdf.position_cut > 3.0 and not np.allclose(f, fixed, rtol=1e-9, atol=0)
+    use("scalar_spectral")
+    spectral = mi.load_dict(props)
+    assert spectral.brdf.plan["shortest_wavelength"] == pytest.approx(0.36)
+    assert spectral.brdf.plan["subdivide"] >= brdf.subdivide
+
+
 @pytest.mark.parametrize(
     "props, words",
     [
         ({"heightfield": "isotropic", "size": 32, "colour": "red"}, 'unknown parameter "colour"'),
+        ({"heightfield": "isotropic", "size": 32, "subdivide": "sometimes"}, 'must be an integer or "auto"'),
+        ({"heightfield": "isotropic", "size": 32, "subdivide": 2, "accuracy": 1.0}, 'applies to subdivide = "auto" only'),
         ({"size": 32}, 'takes one heightfield'),
         ({"heightfield": "isotropic", "filename": "x.npy"}, "takes one heightfield"),
         ({"heightfield": "bumpy"}, 'unknown heightfield type "bumpy"'),

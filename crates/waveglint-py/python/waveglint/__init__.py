@@ -145,8 +145,13 @@ class WaveBrdf:
     """The wave-optics BRDF of one coherence area of a heightfield (paper
     eqs. 1–17): ``model`` one of ohs, ghs, rohs, rghs, kirchhoff;
     ``coherence`` σ_c in µm; ``subdivide`` n×n Gabor kernels per texel
-    (paper Fig. 7); ``kernel`` linear (the paper's) or curvature. The BRDF
-    shares the heightfield's memory."""
+    (paper Fig. 7), or ``"auto"``: the fewest whose predicted error from
+    the FFT ground truth is within ``accuracy`` per cent (1 by default, 0.5
+    to 50) at wavelengths down to ``shortest_wavelength`` µm (by default the
+    shortest of the renderer's 8 bins), with a wider position cut where the
+    paper's 3σ_c is not enough (``plan`` says what it chose); ``kernel``
+    linear (the paper's) or curvature. The BRDF shares the heightfield's
+    memory."""
 
     __slots__ = ("_native", "_hf")
 
@@ -155,13 +160,33 @@ class WaveBrdf:
         hf: Heightfield,
         model: str = "rohs",
         coherence: float = 10.0,
-        subdivide: int = 1,
+        subdivide: Union[int, str] = 1,
         kernel: str = "linear",
+        accuracy: Optional[float] = None,
+        shortest_wavelength: Optional[float] = None,
     ) -> None:
         if not isinstance(hf, Heightfield):
             raise TypeError(f"expected a waveglint.Heightfield, not {type(hf).__name__}")
+        if isinstance(subdivide, str):
+            if subdivide != "auto":
+                raise ValueError(f'subdivide must be a whole number or "auto", not {subdivide!r}')
+            count = None
+        else:
+            count = _count(subdivide, "subdivide")
+        if count is not None and shortest_wavelength is not None:
+            raise ValueError('shortest_wavelength applies to subdivide = "auto" only')
+        if shortest_wavelength is None:
+            shortest_wavelength = float(np.min(spectral_wavelengths(8, "wavenumber")))
         self._hf = hf
-        self._native = _native.WaveBrdf(hf._native, model, float(coherence), _count(subdivide, "subdivide"), kernel)
+        self._native = _native.WaveBrdf(
+            hf._native,
+            model,
+            float(coherence),
+            count,
+            kernel,
+            None if accuracy is None else float(accuracy),
+            float(shortest_wavelength),
+        )
 
     @property
     def heightfield(self) -> Heightfield:
@@ -177,7 +202,21 @@ class WaveBrdf:
 
     @property
     def subdivide(self) -> int:
+        """n: the n×n kernels a texel it evaluates (chosen, for ``"auto"``)."""
         return self._native.subdivide
+
+    @property
+    def position_cut(self) -> float:
+        """The position cut in σ_c (3, the paper's, unless ``"auto"`` widened it)."""
+        return self._native.position_cut
+
+    @property
+    def plan(self) -> Optional[dict]:
+        """For ``subdivide="auto"``: subdivide, position_cut,
+        shortest_wavelength (µm) and the predicted relative L2 error from the
+        FFT ground truth (``predicted``; its parts ``predicted_kernels`` and
+        ``predicted_cut``), as fractions. None for a fixed count."""
+        return self._native.plan
 
     @property
     def kernel(self) -> str:

@@ -28,7 +28,16 @@ class Heightfield:
     def describe(self) -> str: ...
 
 class WaveBrdf:
-    def __init__(self, hf: Heightfield, model: str, coherence: float, subdivide: int, kernel: str) -> None: ...
+    def __init__(
+        self,
+        hf: Heightfield,
+        model: str,
+        coherence: float,
+        subdivide: Optional[int],
+        kernel: str,
+        accuracy: Optional[float],
+        shortest_wavelength: float,
+    ) -> None: ...
     @property
     def heightfield(self) -> Heightfield: ...
     @property
@@ -39,6 +48,10 @@ class WaveBrdf:
     def kernel(self) -> str: ...
     @property
     def subdivide(self) -> int: ...
+    @property
+    def position_cut(self) -> float: ...
+    @property
+    def plan(self) -> Optional[dict]: ...
     def eval(
         self,
         centers: npt.NDArray[np.float64],

@@ -16,8 +16,10 @@ with the parameters of waveglint's own renderer (docs/python.md):
 ``heightfield`` (a generator: isotropic, brushed, scratched, flat) with
 ``size``, ``texel``, ``seed`` and the generator's parameters, or
 ``filename`` (``texel``, ``vertical_scale``); ``uv_scale`` (µm per unit of
-uv, 10000); ``model`` (rohs); ``coherence`` (σ_c, 10 µm); ``subdivide`` (1);
-``kernel`` (linear); ``material`` (Al, Ag, Au, Cu, Fe or none);
+uv, 10000); ``model`` (rohs); ``coherence`` (σ_c, 10 µm); ``subdivide``
+(1, or the string ``auto`` with ``accuracy`` in per cent, 1 by default,
+planned for the 8 bins in RGB variants and from 360 nm up in spectral
+ones); ``kernel`` (linear); ``material`` (Al, Ag, Au, Cu, Fe or none);
 ``specular_reflectance`` (a float factor, 1). An unknown parameter is an
 error.
 
@@ -44,6 +46,10 @@ import numpy as np
 
 import waveglint as _wg
 
+#: The shortest wavelength (µm) Mitsuba's spectral variants sample, which
+#: ``subdivide = "auto"`` plans for there.
+SPECTRAL_SHORTEST = 0.36
+
 #: Below this cosine either direction reflects nothing (waveglint's renderer's MIN_COSINE).
 MIN_COSINE = 1e-4
 
@@ -58,6 +64,7 @@ _WAVE_PARAMETERS = (
     "model",
     "coherence",
     "subdivide",
+    "accuracy",
     "kernel",
     "material",
     "specular_reflectance",
@@ -105,12 +112,17 @@ def _bsdf_class(mi):
             mi.BSDF.__init__(self, props)
             p = _Params(props)
             self.hf = _heightfield(mi, p)
+            subdivide = p.subdivide()
             self.brdf = _wg.WaveBrdf(
                 self.hf,
                 model=p.string("model", "rohs"),
                 coherence=p.float("coherence", 10.0),
-                subdivide=p.int("subdivide", 1),
+                subdivide=subdivide,
                 kernel=p.string("kernel", "linear"),
+                accuracy=p.float("accuracy", 1.0) if p.has("accuracy") else None,
+                # Spectral variants trace wavelengths down to Mitsuba's 360 nm;
+                # RGB variants evaluate the renderer's 8 bins (the default).
+                shortest_wavelength=SPECTRAL_SHORTEST if spectral and subdivide == "auto" else None,
             )
             self.uv_scale = p.float("uv_scale", 10000.0)
             if not self.uv_scale > 0.0:
@@ -287,6 +299,15 @@ class _Params:
         v = self.get(name, default)
         if isinstance(v, bool) or not isinstance(v, int):
             raise ValueError(f"wave: \"{name}\" must be an integer, not {v!r}")
+        return v
+
+    def subdivide(self):
+        """``subdivide``: an integer, or the string "auto"."""
+        v = self.get("subdivide", 1)
+        if isinstance(v, str) and v != "auto":
+            raise ValueError(f'wave: "subdivide" must be an integer or "auto", not {v!r}')
+        if isinstance(v, bool) or not isinstance(v, (int, str)):
+            raise ValueError(f'wave: "subdivide" must be an integer or "auto", not {v!r}')
         return v
 
     def check_known(self, known):

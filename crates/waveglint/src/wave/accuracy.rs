@@ -149,6 +149,11 @@ pub fn plan(
     if !TARGETS.contains(&target) {
         return Err(out_of_range(100.0 * target));
     }
+    if !(lambda_min.is_finite() && lambda_min > 0.0) {
+        return Err(Error::invalid(format!(
+            "shortest wavelength {lambda_min} µm is not a positive number"
+        )));
+    }
     let floor = cut_error(*POSITION_CUTS.end());
     for n in 1..=MAX_SUBDIVISION {
         let kernels = roughness.predict(settings, n, lambda_min).kernels;
