@@ -1200,6 +1200,16 @@ fn automatic_subdivision_in_a_scene() {
     let one = scene(r#"<integer name="subdivide" value="1"/>"#, 0.3);
     assert!(render(&one, "one.exr").status.success());
     assert_ne!(read("auto.exr"), read("one.exr"));
+    // Inside a mask, the same plan is printed.
+    let masked = p(dir.path(), "masked.xml");
+    let text = std::fs::read_to_string(&auto).unwrap().replace(
+        r#"<bsdf type="wave">"#,
+        r#"<bsdf type="mask"><float name="opacity" value="0.5"/><bsdf type="wave">"#,
+    );
+    std::fs::write(&masked, text.replace("</bsdf>", "</bsdf></bsdf>")).unwrap();
+    let o = render(&masked, "masked.exr");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).lines().any(|l| l == line), "{}", stderr(&o));
     // 0.5% is beyond 16×16 linear kernels on a rougher surface.
     let hard = scene(
         r#"<string name="subdivide" value="auto"/><float name="accuracy" value="0.5"/>"#,

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use waveglint::optics::BinSpacing;
+use waveglint_render::bsdf::{Bsdf, Wave};
 use waveglint_render::parts::{render_key, tile_crop, write_part, Part};
 use waveglint_render::{
     render, Crop, Image, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths,
@@ -199,12 +200,22 @@ pub fn render_part(
     Ok(image)
 }
 
-/// For each `wave` BSDF with `subdivide` `auto`, the kernels and position
-/// cut its plan picks at the render's wavelengths and the predicted error,
-/// on stderr (as `lobe --subdivide auto` prints them).
+/// For each `wave` BSDF with `subdivide` `auto` (a material's own or inside
+/// its masks), the kernels and position cut its plan picks at the render's
+/// wavelengths and the predicted error, on stderr (as `lobe --subdivide
+/// auto` prints them).
 fn print_plans(scene: &Scene, settings: &RenderSettings) -> waveglint_render::Result<()> {
+    /// The wave BSDF of `b`, itself or inside a mask (normalmap and bumpmap
+    /// take none).
+    fn wave_of(b: &Bsdf) -> Option<&Wave> {
+        match b {
+            Bsdf::Wave(w) => Some(w),
+            Bsdf::Mask(m) => wave_of(&m.nested.bsdf),
+            _ => None,
+        }
+    }
     for (i, m) in scene.materials.iter().enumerate() {
-        let waveglint_render::bsdf::Bsdf::Wave(w) = &m.bsdf else {
+        let Some(w) = wave_of(&m.bsdf) else {
             continue;
         };
         if let (_, _, Some(p)) = w.plan(settings.wavelengths.values())? {
