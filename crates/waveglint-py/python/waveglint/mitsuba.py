@@ -304,9 +304,7 @@ class _Params:
     def subdivide(self):
         """``subdivide``: an integer, or the string "auto"."""
         v = self.get("subdivide", 1)
-        if isinstance(v, str) and v != "auto":
-            raise ValueError(f'wave: "subdivide" must be an integer or "auto", not {v!r}')
-        if isinstance(v, bool) or not isinstance(v, (int, str)):
+        if isinstance(v, bool) or not (isinstance(v, int) or v == "auto"):
             raise ValueError(f'wave: "subdivide" must be an integer or "auto", not {v!r}')
         return v
 
