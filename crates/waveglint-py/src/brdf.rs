@@ -10,16 +10,13 @@ use pyo3::types::{PyAny, PyDict};
 use waveglint::geometric::{GeometricBrdf, GeometricSettings};
 use waveglint::lobe::{Lobe, LobeGrid};
 use waveglint::optics::{Direction, Model, SpectralSampling};
-use waveglint::wave::accuracy::{self, Plan, Roughness};
+use waveglint::wave::accuracy::{self, Plan, Roughness, MAX_SUBDIVISION};
 use waveglint::wave::{GaborKernel, KernelLobe, Optics, Query, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
 
 use crate::arrays::{directions, points, rows, values};
 use crate::errors::{invalid, to_py};
 use crate::heightfield::PyHeightfield;
-
-/// The most kernels a side `subdivide` allows (the scene format's bound).
-const MAX_SUBDIVIDE: usize = 8;
 
 /// The wave-optics BRDF of a heightfield (the library's `WaveBrdf`).
 #[pyclass(name = "WaveBrdf", module = "waveglint._waveglint", frozen)]
@@ -57,10 +54,10 @@ impl PyWaveBrdf {
             ..WaveSettings::default()
         };
         let (subdivide, plan) = match (subdivide, accuracy) {
-            (Some(n), None) if (1..=MAX_SUBDIVIDE).contains(&n) => (n, None),
+            (Some(n), None) if (1..=MAX_SUBDIVISION).contains(&n) => (n, None),
             (Some(n), None) => {
                 return Err(invalid(format!(
-                    "subdivide = {n} is not within 1 to {MAX_SUBDIVIDE}"
+                    "subdivide = {n} is not within 1 to {MAX_SUBDIVISION}"
                 )))
             }
             (Some(_), Some(_)) => {

@@ -175,8 +175,10 @@ def test_bad_settings_raise_value_errors(hf):
         wg.WaveBrdf(hf, model="foo")
     with pytest.raises(ValueError, match="coherence"):
         wg.WaveBrdf(hf, coherence=-1.0)
-    with pytest.raises(ValueError, match="subdivide"):
-        wg.WaveBrdf(hf, subdivide=9)
+    # Fixed counts reach what subdivide="auto" may choose, as in the CLI.
+    assert wg.WaveBrdf(hf, subdivide=16).subdivide == 16
+    with pytest.raises(ValueError, match="subdivide = 17 is not within 1 to 16"):
+        wg.WaveBrdf(hf, subdivide=17)
     with pytest.raises(TypeError):
         wg.WaveBrdf(np.zeros((4, 4)))
 

@@ -1777,9 +1777,9 @@ fn bad_values() {
         &["<bsdf type=\"glint\">", "coherence = -3"],
     );
     fails_at(
-        &scene(&rect(&wave(r#"<integer name="subdivide" value="9"/>"#))),
+        &scene(&rect(&wave(r#"<integer name="subdivide" value="17"/>"#))),
         "type=\"wave\"",
-        &["subdivide = 9"],
+        &["subdivide = 17 is not within 1 to 16"],
     );
     fails_at(
         &scene(&rect(&wave(r#"<string name="subdivide" value="many"/>"#))),

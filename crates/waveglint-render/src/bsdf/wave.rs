@@ -17,7 +17,7 @@
 //! | uv_scale             | float           | 10000    | µm of surface per unit of uv                              |
 //! | model                | string          | rohs     | ohs, ghs, rohs, rghs, kirchhoff                           |
 //! | coherence            | float           | 10       | σ_c, the coherence kernel's standard deviation, in µm     |
-//! | subdivide            | integer, string | 1        | n×n Gabor kernels per texel (paper Fig. 7), 1 to 8; or `auto`: the fewest that `accuracy` predicts enough ([`Wave::plan`]) |
+//! | subdivide            | integer, string | 1        | n×n Gabor kernels per texel (paper Fig. 7), 1 to 16; or `auto`: the fewest that `accuracy` predicts enough ([`Wave::plan`]) |
 //! | accuracy             | float           | 1        | with `subdivide` `auto`: the largest relative L2 error from the FFT ground truth, in per cent (0.5 to 50) |
 //! | kernel               | string          | linear   | linear (the paper's) or curvature (docs/physics.md, "Curvature kernels") |
 //! | material             | string          | Al       | Al, Ag, Au, Cu, Fe or none                                |
@@ -72,7 +72,7 @@ pub struct Wave {
 /// How many Gabor kernels a texel side a `wave` BSDF uses.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Subdivide {
-    /// n×n, 1 to 8.
+    /// n×n, 1 to [`accuracy::MAX_SUBDIVISION`].
     Fixed(usize),
     /// The fewest whose predicted error from the FFT ground truth is below
     /// `target` (a fraction, [`accuracy::plan`]), for a surface of

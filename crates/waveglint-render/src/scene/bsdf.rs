@@ -406,7 +406,8 @@ const MICROFACET: [&str; 5] = [
     "sample_visible",
 ];
 
-/// `subdivide` of a `wave` BSDF: an integer from 1 to 8 (1 by default), or
+/// `subdivide` of a `wave` BSDF: an integer from 1 to
+/// [`accuracy::MAX_SUBDIVISION`] (1 by default), as `auto` may choose, or
 /// the string `auto` with `accuracy` in per cent (1 by default, 0.5 to 50),
 /// which only `auto` reads; for `auto`, the roughness of its surface `hf`.
 fn wave_subdivide(e: &Element, hf: &Heightfield) -> Result<Subdivide> {
@@ -429,8 +430,12 @@ fn wave_subdivide(e: &Element, hf: &Heightfield) -> Result<Subdivide> {
         return Err(e.error_for("accuracy", "accuracy applies to subdivide = auto only"));
     }
     let n = e.integer_or("subdivide", 1)?;
-    if !(1..=8).contains(&n) {
-        return Err(e.error_for("subdivide", format!("subdivide = {n} is not within 1 to 8")));
+    let max = accuracy::MAX_SUBDIVISION as i64;
+    if !(1..=max).contains(&n) {
+        return Err(e.error_for(
+            "subdivide",
+            format!("subdivide = {n} is not within 1 to {max}"),
+        ));
     }
     Ok(Subdivide::Fixed(n as usize))
 }
