@@ -115,19 +115,45 @@ impl<const W: usize> BlockRow<'_, W> {
                     qf[g][i] = lanes::exp2_taylor(-(r2 * e));
                 }
             }
-            for (j, acc) in acc.iter_mut().enumerate().take(m) {
-                for g in (0..groups).filter(|&g| live[g]) {
+            // Two live groups at a time, their z, w and q kept in registers
+            // through the steps: independent chains in flight (1.1× against
+            // one, 1.3× against the steps taken across all groups in memory;
+            // BENCHMARKS.md, "The tabled block row without a call per
+            // group"). Each step's sum still adds the groups in order.
+            let mut order = [0usize; BLOCK];
+            let mut n_live = 0;
+            for g in (0..groups).filter(|&g| live[g]) {
+                order[n_live] = g;
+                n_live += 1;
+            }
+            for pair in order[..n_live].chunks(2) {
+                let (g0, g1) = (pair[0], pair.get(1).copied());
+                let (mut z0, mut w0, q0) = (z[g0], wf[g0], qf[g0]);
+                let (mut z1, mut w1, q1) = match g1 {
+                    Some(g) => (z[g], wf[g], qf[g]),
+                    None => ([[0f32; W]; 2], [[0f32; W]; 2], [0f32; W]),
+                };
+                for (j, acc) in acc.iter_mut().enumerate().take(m) {
                     for i in 0..W {
-                        acc[0][i] += z[g][0][i];
-                        acc[1][i] += z[g][1][i];
+                        acc[0][i] += z0[0][i];
+                        acc[1][i] += z0[1][i];
+                    }
+                    if g1.is_some() {
+                        for i in 0..W {
+                            acc[0][i] += z1[0][i];
+                            acc[1][i] += z1[1][i];
+                        }
                     }
                     if j + 1 < m {
                         for i in 0..W {
-                            let zi = [z[g][0][i], z[g][1][i]];
-                            let wi = [wf[g][0][i], wf[g][1][i]];
-                            [z[g][0][i], z[g][1][i]] = complex_mul(zi, wi);
-                            wf[g][0][i] *= qf[g][i];
-                            wf[g][1][i] *= qf[g][i];
+                            [z0[0][i], z0[1][i]] =
+                                complex_mul([z0[0][i], z0[1][i]], [w0[0][i], w0[1][i]]);
+                            w0[0][i] *= q0[i];
+                            w0[1][i] *= q0[i];
+                            [z1[0][i], z1[1][i]] =
+                                complex_mul([z1[0][i], z1[1][i]], [w1[0][i], w1[1][i]]);
+                            w1[0][i] *= q1[i];
+                            w1[1][i] *= q1[i];
                         }
                     }
                 }
