@@ -79,11 +79,14 @@ impl<const W: usize> BlockRow<'_, W> {
             let dx2 = self.dx2(c0, &offset);
             let block = self.tb.block(c0, self.r0);
             let cols = [self.axes.cols(0, c0), self.axes.cols(1, c0)];
-            // Each live group's first term z, step factor w and ratio q.
+            // Each live group's first term z, step factor w and ratio q, at
+            // its rank k among the live groups.
             let mut z = [[[0f32; W]; 2]; BLOCK];
             let mut wf = [[[0f32; W]; 2]; BLOCK];
             let mut qf = [[0f32; W]; BLOCK];
-            for g in (0..groups).filter(|&g| live[g]) {
+            let mut n_live = 0;
+            for (k, g) in (0..groups).filter(|&g| live[g]).enumerate() {
+                n_live = k + 1;
                 // Part by part, not `[..].map(..)`, as in `BlockRow::sum_lanes`.
                 let sx = part_lanes::<W>(block, SLOPE_X, g);
                 let sy = part_lanes::<W>(block, SLOPE_Y, g);
@@ -108,11 +111,11 @@ impl<const W: usize> BlockRow<'_, W> {
                     };
                     let a0 = inside * lanes::exp2(-e);
                     let [zr, zi] = complex_mul([pr[i], pi[i]], factor(0));
-                    [z[g][0][i], z[g][1][i]] = [a0 * zr, a0 * zi];
+                    [z[k][0][i], z[k][1][i]] = [a0 * zr, a0 * zi];
                     let rho = lanes::exp2_taylor(-(r1 * e));
                     let [wr, wi] = complex_mul([sr[i], si[i]], factor(1));
-                    [wf[g][0][i], wf[g][1][i]] = [rho * wr, rho * wi];
-                    qf[g][i] = lanes::exp2_taylor(-(r2 * e));
+                    [wf[k][0][i], wf[k][1][i]] = [rho * wr, rho * wi];
+                    qf[k][i] = lanes::exp2_taylor(-(r2 * e));
                 }
             }
             // Two live groups at a time, their z, w and q kept in registers
@@ -120,15 +123,9 @@ impl<const W: usize> BlockRow<'_, W> {
             // one, 1.3× against the steps taken across all groups in memory;
             // BENCHMARKS.md, "The tabled block row without a call per
             // group"). Each step's sum still adds the groups in order.
-            let mut order = [0usize; BLOCK];
-            let mut n_live = 0;
-            for g in (0..groups).filter(|&g| live[g]) {
-                order[n_live] = g;
-                n_live += 1;
-            }
-            for pair in order[..n_live].chunks(2) {
-                let (g0, g1) = (pair[0], pair.get(1).copied());
-                let (mut z0, mut w0, q0) = (z[g0], wf[g0], qf[g0]);
+            for k in (0..n_live).step_by(2) {
+                let g1 = (k + 1 < n_live).then_some(k + 1);
+                let (mut z0, mut w0, q0) = (z[k], wf[k], qf[k]);
                 let (mut z1, mut w1, q1) = match g1 {
                     Some(g) => (z[g], wf[g], qf[g]),
                     None => ([[0f32; W]; 2], [[0f32; W]; 2], [0f32; W]),
