@@ -261,3 +261,78 @@ fn error_falls_as_one_over_root_spp() {
         "error at 4 spp {e4}, at 64 spp {e64}: ratio {ratio}, want 4"
     );
 }
+
+/// Kernels drawn at each vertex (`lobe_kernels`, docs/kernel-lobe.md) render
+/// the whole sum's image: a brushed `wave` floor and an isotropic `wave`
+/// sphere under the studio and an area light, path traced, with every kernel
+/// of the coherence area (0) and with 1 and 8 drawn; block means agree within
+/// their noise (measured from two seeds each), as in
+/// [`mis_agrees_with_each_technique`].
+#[test]
+fn drawn_kernels_render_the_whole_sum() {
+    let dir = tempfile::tempdir().unwrap();
+    let studio = dir.path().join("studio.exr");
+    waveglint_render::emitter::studio::studio(64)
+        .write_exr(&studio)
+        .unwrap();
+    let scene = |lobe_kernels: u32| {
+        load(&format!(
+            r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="4"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, -4, 2.5" target="0, 0, 0.4" up="0, 0, 1"/></transform>
+        <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="32"/><rfilter type="box"/></film>
+        <sampler type="independent"/>
+    </sensor>
+    <emitter type="envmap">
+        <string name="filename" value="{}"/>
+        <transform name="to_world"><rotate x="1" angle="90"/></transform>
+    </emitter>
+    <shape type="sphere">
+        <point name="center" x="1.5" y="1" z="2.5"/><float name="radius" value="0.8"/>
+        <emitter type="area"><rgb name="radiance" value="1.2, 1, 0.8"/></emitter>
+    </shape>
+    <shape type="rectangle"><transform name="to_world"><scale value="3"/></transform>
+        <bsdf type="wave">
+            <integer name="lobe_kernels" value="{lobe_kernels}"/>
+            <float name="uv_scale" value="2000"/>
+            <heightfield type="brushed"><integer name="size" value="256"/></heightfield>
+        </bsdf>
+    </shape>
+    <shape type="sphere"><point name="center" x="0" y="0" z="0.6"/><float name="radius" value="0.6"/>
+        <bsdf type="wave">
+            <integer name="lobe_kernels" value="{lobe_kernels}"/>
+            <float name="uv_scale" value="2000"/>
+            <string name="material" value="Au"/>
+            <heightfield type="isotropic"><integer name="size" value="256"/></heightfield>
+        </bsdf>
+    </shape>
+</scene>"#,
+            studio.display()
+        ))
+    };
+    let single = |seed| RenderSettings {
+        wavelengths: Wavelengths::Single(0.55),
+        ..settings(128, seed)
+    };
+    // Seeds of their own, so that the renders' noise is independent.
+    let renders: Vec<(u32, Vec<f64>, f64)> = [(0, 1), (1, 3), (8, 5)]
+        .into_iter()
+        .map(|(m, seed)| {
+            let s = scene(m);
+            let a1 = blocks(&go(&s, single(seed)).rgb, 48, 4);
+            let a2 = blocks(&go(&s, single(seed + 1)).rgb, 48, 4);
+            let noise = noise(&a1, &a2);
+            (m, a1, noise)
+        })
+        .collect();
+    let (_, whole, s0) = &renders[0];
+    for (m, drawn, s) in &renders[1..] {
+        let a = agreement(whole, drawn, *s0, *s);
+        assert!(
+            a.z_mean.abs() < 3.0 && a.z_rms < 1.3,
+            "lobe_kernels {m} against 0: {a:?}"
+        );
+    }
+}

@@ -14,7 +14,7 @@ use waveglint::Heightfield;
 use waveglint_render::bsdf::{
     Bsdf, BumpMap, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Lobe, Mask, Material,
     Microfacet, Microgeometry, NormalMap, Plastic, PrepareContext, RoughConductor, RoughDielectric,
-    RoughPlastic, Wave,
+    RoughPlastic, Wave, DEFAULT_DRAWN,
 };
 use waveglint_render::emitter::envmap::LatLong;
 use waveglint_render::emitter::studio::studio;
@@ -177,11 +177,15 @@ fn micro() -> Microgeometry {
     }
 }
 
+/// Both forms of the kernel lobe: its whole sum, and the subset of kernels
+/// drawn at the (fixed) hit point, sampled and evaluated alike.
 #[test]
 fn wave_and_glint_sample_their_kernel_lobe() {
     let iso = Isotropic::default().generate(256, 256, 1.0, 3).unwrap();
     let brushed = Brushed::default().generate(256, 256, 1.0, 4).unwrap();
-    for (surface, hf) in [("isotropic", iso), ("brushed", brushed)] {
+    let cases = [("isotropic", iso, 0), ("brushed", brushed, 0)];
+    let drawn = cases.clone().map(|(s, hf, _)| (s, hf, DEFAULT_DRAWN));
+    for (surface, hf, lobe_kernels) in cases.into_iter().chain(drawn) {
         let surfaces = [hf];
         for (model, wo) in [
             (Model::Rohs, dir(0.2, 0.1)),
@@ -196,6 +200,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
                 },
                 subdivide: waveglint_render::bsdf::Subdivide::Fixed(1),
                 fresnel: perfect(),
+                lobe_kernels,
             });
             let domain = Domain::Disc {
                 c: [-wo.x, -wo.y],
@@ -203,7 +208,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
                 n: 24,
                 sub: 12,
             };
-            let name = format!("wave {model:?} on {surface}");
+            let name = format!("wave {model:?} on {surface}, lobe_kernels {lobe_kernels}");
             // The window holds nearly all of the lobe.
             let integral = check_bsdf(&name, &wave, &surfaces, wo, domain, WAVE_SAMPLES);
             assert!(integral > 0.97, "{name}: ∫pdf over the window = {integral}");
@@ -214,6 +219,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
             roughness: None,
             fresnel: perfect(),
             lobe_model: Model::Rohs,
+            lobe_kernels,
         });
         let wo = dir(0.3, -0.2);
         let domain = Domain::Disc {
@@ -223,7 +229,7 @@ fn wave_and_glint_sample_their_kernel_lobe() {
             sub: 12,
         };
         check_bsdf(
-            &format!("glint on {surface}"),
+            &format!("glint on {surface}, lobe_kernels {lobe_kernels}"),
             &glint,
             &surfaces,
             wo,

@@ -1782,6 +1782,19 @@ fn bad_values() {
         &["subdivide = 17 is not within 1 to 16"],
     );
     fails_at(
+        &scene(&rect(&wave(r#"<integer name="lobe_kernels" value="17"/>"#))),
+        "type=\"wave\"",
+        &["lobe_kernels = 17 is not within 0 (every kernel) to 16"],
+    );
+    fails_at(
+        &scene(&rect(&format!(
+            "<bsdf type=\"glint\">\n<integer name=\"lobe_kernels\" value=\"-1\"/>\n{}\n</bsdf>",
+            flat(16)
+        ))),
+        "type=\"glint\"",
+        &["lobe_kernels = -1 is not within 0 (every kernel) to 16"],
+    );
+    fails_at(
         &scene(&rect(&wave(r#"<string name="subdivide" value="many"/>"#))),
         "type=\"wave\"",
         &["subdivide = \"many\"", "auto"],

@@ -108,6 +108,16 @@ fn integrate(
     n: usize,
     f: &mut impl FnMut([f64; 2], f64),
 ) {
+    integrate_density(&|o| at.density(lobe, o), rect, n, f);
+}
+
+/// [`integrate`] for any density of ω_o.xy.
+fn integrate_density(
+    density: &impl Fn([f64; 2]) -> f64,
+    rect: [f64; 4],
+    n: usize,
+    f: &mut impl FnMut([f64; 2], f64),
+) {
     let (hx, hy) = (
         (rect[1] - rect[0]) / n as f64,
         (rect[3] - rect[2]) / n as f64,
@@ -137,7 +147,7 @@ fn integrate(
             for a in 0..m {
                 for b in 0..m {
                     let o = [x0 + (b as f64 + 0.5) * sx, y0 + (a as f64 + 0.5) * sy];
-                    f(o, at.density(lobe, o) * sx * sy);
+                    f(o, density(o) * sx * sy);
                 }
             }
         }
@@ -220,11 +230,26 @@ fn gamma_q_matches_closed_forms() {
 /// and for rejected samples) against the density integrated over each bin;
 /// cells expected to hold fewer than 5 pooled. Returns the p-value.
 fn chi2_p_value(lobe: &KernelLobe, at: At, samples: usize, seed: u64) -> f64 {
+    chi2_of(
+        |rng| at.sample(lobe, rng),
+        &|o| at.density(lobe, o),
+        samples,
+        seed,
+    )
+}
+
+/// [`chi2_p_value`] for any sampler of ω_o and its density of ω_o.xy.
+fn chi2_of(
+    mut sample: impl FnMut(&mut Pcg64) -> Option<Direction>,
+    density: &impl Fn([f64; 2]) -> f64,
+    samples: usize,
+    seed: u64,
+) -> f64 {
     const BINS: usize = 32;
     let mut rng = Pcg64::seed_from_u64(seed);
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for _ in 0..20_000 {
-        if let Some(d) = at.sample(lobe, &mut rng) {
+        if let Some(d) = sample(&mut rng) {
             lo = [lo[0].min(d.x), lo[1].min(d.y)];
             hi = [hi[0].max(d.x), hi[1].max(d.y)];
         }
@@ -234,7 +259,7 @@ fn chi2_p_value(lobe: &KernelLobe, at: At, samples: usize, seed: u64) -> f64 {
     let (bx, by) = ((gx[1] - gx[0]) / BINS as f64, (gy[1] - gy[0]) / BINS as f64);
     let mut observed = vec![0.0; BINS * BINS + 1];
     for _ in 0..samples {
-        let cell = at.sample(lobe, &mut rng).and_then(|d| {
+        let cell = sample(&mut rng).and_then(|d| {
             let (j, i) = ((d.x - gx[0]) / bx, (d.y - gy[0]) / by);
             (j >= 0.0 && i >= 0.0 && j < BINS as f64 && i < BINS as f64)
                 .then(|| i as usize * BINS + j as usize)
@@ -246,7 +271,7 @@ fn chi2_p_value(lobe: &KernelLobe, at: At, samples: usize, seed: u64) -> f64 {
         for j in 0..BINS {
             let (x0, y0) = (gx[0] + j as f64 * bx, gy[0] + i as f64 * by);
             let mut p = 0.0;
-            integrate(lobe, &at, [x0, x0 + bx, y0, y0 + by], 6, &mut |_, w| p += w);
+            integrate_density(density, [x0, x0 + bx, y0, y0 + by], 6, &mut |_, w| p += w);
             expected[i * BINS + j] = p * samples as f64;
         }
     }
@@ -279,9 +304,9 @@ fn chi2_p_value(lobe: &KernelLobe, at: At, samples: usize, seed: u64) -> f64 {
     p
 }
 
-/// Five χ² tests at an overall significance of 1% (Šidák's correction).
+/// Six χ² tests at an overall significance of 1% (Šidák's correction).
 fn chi2_threshold() -> f64 {
-    1.0 - 0.99f64.powf(1.0 / 5.0)
+    1.0 - 0.99f64.powf(1.0 / 6.0)
 }
 
 const CHI2_SAMPLES: usize = 400_000;
@@ -701,6 +726,94 @@ fn mean_follows_a_tilted_plane() {
     }
 }
 
+/// A strongly curved surface (correlation 4 texels), whose curvature
+/// kernels' Gaussians are ellipses of their own.
+fn curved(seed: u64) -> Heightfield {
+    Isotropic {
+        rms_height: 0.3,
+        correlation: 4.0,
+    }
+    .generate(128, 128, 1.0, seed)
+    .unwrap()
+}
+
+/// Kernels drawn by their weights (`KernelLobe::draw`) average to the lobe:
+/// over random lattice shifts, the mean of a subset's density at each of a
+/// dozen ω_o (drawn from the lobe) is the lobe's density there within five
+/// standard errors. Linear kernels on an isotropic and a brushed surface
+/// (R-OHS, and Kirchhoff at oblique incidence), curvature kernels on a
+/// curved one; one kernel and eight.
+#[test]
+fn drawn_kernels_average_to_the_lobe() {
+    let curvature = WaveSettings {
+        kernel: GaborKernel::Curvature,
+        ..settings(Model::Rohs, 8.0)
+    };
+    let cases = [
+        (isotropic(61), settings(Model::Rohs, 10.0), dir(0.3, 0.2)),
+        (
+            brushed(62),
+            settings(Model::Kirchhoff, 10.0),
+            dir(-0.5, 0.3),
+        ),
+        (curved(63), curvature, dir(0.25, -0.3)),
+    ];
+    const DRAWS: usize = 20_000;
+    let (center, lambda) = ([40.3, 77.9], 0.5);
+    for (hf, s, wi) in cases {
+        let lobe = KernelLobe::new(&hf, s).unwrap();
+        let mut rng = Pcg64::seed_from_u64(7);
+        let outs: Vec<Direction> = (0..12)
+            .filter_map(|_| lobe.sample(center, wi, lambda, rng.random()))
+            .collect();
+        let want: Vec<f64> = outs
+            .iter()
+            .map(|&wo| lobe.density(center, wi, wo, lambda))
+            .collect();
+        for m in [1, 8] {
+            let mut sums = vec![[0.0; 2]; outs.len()];
+            for _ in 0..DRAWS {
+                let subset = lobe.draw(center, wi, lambda, m, rng.random()).unwrap();
+                assert_eq!(subset.len(), m);
+                for (sum, &wo) in sums.iter_mut().zip(&outs) {
+                    let p = subset.density(wo);
+                    *sum = [sum[0] + p, sum[1] + p * p];
+                }
+            }
+            for ((sum, want), wo) in sums.iter().zip(&want).zip(&outs) {
+                let mean = sum[0] / DRAWS as f64;
+                let se = ((sum[1] / DRAWS as f64 - mean * mean) / DRAWS as f64).sqrt();
+                assert!(
+                    (mean - want).abs() <= 5.0 * se + 1e-9 * want,
+                    "{:?}, m = {m}, ω_o {wo:?}: subsets' mean {mean} ± {se} against the lobe's {want}",
+                    s.kernel
+                );
+            }
+        }
+    }
+}
+
+/// A subset's sampler draws from its own density (χ²), for eight curvature
+/// kernels of the curved surface: ellipses of different shapes.
+#[test]
+fn chi2_drawn_kernels() {
+    let hf = curved(64);
+    let s = WaveSettings {
+        kernel: GaborKernel::Curvature,
+        ..settings(Model::Rohs, 8.0)
+    };
+    let lobe = KernelLobe::new(&hf, s).unwrap();
+    let wi = dir(0.2, 0.1);
+    let subset = lobe.draw([30.2, 50.7], wi, 0.6, 8, [0.3, 0.7]).unwrap();
+    let p = chi2_of(
+        |rng| subset.sample(rng.random()),
+        &|o| Direction::in_disc(o[0], o[1]).map_or(0.0, |wo| subset.density(wo)),
+        CHI2_SAMPLES,
+        6,
+    );
+    assert!(p > chi2_threshold());
+}
+
 #[test]
 fn invalid_input_gives_nothing() {
     let hf = isotropic(51);
@@ -749,5 +862,22 @@ fn invalid_input_gives_nothing() {
         ([1.0, 2.0], nan, 0.5),
     ] {
         assert!(lobe.sample(c, i, l, [0.5; 4]).is_none());
+        assert!(lobe.draw(c, i, l, 8, [0.5; 2]).is_none());
+    }
+    let subset = lobe.draw([1.0, 2.0], wi, 0.5, 8, [0.5; 2]).unwrap();
+    assert!(subset.sample([0.5; 3]).is_some());
+    assert!(subset.sample([0.5, 1.0, 0.5]).is_none());
+    assert_eq!(subset.density(down), 0.0);
+    assert_eq!(subset.density(nan), 0.0);
+    for (m, u) in [
+        (0, [0.5; 2]),
+        (17, [0.5; 2]),
+        (8, [1.0, 0.5]),
+        (8, [0.5, f64::NAN]),
+    ] {
+        assert!(
+            lobe.draw([1.0, 2.0], wi, 0.5, m, u).is_none(),
+            "m = {m}, u = {u:?}"
+        );
     }
 }

@@ -7,6 +7,7 @@
 //! | coherence            | float           | 10       | σ_c in µm: the footprint is σ_c/√2, as the wave lobe's      |
 //! | roughness            | float           | λ/(4√2πσ_c) | σ_r, the intrinsic roughness in slope units (λ = 0.5 µm, or the render's single λ) |
 //! | material, eta, k, specular_reflectance | |         | as for `wave`                                               |
+//! | lobe_kernels         | integer         | 8        | as for `wave`                                               |
 //!
 //! [`Lobe::Full`]: `f = D_P(ω_h) F(λ, θ_d) / (4 cosθ_i cosθ_o)` with D_P the
 //! patch-NDF of the footprint at the hit point. [`Lobe::Kernels`], for light
@@ -39,6 +40,8 @@ pub struct Glint {
     /// The diffraction model of the kernel lobe: R-OHS for a scene's `glint`,
     /// the `wave` BSDF's own when it renders with geometric optics.
     pub lobe_model: Model,
+    /// Kernels drawn for the kernel lobe at a vertex, 0 for its whole sum.
+    pub lobe_kernels: usize,
 }
 
 impl Glint {
@@ -62,7 +65,7 @@ impl Glint {
         Ok(GlintBsdf {
             micro: self.micro,
             brdf: GeometricBrdf::new(hf, settings)?,
-            kernels: Kernels::new(hf, lobe_settings, ctx.wavelengths)?,
+            kernels: Kernels::new(hf, lobe_settings, ctx.wavelengths, self.lobe_kernels)?,
             fresnel: self.fresnel.prepare(ctx.wavelengths, ctx.upsampler),
         })
     }

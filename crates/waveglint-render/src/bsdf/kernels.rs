@@ -3,8 +3,11 @@
 //! than direct point light sees on those surfaces, and what their samples
 //! are drawn from.
 
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use glam::{DVec2, DVec3};
-use waveglint::wave::{KernelLobe, WaveSettings};
+use waveglint::wave::{KernelLobe, KernelSubset, WaveSettings};
 use waveglint::Heightfield;
 
 use super::{BsdfFlags, BsdfSample, FresnelSpectrum};
@@ -12,18 +15,68 @@ use crate::bsdf::wave::{cos_d, direction, MIN_COSINE};
 use crate::error::Result;
 use crate::spectrum::Wavelengths;
 
+/// The kernels [`Kernels`] draws by default at a vertex (the `lobe_kernels`
+/// parameter of `wave` and `glint`).
+pub const DEFAULT_DRAWN: usize = 8;
+
 /// [`KernelLobe`] at the render's lobe wavelength, with ω_o (towards the
-/// viewer) as its given direction.
+/// viewer) as its given direction: the whole sum, or (`drawn` > 0) the
+/// [`KernelSubset`] of `drawn` kernels drawn at each x_c.
+///
+/// A vertex's subset is drawn from a hash of its x_c and ω_o, so that
+/// its sample, its emitter samples' densities and its BSDF density agree
+/// without a random number passed to each: the same vertex, the same
+/// kernels. Over the continuous x_c of a pixel's samples the hash's points
+/// are uniform, so the subsets' mean is the lobe (docs/kernel-lobe.md,
+/// "Drawn kernels").
 pub(crate) struct Kernels<'s> {
     lobe: KernelLobe<'s>,
     wavelength: f64,
+    drawn: usize,
+    /// Tells this lobe's subsets apart in the per-thread cache.
+    id: u64,
 }
 
 impl<'s> Kernels<'s> {
-    pub fn new(hf: &'s Heightfield, settings: WaveSettings, wl: &Wavelengths) -> Result<Self> {
+    pub fn new(
+        hf: &'s Heightfield,
+        settings: WaveSettings,
+        wl: &Wavelengths,
+        drawn: usize,
+    ) -> Result<Self> {
+        static NEXT_ID: AtomicU64 = AtomicU64::new(0);
         Ok(Self {
             lobe: KernelLobe::new(hf, settings)?,
             wavelength: wl.lobe_wavelength(),
+            drawn,
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+        })
+    }
+
+    /// Calls `f` with the subset at x_c = `center` for ω_o = `wo` (None for
+    /// invalid input), drawn once a vertex: the last one is kept per thread.
+    fn with_subset<R>(
+        &self,
+        center: [f64; 2],
+        wo: DVec3,
+        f: impl FnOnce(Option<&KernelSubset>) -> R,
+    ) -> R {
+        let key = [center[0], center[1], wo.x, wo.y, wo.z].map(f64::to_bits);
+        SUBSET.with_borrow_mut(|last| {
+            if !matches!(last, Some(l) if l.lobe == self.id && l.key == key) {
+                // Not of the id: a frame draws the same kernels in any run.
+                let h = mix(key.iter().fold(0, |h, &k| mix(h ^ k)));
+                let u = [unit(h), unit(mix(h))];
+                let subset = self
+                    .lobe
+                    .draw(center, direction(wo), self.wavelength, self.drawn, u);
+                *last = Some(LastSubset {
+                    lobe: self.id,
+                    key,
+                    subset,
+                });
+            }
+            f(last.as_ref().and_then(|l| l.subset.as_ref()))
         })
     }
 
@@ -32,18 +85,26 @@ impl<'s> Kernels<'s> {
         if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
             return 0.0;
         }
+        if self.drawn > 0 {
+            return self.with_subset(center, wo, |s| s.map_or(0.0, |s| s.density(direction(wi))));
+        }
         self.lobe
             .density(center, direction(wo), direction(wi), self.wavelength)
     }
 
-    /// ω_i drawn for ω_o and its f (the density of ψ̄).
+    /// ω_i drawn for ω_o and its f (the density of ψ̄): from the whole lobe
+    /// by `u` ([`KernelLobe::sample`]), or from the vertex's subset by `u[0]`
+    /// (the kernel), `u[2]` and `u[3]` ([`KernelSubset::sample`]).
     pub fn sample(&self, center: [f64; 2], wo: DVec3, u: [f64; 4]) -> Option<(DVec3, f64)> {
         if wo.z <= MIN_COSINE {
             return None;
         }
-        let d = self
-            .lobe
-            .sample(center, direction(wo), self.wavelength, u)?;
+        let d = if self.drawn > 0 {
+            self.with_subset(center, wo, |s| s?.sample([u[0], u[2], u[3]]))?
+        } else {
+            self.lobe
+                .sample(center, direction(wo), self.wavelength, u)?
+        };
         let wi = DVec3::new(d.x, d.y, d.z);
         let f = self.f(center, wi, wo);
         (f > 0.0).then_some((wi, f))
@@ -80,4 +141,29 @@ impl<'s> Kernels<'s> {
         let f = self.f(center, wi, wo);
         (f, f * wi.z.max(0.0))
     }
+}
+
+/// The last subset drawn on a thread, and what it was drawn for.
+struct LastSubset {
+    /// The [`Kernels::id`] of its lobe.
+    lobe: u64,
+    /// x_c and ω_o, as bits.
+    key: [u64; 5],
+    subset: Option<KernelSubset>,
+}
+
+thread_local! {
+    static SUBSET: RefCell<Option<LastSubset>> = const { RefCell::new(None) };
+}
+
+/// SplitMix64's finaliser: a 64-bit mix whose outputs are uniform.
+fn mix(mut h: u64) -> u64 {
+    h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    h ^ (h >> 31)
+}
+
+/// The top 53 bits of `h` as a number in [0, 1).
+fn unit(h: u64) -> f64 {
+    (h >> 11) as f64 / (1u64 << 53) as f64
 }

@@ -49,6 +49,7 @@ pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use fresnel::{ConductorFresnel, FresnelSpectrum, Ior};
 pub use glint::Glint;
+pub use kernels::DEFAULT_DRAWN;
 pub use mask::Mask;
 pub use microfacet::{Distribution, Microfacet};
 pub use microgeometry::Microgeometry;
@@ -363,9 +364,9 @@ impl Prepared<'_> {
         }
     }
 
-    /// ω_i drawn for ω_o from four uniform numbers (the first two choose a
-    /// kernel of a `wave` or `glint` surface, the first a lobe of the others,
-    /// the last two a direction);
+    /// ω_i drawn for ω_o from four uniform numbers (the first, or with
+    /// `lobe_kernels` 0 the first two, choose a kernel of a `wave` or `glint`
+    /// surface, the first a lobe of the others, the last two a direction);
     /// None when the draw fails (below the horizon). `wave` and `glint`
     /// sample, and report, their kernels' Gaussian lobe. The surface's ∂p/∂u
     /// and ∂p/∂v are a unit square's.

@@ -23,6 +23,7 @@
 //! | material             | string          | Al       | Al, Ag, Au, Cu, Fe or none                                |
 //! | eta, k               | float, spectrum | —        | complex IOR instead of `material`                         |
 //! | specular_reflectance | rgb, float      | 1        | a factor on F                                             |
+//! | lobe_kernels         | integer         | 8        | kernels of the coherence area drawn by their weights for the kernel lobe at each vertex, 1 to 16; 0 sums them all (docs/kernel-lobe.md, "Drawn kernels") |
 //!
 //! Two lobes (paper §5; docs/rendering.md):
 //! - [`Lobe::Full`], for direct light from point lights: one coherence-area
@@ -32,7 +33,10 @@
 //!   kernels ([`KernelLobe`](waveglint::wave::KernelLobe)) at the render's lobe wavelength
 //!   ([`Wavelengths::lobe_wavelength`](crate::spectrum::Wavelengths::lobe_wavelength)), times F(λ, θ_d). It is what
 //!   [`WaveBsdf::sample`] draws from, with weight F: the paper's "sampling
-//!   weight 1" times Fresnel.
+//!   weight 1" times Fresnel. By default that lobe is estimated at each
+//!   vertex from 8 kernels drawn by their weights (`lobe_kernels`), an
+//!   unbiased estimate that costs 8 terms instead of the coherence area's
+//!   thousands.
 //!
 //! The kernel lobe is taken with ω_o (towards the viewer, known when a path
 //! samples) as its given direction; for OHS and R-OHS it depends on ω_i + ω_o
@@ -67,6 +71,9 @@ pub struct Wave {
     pub settings: WaveSettings,
     pub subdivide: Subdivide,
     pub fresnel: ConductorFresnel,
+    /// Kernels drawn for the kernel lobe at a vertex, 0 for its whole sum
+    /// (the `lobe_kernels` parameter).
+    pub lobe_kernels: usize,
 }
 
 /// How many Gabor kernels a texel side a `wave` BSDF uses.
@@ -112,7 +119,7 @@ impl Wave {
         Ok(WaveBsdf {
             wave: self,
             brdf,
-            kernels: Kernels::new(hf, self.settings, ctx.wavelengths)?,
+            kernels: Kernels::new(hf, self.settings, ctx.wavelengths, self.lobe_kernels)?,
             fresnel: self.fresnel.prepare(ctx.wavelengths, ctx.upsampler),
             wavelengths: ctx.wavelengths.values().to_vec(),
         })
@@ -129,6 +136,7 @@ impl Wave {
             roughness: None,
             fresnel: self.fresnel.clone(),
             lobe_model: self.settings.model,
+            lobe_kernels: self.lobe_kernels,
         }
     }
 }

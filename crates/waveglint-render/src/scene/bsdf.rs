@@ -7,6 +7,7 @@ use std::sync::Arc;
 use glam::DVec3;
 use waveglint::optics::{Metal, Model};
 use waveglint::wave::accuracy::{self, Roughness};
+use waveglint::wave::kernel_subset::MAX_DRAWN;
 use waveglint::wave::{GaborKernel, WaveSettings};
 use waveglint::Heightfield;
 
@@ -14,7 +15,7 @@ use crate::bsdf::ior::named_ior;
 use crate::bsdf::{
     Bsdf, BumpMap, Conductor, ConductorFresnel, Dielectric, Diffuse, Distribution, Glint, Ior,
     Mask, Material, Microfacet, Microgeometry, NormalMap, Plastic, RoughConductor, RoughDielectric,
-    RoughPlastic, Subdivide, ThinDielectric, Wave,
+    RoughPlastic, Subdivide, ThinDielectric, Wave, DEFAULT_DRAWN,
 };
 use crate::error::Result;
 use crate::scene::heightfield;
@@ -107,7 +108,7 @@ impl Builder {
             }
             "wave" => {
                 let source = heightfield::Source::of(e)?;
-                let own = ["uv_scale", "model", "coherence", "subdivide", "accuracy", "kernel"];
+                let own = ["uv_scale", "model", "coherence", "subdivide", "accuracy", "kernel", "lobe_kernels"];
                 e.check_known(&with_fresnel(&[&source.parameters()[..], &own].concat()))?;
                 let micro = self.microgeometry(e, source)?;
                 let model: Model = e
@@ -130,11 +131,12 @@ impl Builder {
                     settings,
                     subdivide,
                     fresnel: fresnel(e, "Al", colour(e, "specular_reflectance", 1.0)?.into())?,
+                    lobe_kernels: lobe_kernels(e)?,
                 })
             }
             "glint" => {
                 let source = heightfield::Source::of(e)?;
-                let own = ["uv_scale", "coherence", "roughness"];
+                let own = ["uv_scale", "coherence", "roughness", "lobe_kernels"];
                 e.check_known(&with_fresnel(&[&source.parameters()[..], &own].concat()))?;
                 let roughness = match e.float("roughness")? {
                     Some(r) if r >= 0.0 && r.is_finite() => Some(r),
@@ -147,6 +149,7 @@ impl Builder {
                     roughness,
                     fresnel: fresnel(e, "Al", colour(e, "specular_reflectance", 1.0)?.into())?,
                     lobe_model: Model::Rohs,
+                    lobe_kernels: lobe_kernels(e)?,
                 })
             }
             "dielectric" | "thindielectric" => {
@@ -405,6 +408,19 @@ const MICROFACET: [&str; 5] = [
     "alpha_v",
     "sample_visible",
 ];
+
+/// `lobe_kernels` of `wave` and `glint`: 0 (the kernel lobe's whole sum)
+/// to [`MAX_DRAWN`], by default [`DEFAULT_DRAWN`].
+fn lobe_kernels(e: &Element) -> Result<usize> {
+    let n = e.integer_or("lobe_kernels", DEFAULT_DRAWN as i64)?;
+    if !(0..=MAX_DRAWN as i64).contains(&n) {
+        return Err(e.error_for(
+            "lobe_kernels",
+            format!("lobe_kernels = {n} is not within 0 (every kernel) to {MAX_DRAWN}"),
+        ));
+    }
+    Ok(n as usize)
+}
 
 /// `subdivide` of a `wave` BSDF: an integer from 1 to
 /// [`accuracy::MAX_SUBDIVISION`] (1 by default), as `auto` may choose, or

@@ -52,6 +52,7 @@ use rayon::prelude::*;
 
 use super::hierarchy::BLOCK;
 use super::kernel::GaborKernel;
+use super::kernel_subset::{lattice_point, Drawn, KernelSubset, MAX_DRAWN};
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
 use crate::heightfield::curvature::spectral_radius;
@@ -183,39 +184,61 @@ impl<'a> KernelLobe<'a> {
         wavelength: f64,
         u: [f64; 4],
     ) -> Option<Direction> {
-        if !u.iter().all(|v| (0.0..1.0).contains(v)) {
+        // One kernel drawn by (u₀, u₁), the lattice's only point, then its
+        // Gaussian by (u₂, u₃).
+        self.draw(center, incident, wavelength, 1, [u[0], u[1]])?
+            .sample([0.0, u[2], u[3]])
+    }
+
+    /// `m` kernels (1 to [`MAX_DRAWN`]) of the lobe at x_c = `center`, ω_i =
+    /// `incident` and λ = `wavelength`, drawn by their weights `P_k` with the
+    /// `m` points of a rank-1 lattice shifted by `u` (each point alone
+    /// uniform, as `u[0]`, `u[1]` of [`KernelLobe::sample`]): a
+    /// [`KernelSubset`] whose expectation over `u` is this lobe. `None` for
+    /// invalid input (as [`KernelLobe::sample`], or `m` out of range).
+    #[must_use]
+    pub fn draw(
+        &self,
+        center: [f64; 2],
+        incident: Direction,
+        wavelength: f64,
+        m: usize,
+        u: [f64; 2],
+    ) -> Option<KernelSubset> {
+        if !(1..=MAX_DRAWN).contains(&m) || !u.iter().all(|v| (0.0..1.0).contains(v)) {
             return None;
         }
         let q = self.frame(center, incident, wavelength)?;
-        let (row, col) = SCRATCH.with_borrow_mut(|s| {
-            s.fill(self, &q);
-            (pick(&s.rows, u[1]), pick(&s.cols, u[0]))
-        });
-        let (r, c) = q.wrap(&self.hf, row, col);
-        let b = (r / BLOCK) * self.blocks_across + c / BLOCK;
-        let (i, j) = (r % BLOCK, c % BLOCK);
-        let block = &self.blocks[b];
-        let slope = [block.x[i][j], block.y[i][j]];
-        let radius = (-2.0 * (-u[2] * self.disc_mass).ln_1p()).sqrt();
-        let (sin, cos) = (TAU * u[3]).sin_cos();
-        // d = L z for z uniform in angle with the truncated Rayleigh radius,
-        // L L^T the kernel's covariance: s_d² I, or Σ_k's Cholesky factor.
-        let d = match &self.curvature {
-            None => [q.sd * radius * cos, q.sd * radius * sin],
-            Some(curv) => {
-                let [m11, m22, m12] = covariance(q.sd * q.sd, q.curvature, curv.blocks[b].at(i, j));
-                let l11 = m11.sqrt();
-                let l21 = m12 / l11;
-                let l22 = (m22 - l21 * l21).sqrt();
-                let (zx, zy) = (radius * cos, radius * sin);
-                [l11 * zx, l21 * zx + l22 * zy]
-            }
+        let mut subset = KernelSubset {
+            incident,
+            kernels: [Drawn::default(); MAX_DRAWN],
+            len: m,
+            disc_mass: self.disc_mass,
         };
-        let psi = [
-            d[0] - q.xi3 * f64::from(slope[0]),
-            d[1] - q.xi3 * f64::from(slope[1]),
-        ];
-        Direction::in_disc(psi[0] - incident.x, psi[1] - incident.y)
+        let s2 = q.sd * q.sd;
+        let linear = Drawn::new([0.0; 2], [s2, s2, 0.0], self.disc_mass);
+        SCRATCH.with_borrow_mut(|s| {
+            s.fill(self, &q);
+            for (i, k) in subset.kernels[..m].iter_mut().enumerate() {
+                let [ux, uy] = lattice_point(i, m, u);
+                let (r, c) = q.wrap(&self.hf, pick(&s.row_cdf, uy), pick(&s.col_cdf, ux));
+                let b = (r / BLOCK) * self.blocks_across + c / BLOCK;
+                let (i, j) = (r % BLOCK, c % BLOCK);
+                let block = &self.blocks[b];
+                let mean = [
+                    -q.xi3 * f64::from(block.x[i][j]),
+                    -q.xi3 * f64::from(block.y[i][j]),
+                ];
+                *k = match &self.curvature {
+                    None => Drawn { mean, ..linear },
+                    Some(curv) => {
+                        let cov = covariance(s2, q.curvature, curv.blocks[b].at(i, j));
+                        Drawn::new(mean, cov, self.disc_mass)
+                    }
+                };
+            }
+        });
+        Some(subset)
     }
 
     /// `p(ψ̄) = Σ_k P_k T(ψ̄ + ξ3 H'_k)` for ψ̄ = xy of ω_i + ω_o, per unit ψ̄
@@ -733,6 +756,9 @@ impl Kernel for Sum<'_, '_> {
 struct Scratch {
     cols: Vec<f64>,
     rows: Vec<f64>,
+    /// Their running sums, which [`pick`] searches.
+    col_cdf: Vec<f64>,
+    row_cdf: Vec<f64>,
     /// The (x_c in the tile, σ_p, l) that `cols` and `rows` hold the
     /// weights of, as bits: a path vertex asks for one x_c three times (its
     /// sample, the sample's density, an emitter sample's density).
@@ -808,6 +834,8 @@ impl Scratch {
         }
         axis_weights(&mut self.cols, q.local[0], q.first[0], q.sigma_p, l);
         axis_weights(&mut self.rows, q.local[1], q.first[1], q.sigma_p, l);
+        running_sums(&mut self.col_cdf, &self.cols);
+        running_sums(&mut self.row_cdf, &self.rows);
         self.filled = Some(key);
     }
 
@@ -890,17 +918,21 @@ const ERF_COEFFICIENTS: [f64; 19] = [
     5.99965634540391e-19,
 ];
 
-/// The index j at which the running sum of `w` first exceeds u ∈ [0, 1)
-/// (the last index if rounding leaves the total below u).
-fn pick(w: &[f64], u: f64) -> usize {
+/// The index j at which the running sum of the weights first exceeds u ∈
+/// [0, 1), from their running sums `cdf` (the last index if rounding leaves
+/// the total below u): a binary search.
+fn pick(cdf: &[f64], u: f64) -> usize {
+    cdf.partition_point(|&c| c <= u).min(cdf.len() - 1)
+}
+
+/// The running sums of `w` into `out`, added in order.
+fn running_sums(out: &mut Vec<f64>, w: &[f64]) {
+    out.clear();
     let mut acc = 0.0;
-    for (j, p) in w.iter().enumerate() {
+    out.extend(w.iter().map(|p| {
         acc += p;
-        if u < acc {
-            return j;
-        }
-    }
-    w.len() - 1
+        acc
+    }));
 }
 
 /// Runs of consecutive texels of one axis of Q that stay in one block of the
@@ -1085,11 +1117,15 @@ mod tests {
 
     #[test]
     fn pick_inverts_the_cdf() {
-        let w = [0.25, 0.5, 0.25];
+        let mut w = Vec::new();
+        running_sums(&mut w, &[0.25, 0.5, 0.25]);
         assert_eq!(pick(&w, 0.0), 0);
         assert_eq!(pick(&w, 0.2499), 0);
         assert_eq!(pick(&w, 0.25), 1);
         assert_eq!(pick(&w, 0.7499), 1);
         assert_eq!(pick(&w, 0.9999), 2);
+        // A total rounded below u: the last index.
+        running_sums(&mut w, &[0.5, 0.4999]);
+        assert_eq!(pick(&w, 0.99995), 1);
     }
 }

@@ -13,7 +13,9 @@
 //!
 //! The query's constants are in `query.rs`, the directional test of the
 //! pruning in `slope_box.rs`, the hierarchy in `hierarchy.rs`, one kernel's
-//! f64 term in `gabor.rs` and the order of a batch in `batch.rs`.
+//! f64 term in `gabor.rs` and the order of a batch in `batch.rs`. The
+//! renderer's Gaussian-only lobe for indirect light is `kernel_lobe.rs`, and
+//! its estimate from a few drawn kernels `kernel_subset.rs`.
 
 pub mod accuracy;
 mod batch;
@@ -24,6 +26,7 @@ mod grid;
 pub(crate) mod hierarchy;
 mod kernel;
 pub mod kernel_lobe;
+pub mod kernel_subset;
 mod pruned;
 pub(crate) mod query;
 mod slope_box;
@@ -31,6 +34,7 @@ mod slope_box;
 pub use hierarchy::{Hierarchy, BLOCK};
 pub use kernel::GaborKernel;
 pub use kernel_lobe::KernelLobe;
+pub use kernel_subset::KernelSubset;
 pub use query::{Query, WaveSettings, CUT_SIGMAS, POSITION_CUTS};
 
 use std::fmt;
