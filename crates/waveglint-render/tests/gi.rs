@@ -162,8 +162,9 @@ fn sphere_light_irradiance_closed_form() {
     assert!((got / want - 1.0).abs() < 2e-3, "{got}, closed form {want}");
 }
 
-/// A studio-lit scene with an area light, as `direct` sees it.
-fn direct_scene(emitter_samples: u32, bsdf_samples: u32) -> Scene {
+/// A 48×32 frame of `shapes` lit by the studio environment and a spherical
+/// area light, rendered by `integrator` (an `<integrator>` element).
+fn studio_lit(integrator: &str, shapes: &str) -> Scene {
     let dir = tempfile::tempdir().unwrap();
     let studio = dir.path().join("studio.exr");
     waveglint_render::emitter::studio::studio(64)
@@ -171,10 +172,7 @@ fn direct_scene(emitter_samples: u32, bsdf_samples: u32) -> Scene {
         .unwrap();
     load(&format!(
         r#"<scene version="3.0.0">
-    <integrator type="direct">
-        <integer name="emitter_samples" value="{emitter_samples}"/>
-        <integer name="bsdf_samples" value="{bsdf_samples}"/>
-    </integrator>
+    {integrator}
     <sensor type="perspective">
         <float name="fov" value="40"/>
         <transform name="to_world"><lookat origin="0, -5, 2" target="0, 0, 0.5" up="0, 0, 1"/></transform>
@@ -189,15 +187,28 @@ fn direct_scene(emitter_samples: u32, bsdf_samples: u32) -> Scene {
         <point name="center" x="1.5" y="1" z="2.5"/><float name="radius" value="0.8"/>
         <emitter type="area"><rgb name="radiance" value="1.2, 1, 0.8"/></emitter>
     </shape>
-    <shape type="rectangle"><transform name="to_world"><scale value="3"/></transform>
+    {shapes}
+</scene>"#,
+        studio.display()
+    ))
+}
+
+/// A studio-lit scene with an area light, as `direct` sees it.
+fn direct_scene(emitter_samples: u32, bsdf_samples: u32) -> Scene {
+    studio_lit(
+        &format!(
+            r#"<integrator type="direct">
+        <integer name="emitter_samples" value="{emitter_samples}"/>
+        <integer name="bsdf_samples" value="{bsdf_samples}"/>
+    </integrator>"#
+        ),
+        r#"<shape type="rectangle"><transform name="to_world"><scale value="3"/></transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="0.6"/></bsdf></shape>
     <shape type="sphere"><point name="center" x="-0.6" y="0" z="0.5"/><float name="radius" value="0.5"/>
         <bsdf type="roughconductor"><float name="alpha" value="0.15"/></bsdf></shape>
     <shape type="sphere"><point name="center" x="0.6" y="0" z="0.5"/><float name="radius" value="0.5"/>
-        <bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha" value="0.4"/></bsdf></shape>
-</scene>"#,
-        studio.display()
-    ))
+        <bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha" value="0.4"/></bsdf></shape>"#,
+    )
 }
 
 /// MIS is unbiased: the same scene by emitter sampling only, BSDF sampling
@@ -270,47 +281,26 @@ fn error_falls_as_one_over_root_spp() {
 /// [`mis_agrees_with_each_technique`].
 #[test]
 fn drawn_kernels_render_the_whole_sum() {
-    let dir = tempfile::tempdir().unwrap();
-    let studio = dir.path().join("studio.exr");
-    waveglint_render::emitter::studio::studio(64)
-        .write_exr(&studio)
-        .unwrap();
     let scene = |lobe_kernels: u32| {
-        load(&format!(
-            r#"<scene version="3.0.0">
-    <integrator type="path"><integer name="max_depth" value="4"/></integrator>
-    <sensor type="perspective">
-        <float name="fov" value="40"/>
-        <transform name="to_world"><lookat origin="0, -4, 2.5" target="0, 0, 0.4" up="0, 0, 1"/></transform>
-        <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="32"/><rfilter type="box"/></film>
-        <sampler type="independent"/>
-    </sensor>
-    <emitter type="envmap">
-        <string name="filename" value="{}"/>
-        <transform name="to_world"><rotate x="1" angle="90"/></transform>
-    </emitter>
-    <shape type="sphere">
-        <point name="center" x="1.5" y="1" z="2.5"/><float name="radius" value="0.8"/>
-        <emitter type="area"><rgb name="radiance" value="1.2, 1, 0.8"/></emitter>
-    </shape>
-    <shape type="rectangle"><transform name="to_world"><scale value="3"/></transform>
-        <bsdf type="wave">
+        let wave = |material: &str, heightfield: &str| {
+            format!(
+                r#"<bsdf type="wave">
             <integer name="lobe_kernels" value="{lobe_kernels}"/>
             <float name="uv_scale" value="2000"/>
-            <heightfield type="brushed"><integer name="size" value="256"/></heightfield>
-        </bsdf>
-    </shape>
-    <shape type="sphere"><point name="center" x="0" y="0" z="0.6"/><float name="radius" value="0.6"/>
-        <bsdf type="wave">
-            <integer name="lobe_kernels" value="{lobe_kernels}"/>
-            <float name="uv_scale" value="2000"/>
-            <string name="material" value="Au"/>
-            <heightfield type="isotropic"><integer name="size" value="256"/></heightfield>
-        </bsdf>
-    </shape>
-</scene>"#,
-            studio.display()
-        ))
+            <string name="material" value="{material}"/>
+            <heightfield type="{heightfield}"><integer name="size" value="256"/></heightfield>
+        </bsdf>"#
+            )
+        };
+        studio_lit(
+            r#"<integrator type="path"><integer name="max_depth" value="4"/></integrator>"#,
+            &format!(
+                r#"<shape type="rectangle"><transform name="to_world"><scale value="3"/></transform>{}</shape>
+    <shape type="sphere"><point name="center" x="0" y="0" z="0.6"/><float name="radius" value="0.6"/>{}</shape>"#,
+                wave("Al", "brushed"),
+                wave("Au", "isotropic")
+            ),
+        )
     };
     let single = |seed| RenderSettings {
         wavelengths: Wavelengths::Single(0.55),
