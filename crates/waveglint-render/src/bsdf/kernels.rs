@@ -15,7 +15,7 @@ use crate::bsdf::wave::{cos_d, direction, MIN_COSINE};
 use crate::error::Result;
 use crate::spectrum::Wavelengths;
 
-/// The kernels [`Kernels`] draws by default at a vertex (the `lobe_kernels`
+/// The kernels the kernel lobe draws by default at a vertex (the `lobe_kernels`
 /// parameter of `wave` and `glint`).
 pub const DEFAULT_DRAWN: usize = 8;
 
