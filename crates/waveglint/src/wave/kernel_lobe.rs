@@ -217,27 +217,37 @@ impl<'a> KernelLobe<'a> {
         };
         let s2 = q.sd * q.sd;
         let linear = Drawn::new([0.0; 2], [s2, s2, 0.0], self.disc_mass);
+        // The kernels' places first, each slope asked for as it is found:
+        // they lie in memory apart, and their misses then overlap.
+        let mut at = [(0, 0, 0); MAX_DRAWN];
         SCRATCH.with_borrow_mut(|s| {
             s.fill(self, &q);
-            for (i, k) in subset.kernels[..m].iter_mut().enumerate() {
+            for (i, a) in at[..m].iter_mut().enumerate() {
                 let [ux, uy] = lattice_point(i, m, u);
                 let (r, c) = q.wrap(&self.hf, pick(&s.row_cdf, uy), pick(&s.col_cdf, ux));
-                let b = (r / BLOCK) * self.blocks_across + c / BLOCK;
-                let (i, j) = (r % BLOCK, c % BLOCK);
-                let block = &self.blocks[b];
-                let mean = [
-                    -q.xi3 * f64::from(block.x[i][j]),
-                    -q.xi3 * f64::from(block.y[i][j]),
-                ];
-                *k = match &self.curvature {
-                    None => Drawn { mean, ..linear },
-                    Some(curv) => {
-                        let cov = covariance(s2, q.curvature, curv.blocks[b].at(i, j));
-                        Drawn::new(mean, cov, self.disc_mass)
-                    }
-                };
+                *a = (
+                    r / BLOCK * self.blocks_across + c / BLOCK,
+                    r % BLOCK,
+                    c % BLOCK,
+                );
+                let block = &self.blocks[a.0];
+                prefetch_lines([&block.x[a.1][a.2], &block.y[a.1][a.2]]);
             }
         });
+        for (k, &(b, i, j)) in subset.kernels[..m].iter_mut().zip(&at[..m]) {
+            let block = &self.blocks[b];
+            let mean = [
+                -q.xi3 * f64::from(block.x[i][j]),
+                -q.xi3 * f64::from(block.y[i][j]),
+            ];
+            *k = match &self.curvature {
+                None => Drawn { mean, ..linear },
+                Some(curv) => {
+                    let cov = covariance(s2, q.curvature, curv.blocks[b].at(i, j));
+                    Drawn::new(mean, cov, self.disc_mass)
+                }
+            };
+        }
         Some(subset)
     }
 
@@ -806,6 +816,20 @@ fn prefetch(block: &SlopeBlock) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = block;
+}
+
+/// Asks the cache for the lines that hold `values`.
+#[inline(always)]
+fn prefetch_lines(values: [&f32; 2]) {
+    #[cfg(target_arch = "x86_64")]
+    for v in values {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        // SAFETY: SSE is part of every x86_64 target; the address is a
+        // reference's, and a prefetch never faults.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(std::ptr::from_ref(v).cast()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = values;
 }
 
 /// Consecutive columns of Q in one block column of the tile.
