@@ -804,32 +804,32 @@ struct SlopeBlock {
 /// row of the tile apart, so they miss wherever x_c falls.
 #[inline(always)]
 fn prefetch(block: &SlopeBlock) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        let base: *const SlopeBlock = block;
-        for line in 0..std::mem::size_of::<SlopeBlock>() / 64 {
-            // SAFETY: SSE is part of every x86_64 target; the address lies
-            // in the block, and a prefetch never faults.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(base.cast::<i8>().wrapping_add(64 * line)) };
-        }
+    let base: *const SlopeBlock = block;
+    for line in 0..std::mem::size_of::<SlopeBlock>() / 64 {
+        prefetch_line(base.cast::<u8>().wrapping_add(64 * line));
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = block;
 }
 
 /// Asks the cache for the lines that hold `values`.
 #[inline(always)]
 fn prefetch_lines(values: [&f32; 2]) {
-    #[cfg(target_arch = "x86_64")]
     for v in values {
+        prefetch_line(std::ptr::from_ref(v).cast());
+    }
+}
+
+/// Asks the cache for the line that holds `at`.
+#[inline(always)]
+fn prefetch_line(at: *const u8) {
+    #[cfg(target_arch = "x86_64")]
+    {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        // SAFETY: SSE is part of every x86_64 target; the address is a
-        // reference's, and a prefetch never faults.
-        unsafe { _mm_prefetch::<_MM_HINT_T0>(std::ptr::from_ref(v).cast()) };
+        // SAFETY: SSE is part of every x86_64 target, and a prefetch never
+        // faults, whatever the address.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(at.cast()) };
     }
     #[cfg(not(target_arch = "x86_64"))]
-    let _ = values;
+    let _ = at;
 }
 
 /// Consecutive columns of Q in one block column of the tile.
