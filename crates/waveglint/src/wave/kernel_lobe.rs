@@ -464,7 +464,7 @@ fn kernel_slope(hf: &Heightfield, r: usize, c: usize) -> [f32; 2] {
 }
 
 /// Whether `d` is a finite direction above the surface.
-fn above(d: Direction) -> bool {
+pub(super) fn above(d: Direction) -> bool {
     d.x.is_finite() && d.y.is_finite() && d.z.is_finite() && d.z > 0.0
 }
 

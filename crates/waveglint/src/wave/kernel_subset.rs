@@ -18,6 +18,7 @@
 
 use std::f64::consts::TAU;
 
+use super::kernel_lobe::above;
 use super::query::CUT_SIGMAS;
 use crate::optics::Direction;
 
@@ -94,11 +95,10 @@ impl KernelSubset {
     /// `p̂(ψ̄) = (1/m) Σ_i T_{k_i}(ψ̄ + ξ3 H'_{k_i})` for ψ̄ = xy of ω_i + ω_o,
     /// per unit ψ̄ area: the subset's BRDF in 1/sr, as
     /// [`KernelLobe::density`](super::KernelLobe::density) is the lobe's.
-    /// 0 for an ω_o not above the surface.
+    /// 0 for an ω_o not a finite direction above the surface.
     #[must_use]
     pub fn density(&self, outgoing: Direction) -> f64 {
-        let valid = outgoing.x.is_finite() && outgoing.y.is_finite() && outgoing.z > 0.0;
-        if !valid {
+        if !above(outgoing) {
             return 0.0;
         }
         let psi = [self.incident.x + outgoing.x, self.incident.y + outgoing.y];
