@@ -91,6 +91,13 @@ impl Distribution1D {
         f64::from(self.slots[i].pmf)
     }
 
+    /// Asks the cache for the slot that [`Distribution1D::sample`] of `u` reads first.
+    pub fn prefetch(&self, u: f64) {
+        let n = self.slots.len();
+        let slot = ((u.clamp(0.0, 1.0) * n as f64) as usize).min(n - 1);
+        crate::prefetch::line(std::ptr::from_ref(&self.slots[slot]).cast());
+    }
+
     /// The item that `u` ∈ [0, 1) selects, its probability, and a second
     /// uniform number in [0, 1) made from what is left of `u` (so that one
     /// number serves twice). Items of probability 0 are never selected.
@@ -146,6 +153,11 @@ impl Distribution2D {
             (row as f64 + u[1]) / self.height as f64,
         ];
         (point, p * (self.width * self.height) as f64)
+    }
+
+    /// Asks the cache for what [`Distribution2D::sample`] of `u` reads first.
+    pub fn prefetch(&self, u: [f64; 2]) {
+        self.cells.prefetch(u[0]);
     }
 
     /// The density at a point of [0, 1]² (per unit area of the square).

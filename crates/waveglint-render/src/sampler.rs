@@ -165,6 +165,13 @@ impl SampleStream {
     pub fn next_2d(&mut self) -> [f64; 2] {
         [self.next_1d(), self.next_1d()]
     }
+
+    /// The number that the `ahead`-th next draw will give (1: the next), without
+    /// drawing it.
+    #[must_use]
+    pub fn peek(&self, ahead: u64) -> f64 {
+        unit(mix(self.key ^ mix(self.dimension + ahead)))
+    }
 }
 
 fn grid_side(sample_count: u32) -> u32 {
@@ -198,6 +205,15 @@ fn unit(z: u64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A peek gives what the draws then give, and draws nothing.
+    #[test]
+    fn peeks_are_the_next_draws() {
+        let mut s = SampleStream::new(3, 1, 17, 5, 9);
+        s.next_1d();
+        let ahead = [s.peek(1), s.peek(2), s.peek(3)];
+        assert_eq!(ahead, [s.next_1d(), s.next_1d(), s.next_1d()]);
+    }
 
     #[test]
     fn stratified_without_jitter_is_the_regular_grid() {

@@ -303,17 +303,19 @@ impl EnvmapSpectrum<'_> {
         SampledSpectrum::from_fn(self.n, |j| f64::from(sum[if grey { 0 } else { j }]))
     }
 
-    /// (u, v) of a world direction.
-    fn uv_of(&self, d: DVec3) -> (f64, f64) {
+    /// (u, v) of a world direction, and sin θ = sin πv.
+    fn uv_of(&self, d: DVec3) -> (f64, f64, f64) {
         let l = self.to_local.transform_vector3(d).normalize();
         let u = l.x.atan2(-l.z) / (2.0 * PI);
-        (u - u.floor(), l.y.clamp(-1.0, 1.0).acos() / PI)
+        let cos_t = l.y.clamp(-1.0, 1.0);
+        let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+        (u - u.floor(), cos_t.acos() / PI, sin_t)
     }
 
     /// The radiance arriving from world direction `d`.
     #[must_use]
     pub fn eval(&self, d: DVec3) -> SampledSpectrum {
-        let (u, v) = self.uv_of(d);
+        let (u, v, _) = self.uv_of(d);
         self.at_uv(u, v)
     }
 
@@ -321,8 +323,8 @@ impl EnvmapSpectrum<'_> {
     /// once, sharing the direction's texture coordinates.
     #[must_use]
     pub fn eval_pdf(&self, d: DVec3) -> (SampledSpectrum, f64) {
-        let (u, v) = self.uv_of(d);
-        (self.at_uv(u, v), self.pdf_uv(u, v))
+        let (u, v, sin_t) = self.uv_of(d);
+        (self.at_uv(u, v), self.pdf_uv(u, v, sin_t))
     }
 
     /// A direction drawn by luminance × sin θ.
@@ -349,21 +351,29 @@ impl EnvmapSpectrum<'_> {
         })
     }
 
+    /// Asks the cache for what [`EnvmapSpectrum::sample_direction`] of `u`
+    /// reads first.
+    pub fn prefetch_sample(&self, u: [f64; 2]) {
+        if let Some(d) = &self.distribution {
+            d.prefetch(u);
+        }
+    }
+
     /// The density of [`EnvmapSpectrum::sample_direction`] at world direction `d`.
     #[must_use]
     pub fn pdf_direction(&self, d: DVec3) -> f64 {
-        let (u, v) = self.uv_of(d);
-        self.pdf_uv(u, v)
+        let (u, v, sin_t) = self.uv_of(d);
+        self.pdf_uv(u, v, sin_t)
     }
 
-    /// The density per solid angle at texture coordinates (u, v).
-    fn pdf_uv(&self, u: f64, v: f64) -> f64 {
+    /// The density per solid angle at texture coordinates (u, v), where
+    /// sin θ = `sin_t`.
+    fn pdf_uv(&self, u: f64, v: f64, sin_t: f64) -> f64 {
         let Some(dist) = &self.distribution else {
             return 0.0;
         };
         let w = self.map.width as f64;
         let cu = u - 0.5 / w;
-        let sin_t = (PI * v).sin();
         if sin_t.is_nan() || sin_t <= 0.0 {
             return 0.0;
         }

@@ -139,6 +139,15 @@ impl Prepared<'_> {
         )
     }
 
+    /// Asks the cache for what [`Prepared::sample_direction`] of `u` reads
+    /// first, where that is a large table (an environment map's), so that
+    /// the read overlaps the work before it.
+    pub fn prefetch_sample(&self, u: [f64; 2]) {
+        if let Prepared::Envmap(e) = self {
+            e.prefetch_sample(u);
+        }
+    }
+
     /// A direction towards the emitter from `p`, from uniform numbers `u`.
     #[must_use]
     pub fn sample_direction(&self, p: DVec3, u: [f64; 2]) -> Option<DirectionSample> {

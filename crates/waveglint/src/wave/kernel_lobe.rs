@@ -891,16 +891,28 @@ fn axis_weights(out: &mut Vec<f64>, x: f64, first: isize, sigma_p: f64, l: f64) 
     }
     out.clear();
     out.extend((0..=n).map(|j| (((first + j as isize) as f64 * l).clamp(lo, hi) - x) * scale));
-    for t in out.iter_mut() {
-        *t = erf_within_cut(*t);
-    }
+    simd::dispatch(Simd::Avx512, ErfInPlace(out));
     for j in 0..n {
         out[j] = out[j + 1] - out[j];
     }
     out.truncate(n);
-    let sum: f64 = out.iter().sum();
+    let norm = 1.0 / out.iter().sum::<f64>();
     for w in out.iter_mut() {
-        *w /= sum;
+        *w *= norm;
+    }
+}
+
+/// [`erf_within_cut`] of each value in place, through the SIMD dispatch:
+/// the polynomial in vectors, with FMA where the level has it.
+struct ErfInPlace<'a>(&'a mut [f64]);
+
+impl Kernel for ErfInPlace<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self, _: Level) {
+        for t in self.0 {
+            *t = erf_within_cut(*t);
+        }
     }
 }
 
