@@ -104,8 +104,9 @@ impl Path {
             if depth + 1 >= max_depth {
                 break;
             }
-            // The emitter sample below, if the BSDF is not smooth, draws its
-            // numbers next; its first read is started while the vertex is shaded.
+            // The emitter sample below (where the BSDF has a smooth lobe) draws
+            // its numbers next; its first read is started while the vertex is
+            // shaded.
             if !ps.other.is_empty() {
                 let pick = ((s.peek(1) * n_other) as usize).min(ps.other.len() - 1);
                 ps.emitters[ps.other[pick]].prefetch_sample([s.peek(2), s.peek(3)]);
