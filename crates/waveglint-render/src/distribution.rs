@@ -2,6 +2,8 @@
 //! mesh's triangles by area) and over the unit square (an environment map's
 //! cells by luminance × sin θ), each with its density beside the draw.
 
+use waveglint::memory::prefetch_line;
+
 /// A discrete distribution over `weights.len()` items, ∝ the weights, drawn
 /// in constant time by Walker's alias method (Vose's construction): a draw
 /// reads two entries wherever it lands, which matters for the large
@@ -91,11 +93,18 @@ impl Distribution1D {
         f64::from(self.slots[i].pmf)
     }
 
+    /// The slot that `u` ∈ [0, 1) lands in, and where in it (in [0, 1]).
+    fn slot(&self, u: f64) -> (usize, f64) {
+        let n = self.slots.len();
+        let x = u.clamp(0.0, 1.0) * n as f64;
+        let slot = (x as usize).min(n - 1);
+        (slot, (x - slot as f64).clamp(0.0, 1.0))
+    }
+
     /// Asks the cache for the slot that [`Distribution1D::sample`] of `u` reads first.
     pub fn prefetch(&self, u: f64) {
-        let n = self.slots.len();
-        let slot = ((u.clamp(0.0, 1.0) * n as f64) as usize).min(n - 1);
-        crate::prefetch::line(std::ptr::from_ref(&self.slots[slot]).cast());
+        let (slot, _) = self.slot(u);
+        prefetch_line(std::ptr::from_ref(&self.slots[slot]).cast());
     }
 
     /// The item that `u` ∈ [0, 1) selects, its probability, and a second
@@ -103,10 +112,7 @@ impl Distribution1D {
     /// number serves twice). Items of probability 0 are never selected.
     #[must_use]
     pub fn sample(&self, u: f64) -> (usize, f64, f64) {
-        let n = self.slots.len();
-        let x = u.clamp(0.0, 1.0) * n as f64;
-        let slot = (x as usize).min(n - 1);
-        let f = (x - slot as f64).clamp(0.0, 1.0);
+        let (slot, f) = self.slot(u);
         let s = self.slots[slot];
         let keep = f64::from(s.keep);
         let (i, rest) = if f < keep {

@@ -23,7 +23,6 @@ pub mod frame;
 pub mod integrator;
 pub mod mesh;
 pub mod parts;
-mod prefetch;
 pub mod prepared;
 pub mod ray;
 pub mod render;

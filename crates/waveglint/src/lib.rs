@@ -54,7 +54,7 @@ pub mod geometric;
 pub mod heightfield;
 pub mod image;
 pub mod lobe;
-mod memory;
+pub mod memory;
 pub mod optics;
 mod quadtree;
 pub mod simd;

@@ -1,4 +1,5 @@
-//! Large buffers that queries read from scattered places.
+//! Large buffers that queries read from scattered places, and the cache
+//! hint that asks for their lines ahead of the reads.
 
 /// A zeroed buffer of `n` f32s whose pages the kernel is asked to back with
 /// huge pages (Linux, transparent huge pages in `madvise` mode), before any
@@ -19,4 +20,18 @@ pub(crate) fn zeroed_in_huge_pages(n: usize) -> Vec<f32> {
         }
     }
     v
+}
+
+/// Asks the cache for the line that holds `at`.
+#[inline(always)]
+pub fn prefetch_line(at: *const u8) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        // SAFETY: SSE is part of every x86_64 target, and a prefetch never
+        // faults, whatever the address.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(at.cast()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = at;
 }

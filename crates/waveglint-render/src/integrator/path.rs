@@ -68,6 +68,8 @@ impl Path {
             return Ok((point, other));
         }
         let n_other = ps.other.len() as f64;
+        // The non-delta emitter that `u` picks, uniformly.
+        let pick_other = |u: f64| ((u * n_other) as usize).min(ps.other.len() - 1);
         let mut beta = SampledSpectrum::splat(n, 1.0);
         let mut ray = camera;
         // The previous vertex: its position, and its BSDF sample's density
@@ -108,8 +110,8 @@ impl Path {
             // its numbers next; its first read is started while the vertex is
             // shaded.
             if !ps.other.is_empty() {
-                let pick = ((s.peek(1) * n_other) as usize).min(ps.other.len() - 1);
-                ps.emitters[ps.other[pick]].prefetch_sample([s.peek(2), s.peek(3)]);
+                ps.emitters[ps.other[pick_other(s.peek(1))]]
+                    .prefetch_sample([s.peek(2), s.peek(3)]);
             }
             let Some(sh) = ps.shade(hit, ray.d) else {
                 break;
@@ -134,7 +136,7 @@ impl Path {
                 }
                 // One sample of one non-delta emitter.
                 if !ps.other.is_empty() {
-                    let pick = ((s.next_1d() * n_other) as usize).min(ps.other.len() - 1);
+                    let pick = pick_other(s.next_1d());
                     let u = s.next_2d();
                     if let Some(ds) = ps.emitters[ps.other[pick]].sample_direction(p, u) {
                         let wi = sh.frame.to_local(ds.wi);

@@ -57,6 +57,7 @@ use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
 use crate::heightfield::curvature::spectral_radius;
 use crate::heightfield::{Heightfield, HeightfieldRef};
+use crate::memory::prefetch_line;
 use crate::optics::Direction;
 use crate::simd::lanes::{self, round_f64};
 use crate::simd::{self, Kernel, Level, Simd};
@@ -816,20 +817,6 @@ fn prefetch_lines(values: [&f32; 2]) {
     for v in values {
         prefetch_line(std::ptr::from_ref(v).cast());
     }
-}
-
-/// Asks the cache for the line that holds `at`.
-#[inline(always)]
-fn prefetch_line(at: *const u8) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        // SAFETY: SSE is part of every x86_64 target, and a prefetch never
-        // faults, whatever the address.
-        unsafe { _mm_prefetch::<_MM_HINT_T0>(at.cast()) };
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = at;
 }
 
 /// Consecutive columns of Q in one block column of the tile.

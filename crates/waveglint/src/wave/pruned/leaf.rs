@@ -7,6 +7,7 @@ use super::progression::{Progression, RowPairs, StepStart};
 use super::{Lanes, LeafConstants, MAX_LANES};
 use crate::heightfield::slopes::RowStencil;
 use crate::heightfield::Heightfield;
+use crate::memory::prefetch_line;
 use crate::simd::lanes;
 use crate::wave::hierarchy::BLOCK;
 
@@ -269,29 +270,21 @@ pub(super) fn leaf_pairs(
 /// heightfield row apart each, so they miss the cache wherever x_c falls.
 #[inline(always)]
 pub(super) fn prefetch_rows(hf: &Heightfield, [c0, c1, r0, r1]: [usize; 4]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        let (w, h) = (hf.width(), hf.height());
-        let base = hf.data().as_ptr();
-        let (first, last) = (c0.saturating_sub(1), (c1 + 1).min(w) - 1);
-        let (above, below) = (if r0 == 0 { h - 1 } else { r0 - 1 }, r1 % h);
-        // A plain function: iterator chains here did not compile to a loop.
-        #[inline(always)]
-        fn fetch(base: *const f32, at: [usize; 2]) {
-            for i in at {
-                // SAFETY: SSE is part of every x86_64 target; the address
-                // lies in the heightfield, and a prefetch never faults.
-                unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(i).cast()) };
-            }
+    let (w, h) = (hf.width(), hf.height());
+    let base = hf.data().as_ptr();
+    let (first, last) = (c0.saturating_sub(1), (c1 + 1).min(w) - 1);
+    let (above, below) = (if r0 == 0 { h - 1 } else { r0 - 1 }, r1 % h);
+    // A plain function: iterator chains here did not compile to a loop.
+    #[inline(always)]
+    fn fetch(base: *const f32, at: [usize; 2]) {
+        for i in at {
+            prefetch_line(base.wrapping_add(i).cast());
         }
-        let row = |row: usize| [row * w + first, row * w + last];
-        fetch(base, row(above));
-        for r in r0..r1 {
-            fetch(base, row(r));
-        }
-        fetch(base, row(below));
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (hf, c0, c1, r0, r1);
+    let row = |row: usize| [row * w + first, row * w + last];
+    fetch(base, row(above));
+    for r in r0..r1 {
+        fetch(base, row(r));
+    }
+    fetch(base, row(below));
 }

@@ -12,6 +12,7 @@ use super::progression::arithmetic;
 use super::spectral_row::TABLED_STEPS;
 use crate::heightfield::slopes::RowStencil;
 use crate::heightfield::Heightfield;
+use crate::memory::prefetch_line;
 use crate::quadtree::Quadtree;
 use crate::wave::hierarchy::BLOCK;
 use crate::wave::query::TermConstants;
@@ -140,18 +141,10 @@ impl PhaseTables {
     /// block row that holds texel row `r0`, ahead of their use.
     #[inline(always)]
     pub(super) fn prefetch(&self, r0: usize, (first, last): (usize, usize)) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-            let data = &self.block_row(r0)[first * self.stride..(last + 1) * self.stride];
-            for line in data.chunks(16) {
-                // SAFETY: SSE is part of every x86_64 target; the address
-                // lies in the table, and a prefetch never faults.
-                unsafe { _mm_prefetch::<_MM_HINT_T0>(line.as_ptr().cast()) };
-            }
+        let data = &self.block_row(r0)[first * self.stride..(last + 1) * self.stride];
+        for line in data.chunks(16) {
+            prefetch_line(line.as_ptr().cast());
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = (r0, first, last);
     }
 
     /// Bytes held.
