@@ -106,12 +106,21 @@ impl<'s> PreparedScene<'s> {
         settings.wavelengths.validate()?;
         let wavelengths = settings.wavelengths.clone();
         let upsampler = Upsampler::new(&wavelengths);
+        let flags: Vec<_> = scene.emitters.iter().map(emitter::Emitter::flags).collect();
+        let pick = |f: &dyn Fn(emitter::EmitterFlags) -> bool| -> Vec<usize> {
+            (0..flags.len()).filter(|&i| f(flags[i])).collect()
+        };
+        let delta = pick(&|f| f.is_delta());
+        let other = pick(&|f| !f.is_delta());
         let bsdfs = {
             let ctx = PrepareContext {
                 wavelengths: &wavelengths,
                 upsampler: &upsampler,
                 optics: settings.optics,
                 surfaces: &scene.surfaces,
+                kernel_lobes: scene
+                    .integrator
+                    .lights_beyond_point_direct(!delta.is_empty(), !other.is_empty()),
             };
             scene
                 .materials
@@ -124,12 +133,6 @@ impl<'s> PreparedScene<'s> {
             .iter()
             .map(|e| e.prepare(&upsampler, scene.accel.shapes()))
             .collect::<Result<Vec<_>>>()?;
-        let flags: Vec<_> = scene.emitters.iter().map(emitter::Emitter::flags).collect();
-        let pick = |f: &dyn Fn(emitter::EmitterFlags) -> bool| -> Vec<usize> {
-            (0..flags.len()).filter(|&i| f(flags[i])).collect()
-        };
-        let delta = pick(&|f| f.is_delta());
-        let other = pick(&|f| !f.is_delta());
         let infinite = pick(&|f| f.contains(emitter::EmitterFlags::INFINITE));
         let (lo, hi) = scene.accel.bounds();
         let extent = [lo, hi]

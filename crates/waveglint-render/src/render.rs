@@ -96,11 +96,8 @@ pub fn render_prepared(
     let do_direct = settings.passes != Passes::Indirect
         && integrator.has_point_direct()
         && !ps.delta.is_empty();
-    // Components 2 and 3 need a non-delta emitter, or a delta one and a path
-    // that bounces.
     let do_indirect = settings.passes != Passes::Direct
-        && (!ps.other.is_empty()
-            || (matches!(integrator, Integrator::Path(_)) && !ps.delta.is_empty()));
+        && integrator.lights_beyond_point_direct(!ps.delta.is_empty(), !ps.other.is_empty());
     let filter = scene.filter.sampler();
     // A camera ray of pixel (x, y): its sub-pixel offset warped through the
     // reconstruction filter axis by axis, so each has weight 1 (crate::filter).

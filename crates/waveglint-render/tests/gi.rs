@@ -39,10 +39,12 @@ fn centre(img: &Image, n: u32) -> f64 {
 }
 
 /// A unit sphere at the origin filling the middle of a small frame, with
-/// `bsdf`, under a constant environment of radiance 1.
-fn furnace(bsdf: &str) -> String {
+/// `bsdf`, under a constant environment of radiance 1, rendered by
+/// `integrator` (an `<integrator>` element, or "" for Mitsuba's default `path`).
+fn furnace(bsdf: &str, integrator: &str) -> String {
     format!(
         r#"<scene version="3.0.0">
+    {integrator}
     <sensor type="perspective">
         <float name="fov" value="30"/>
         <transform name="to_world"><lookat origin="0, -6, 0" target="0, 0, 0" up="0, 0, 1"/></transform>
@@ -60,7 +62,9 @@ fn furnace(bsdf: &str) -> String {
 /// of the frame faces the camera; tolerances are the Monte Carlo noise of
 /// 1024 samples × 36 pixels (measured: 1.3e-3 diffuse, 2.7e-3 for `wave` at
 /// 256), none for the mirror; `wave` loses no mass below the horizon at
-/// normal incidence.
+/// normal incidence. The same with the `direct` integrator, which sees the
+/// environment through one bounce too: it must prepare `wave`'s kernel lobe
+/// (`PrepareContext::kernel_lobes`), which it skips under point lights alone.
 #[test]
 fn white_furnace() {
     let cases = [
@@ -84,13 +88,15 @@ fn white_furnace() {
             3e-3,
         ),
     ];
-    for (name, bsdf, tol) in cases {
-        let img = go(&load(&furnace(bsdf)), settings(1024, 1));
-        let c = centre(&img, 6);
-        assert!(
-            (c - 1.0).abs() < tol,
-            "{name}: the centre reflects {c}, not 1"
-        );
+    for integrator in ["", r#"<integrator type="direct"/>"#] {
+        for (name, bsdf, tol) in cases {
+            let img = go(&load(&furnace(bsdf, integrator)), settings(1024, 1));
+            let c = centre(&img, 6);
+            assert!(
+                (c - 1.0).abs() < tol,
+                "{name}, {integrator}: the centre reflects {c}, not 1"
+            );
+        }
     }
 }
 

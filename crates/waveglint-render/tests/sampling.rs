@@ -59,6 +59,7 @@ fn check_bsdf(
         upsampler: &up,
         optics: SurfaceOptics::Wave,
         surfaces,
+        kernel_lobes: true,
     };
     let p = bsdf.prepare(&ctx).unwrap();
     let uv = DVec2::new(0.37, 0.61);
@@ -337,6 +338,7 @@ fn check_transmitting(name: &str, bsdf: &Bsdf, wo: DVec3, samples: usize) -> (f6
         upsampler: &up,
         optics: SurfaceOptics::Wave,
         surfaces: &[],
+        kernel_lobes: true,
     };
     let p = bsdf.prepare(&ctx).unwrap();
     let uv = DVec2::new(0.37, 0.61);

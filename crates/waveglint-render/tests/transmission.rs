@@ -22,6 +22,7 @@ fn prepared(b: &Bsdf) -> Prepared<'_> {
         upsampler: &up,
         optics: SurfaceOptics::Wave,
         surfaces: &[],
+        kernel_lobes: true,
     };
     b.prepare(&ctx).unwrap()
 }

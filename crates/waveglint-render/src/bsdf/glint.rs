@@ -65,7 +65,13 @@ impl Glint {
         Ok(GlintBsdf {
             micro: self.micro,
             brdf: GeometricBrdf::new(hf, settings)?,
-            kernels: Kernels::new(hf, lobe_settings, ctx.wavelengths, self.lobe_kernels)?,
+            kernels: Kernels::new(
+                hf,
+                lobe_settings,
+                ctx.wavelengths,
+                self.lobe_kernels,
+                ctx.kernel_lobes,
+            )?,
             fresnel: self.fresnel.prepare(ctx.wavelengths, ctx.upsampler),
         })
     }

@@ -29,8 +29,11 @@ pub const DEFAULT_DRAWN: usize = 8;
 /// kernels. Over the continuous x_c of a pixel's samples the hash's points
 /// are uniform, so the subsets' mean is the lobe (docs/kernel-lobe.md,
 /// "Drawn kernels").
+///
+/// Without a lobe (`PrepareContext::kernel_lobes` false: no light in the
+/// render asks for it) f and the density are 0 and nothing is sampled.
 pub(crate) struct Kernels<'s> {
-    lobe: KernelLobe<'s>,
+    lobe: Option<KernelLobe<'s>>,
     wavelength: f64,
     drawn: usize,
     /// Tells this lobe's subsets apart in the per-thread cache.
@@ -43,10 +46,11 @@ impl<'s> Kernels<'s> {
         settings: WaveSettings,
         wl: &Wavelengths,
         drawn: usize,
+        build: bool,
     ) -> Result<Self> {
         static NEXT_ID: AtomicU64 = AtomicU64::new(0);
         Ok(Self {
-            lobe: KernelLobe::new(hf, settings)?,
+            lobe: build.then(|| KernelLobe::new(hf, settings)).transpose()?,
             wavelength: wl.lobe_wavelength(),
             drawn,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
@@ -57,6 +61,7 @@ impl<'s> Kernels<'s> {
     /// invalid input), drawn once a vertex: the last one is kept per thread.
     fn with_subset<R>(
         &self,
+        lobe: &KernelLobe,
         center: [f64; 2],
         wo: DVec3,
         f: impl FnOnce(Option<&KernelSubset>) -> R,
@@ -67,9 +72,7 @@ impl<'s> Kernels<'s> {
                 // Not of the id: a frame draws the same kernels in any run.
                 let h = mix(key.iter().fold(0, |h, &k| mix(h ^ k)));
                 let u = [unit(h), unit(mix(h))];
-                let subset = self
-                    .lobe
-                    .draw(center, direction(wo), self.wavelength, self.drawn, u);
+                let subset = lobe.draw(center, direction(wo), self.wavelength, self.drawn, u);
                 *last = Some(LastSubset {
                     lobe: self.id,
                     key,
@@ -82,28 +85,31 @@ impl<'s> Kernels<'s> {
 
     /// The lobe's f(ω_i, ω_o) at x_c, in 1/sr (= its density p(ψ̄)).
     pub fn f(&self, center: [f64; 2], wi: DVec3, wo: DVec3) -> f64 {
+        let Some(lobe) = &self.lobe else {
+            return 0.0;
+        };
         if wi.z <= MIN_COSINE || wo.z <= MIN_COSINE {
             return 0.0;
         }
         if self.drawn > 0 {
-            return self.with_subset(center, wo, |s| s.map_or(0.0, |s| s.density(direction(wi))));
+            let density = |s: Option<&KernelSubset>| s.map_or(0.0, |s| s.density(direction(wi)));
+            return self.with_subset(lobe, center, wo, density);
         }
-        self.lobe
-            .density(center, direction(wo), direction(wi), self.wavelength)
+        lobe.density(center, direction(wo), direction(wi), self.wavelength)
     }
 
     /// ω_i drawn for ω_o and its f (the density of ψ̄): from the whole lobe
     /// by `u` ([`KernelLobe::sample`]), or from the vertex's subset by `u[0]`
     /// (the kernel), `u[2]` and `u[3]` ([`KernelSubset::sample`]).
     pub fn sample(&self, center: [f64; 2], wo: DVec3, u: [f64; 4]) -> Option<(DVec3, f64)> {
+        let lobe = self.lobe.as_ref()?;
         if wo.z <= MIN_COSINE {
             return None;
         }
         let d = if self.drawn > 0 {
-            self.with_subset(center, wo, |s| s?.sample([u[0], u[2], u[3]]))?
+            self.with_subset(lobe, center, wo, |s| s?.sample([u[0], u[2], u[3]]))?
         } else {
-            self.lobe
-                .sample(center, direction(wo), self.wavelength, u)?
+            lobe.sample(center, direction(wo), self.wavelength, u)?
         };
         let wi = DVec3::new(d.x, d.y, d.z);
         let f = self.f(center, wi, wo);

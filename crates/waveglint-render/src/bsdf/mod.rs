@@ -196,6 +196,13 @@ pub struct PrepareContext<'a, 's> {
     pub optics: SurfaceOptics,
     /// The scene's heightfields, by the index in [`Microgeometry::surface`].
     pub surfaces: &'s [Heightfield],
+    /// Whether `wave` and `glint` build their kernel lobes: only light
+    /// other than direct point light asks for them
+    /// ([`Integrator::lights_beyond_point_direct`]), and at 8192² they take
+    /// seconds and gigabytes.
+    ///
+    /// [`Integrator::lights_beyond_point_direct`]: crate::integrator::Integrator::lights_beyond_point_direct
+    pub kernel_lobes: bool,
 }
 
 impl Bsdf {

@@ -149,6 +149,7 @@ mod tests {
             upsampler: &up,
             optics: SurfaceOptics::Wave,
             surfaces: &[],
+            kernel_lobes: true,
         };
         let nested = [
             Bsdf::Diffuse(Diffuse {

@@ -119,7 +119,13 @@ impl Wave {
         Ok(WaveBsdf {
             wave: self,
             brdf,
-            kernels: Kernels::new(hf, self.settings, ctx.wavelengths, self.lobe_kernels)?,
+            kernels: Kernels::new(
+                hf,
+                self.settings,
+                ctx.wavelengths,
+                self.lobe_kernels,
+                ctx.kernel_lobes,
+            )?,
             fresnel: self.fresnel.prepare(ctx.wavelengths, ctx.upsampler),
             wavelengths: ctx.wavelengths.values().to_vec(),
         })

@@ -65,6 +65,15 @@ impl Integrator {
             Integrator::Path(p) => p.max_depth < 0 || p.max_depth >= 2,
         }
     }
+
+    /// Whether the integrator computes components 2 and 3 in a scene with
+    /// delta emitters (`delta`) and others (`other`): they need a non-delta
+    /// emitter, or a delta one and a path that bounces. Only they sample
+    /// BSDFs or ask `wave` and `glint` for their kernel lobes.
+    #[must_use]
+    pub fn lights_beyond_point_direct(&self, delta: bool, other: bool) -> bool {
+        other || (matches!(self, Integrator::Path(_)) && delta)
+    }
 }
 
 /// Which of the paper's components a render computes.
