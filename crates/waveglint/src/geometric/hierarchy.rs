@@ -6,6 +6,7 @@
 use rayon::prelude::*;
 
 use super::element::{Element, FootprintConstants, NORMAL_CUT_SIGMAS};
+use crate::heightfield::slopes::{wrap_next, wrap_prev, RowStencil};
 use crate::heightfield::Heightfield;
 pub use crate::quadtree::LEAF;
 use crate::quadtree::{Box4, Node, Quadtree};
@@ -120,9 +121,16 @@ fn leaf_box(hf: &Heightfield, k: &FootprintConstants, br: usize, bc: usize) -> N
     ];
     let r_end = ((br + 1) * LEAF).min(hf.height());
     let c_end = ((bc + 1) * LEAF).min(hf.width());
+    let (w, l) = (hf.width(), hf.texel());
     for r in br * LEAF..r_end {
+        // The heights `Element::fit` reads, from the rows' slices: no
+        // modulo per height.
+        let s = RowStencil::new(hf, r);
         for c in bc * LEAF..c_end {
-            let e = element_reach(&Element::fit(hf, r as isize, c as isize), k);
+            let (cl, cr) = (wrap_prev(c, w), wrap_next(c, w));
+            let at = |line: &[f32]| [line[cl], line[c], line[cr]];
+            let n = [at(s.below), at(s.row), at(s.above)];
+            let e = element_reach(&Element::from_neighbourhood(&n, l), k);
             b = [
                 b[0].min(e[0]),
                 b[1].max(e[1]),

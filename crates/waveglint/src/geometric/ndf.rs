@@ -75,11 +75,11 @@ pub(crate) fn brute(
 /// that meets it) or when s lies outside its normal box; in a leaf, an element
 /// is skipped when it misses the disc or fails [`element_cut`].
 ///
-/// The traversal and the leaves run compiled for AVX2 + FMA where the CPU
-/// has them ([`simd::dispatch`]), so that the element test runs on 8-wide
-/// vectors; else for the baseline. Both give the same results: the test
-/// uses no fused operations, and the terms kept are evaluated in the same
-/// f64 code.
+/// The traversal and the leaves run compiled for the widest SIMD level the
+/// CPU has ([`simd::dispatch`]: AVX-512, AVX2 + FMA or the baseline), so
+/// that the element test runs on 8-wide f32 vectors and the terms on 8 (or
+/// 4) f64 lanes. All give the same results: neither uses fused operations,
+/// and the terms kept are evaluated in the same f64 code.
 #[must_use]
 pub(crate) fn pruned(
     hf: &Heightfield,
@@ -95,7 +95,7 @@ pub(crate) fn pruned(
         center,
         s,
     };
-    simd::dispatch(Simd::Avx2, query)
+    simd::dispatch(Simd::Avx512, query)
 }
 
 /// One query of [`pruned`], as it goes to the SIMD dispatch.
