@@ -13,28 +13,27 @@
 use super::leaf::TermInputs;
 use super::{Lanes, LeafConstants};
 use crate::simd::lanes;
-use crate::wave::hierarchy::BLOCK;
 
 /// The wavelength-independent curvature parts of a row's terms, per lane:
 /// `q`, `tr H''` and `det H''`.
-pub(super) struct CurvedInputs {
-    q: [f32; BLOCK],
-    tr: [f32; BLOCK],
-    det: [f32; BLOCK],
+pub(super) struct CurvedInputs<const W: usize> {
+    q: [f32; W],
+    tr: [f32; W],
+    det: [f32; W],
 }
 
-impl CurvedInputs {
+impl<const W: usize> CurvedInputs<W> {
     /// The parts of texels with slopes `sx`, `sy` and Hessians `m`
     /// (`[H''xx, H''yy, H''xy]` lane by lane).
     #[inline(always)]
-    pub fn new(c: &LeafConstants, [sx, sy]: [&[f32; BLOCK]; 2], m: &[[f32; BLOCK]; 3]) -> Self {
+    pub fn new(c: &LeafConstants, [sx, sy]: [&[f32; W]; 2], m: &[[f32; W]; 3]) -> Self {
         let [px, py, _] = c.psi;
         let mut k = Self {
-            q: [0.0; BLOCK],
-            tr: [0.0; BLOCK],
-            det: [0.0; BLOCK],
+            q: [0.0; W],
+            tr: [0.0; W],
+            det: [0.0; W],
         };
-        for i in 0..BLOCK {
+        for i in 0..W {
             let ex = px + c.xi3 * sx[i];
             let ey = py + c.xi3 * sy[i];
             let [mxx, myy, mxy] = [m[0][i], m[1][i], m[2][i]];
@@ -49,18 +48,18 @@ impl CurvedInputs {
 /// Adds the curvature terms of one row (`t`, `k`) to the lane accumulators
 /// of each wavelength in `active`.
 #[inline(always)]
-pub(super) fn add_terms(
+pub(super) fn add_terms<const W: usize>(
     c: &LeafConstants,
     active: &[usize],
-    t: &TermInputs<BLOCK>,
-    k: &CurvedInputs,
+    t: &TermInputs<W>,
+    k: &CurvedInputs<W>,
     lanes: &mut [Lanes],
 ) {
     const INV_TAU: f32 = 1.0 / std::f32::consts::TAU;
     for &j in active {
         let (inv_lambda, dir_factor, tau) = (c.inv_lambda[j], c.dir_factor[j], c.tau[j]);
         let [re, im] = &mut lanes[j];
-        for i in 0..BLOCK {
+        for i in 0..W {
             let e2 = -t.e_dir[i];
             let q = tau * k.q[i];
             let dr = 1.0 - tau * tau * k.det[i];
@@ -98,6 +97,7 @@ pub(super) fn add_terms(
 mod tests {
     use super::*;
     use crate::wave::gabor::curvature_factor;
+    use crate::wave::hierarchy::BLOCK;
 
     /// The lanes' term against the f64 complex Gaussian (`wave/gabor.rs`)
     /// with the position weight, ξ2 and the path set to 1, 1 and 0: from

@@ -3,7 +3,7 @@
 //! terms in f64; `tests/fast_path.rs`).
 
 use super::curved::{self, CurvedInputs};
-use super::progression::{Progression, RowPairs, StepStart};
+use super::progression::{RowPairs, StepStart};
 use super::{Lanes, LeafConstants, MAX_LANES};
 use crate::heightfield::slopes::RowStencil;
 use crate::heightfield::Heightfield;
@@ -155,6 +155,8 @@ impl Span {
 /// progression, by [`steps`]' recurrences; for curvature kernels, `CURVED`,
 /// by `curved.rs`), all in fixed-width arrays that the compiler vectorises.
 /// Rows whose texels all miss the disc are skipped.
+///
+/// [`steps`]: super::progression::steps
 #[inline(always)]
 pub(super) fn leaf<const CURVED: bool>(
     hf: &Heightfield,
@@ -188,16 +190,7 @@ pub(super) fn leaf<const CURVED: bool>(
             pairs.push(p, active_steps, st, lanes);
             continue;
         }
-        for &j in active {
-            let (inv_lambda, dir_factor) = (c.inv_lambda[j], c.dir_factor[j]);
-            let [re, im] = &mut lanes[j];
-            for i in 0..BLOCK {
-                let amp = t.weight[i] * lanes::exp(dir_factor.mul_add(t.e_dir[i], t.e_pos[i]));
-                let (s, co) = lanes::sin_cos_turns(t.path[i] * inv_lambda);
-                re[i] = amp.mul_add(co, re[i]);
-                im[i] = amp.mul_add(s, im[i]);
-            }
-        }
+        plain_terms(c, active, &t, lanes);
     }
     if let Some(p) = &c.progression {
         pairs.finish(p, active_steps, lanes);
@@ -205,27 +198,19 @@ pub(super) fn leaf<const CURVED: bool>(
     lanes::lane_sum(&count) as u64
 }
 
-/// The lanes of `x` then those of `y`, joined in registers: halves stored
-/// apart and loaded whole would stall the store forwarding.
+/// [`leaf`] with rows two at a time, in `2·BLOCK` lanes (AVX-512), for
+/// wavenumbers in progression (the recurrences' chains then fill a register
+/// each) and curvature kernels (whose terms compiled for AVX-512 in one
+/// row's eight lanes ran 1.4× slower than in AVX2's). Pairs whose rows both
+/// miss the disc are skipped.
 #[inline(always)]
-fn join(x: &[f32; BLOCK], y: &[f32; BLOCK]) -> [f32; MAX_LANES] {
-    let mut out = [0f32; MAX_LANES];
-    out[..BLOCK].copy_from_slice(x);
-    out[BLOCK..].copy_from_slice(y);
-    out
-}
-
-/// [`leaf`] for wavenumbers in progression with rows two at a time, in
-/// `2·BLOCK` lanes (AVX-512): the recurrences' chains then fill a register
-/// each. Pairs whose rows both miss the disc are skipped.
-#[inline(always)]
-pub(super) fn leaf_pairs(
+pub(super) fn leaf_pairs<const CURVED: bool>(
     hf: &Heightfield,
     [c0, c1, r0, r1]: [usize; 4],
     center: [f64; 2],
     r: f64,
-    (c, p): (&LeafConstants, &Progression),
-    active_steps: u64,
+    c: &LeafConstants,
+    (active, active_steps): (&[usize], u64),
     lanes: &mut [Lanes],
 ) -> u64 {
     let span = Span::new(hf, [c0, c1], center, r);
@@ -244,8 +229,8 @@ pub(super) fn leaf_pairs(
         // or missing the disc gets invalid lanes.
         let second = if first + 1 < r1 { first + 1 } else { first };
         let (mut a, mut b) = (
-            RowInputs::read::<false>(hf, first, [c0, c1]),
-            RowInputs::read::<false>(hf, second, [c0, c1]),
+            RowInputs::read::<CURVED>(hf, first, [c0, c1]),
+            RowInputs::read::<CURVED>(hf, second, [c0, c1]),
         );
         let keep = |inside: bool| if inside { 1.0 } else { 0.0 };
         a.valid = a.valid.map(|v| v * keep(in_a));
@@ -259,10 +244,55 @@ pub(super) fn leaf_pairs(
         let dy = join(&[dys[0]; BLOCK], &[dys[1]; BLOCK]);
         let inputs = [&h, &sx, &sy, &valid, &dy];
         let t = TermInputs::new(c, inputs, (span.dx0, span.lf), span.r2, &mut count);
-        pairs.push(p, active_steps, StepStart::from_paths(p, c, &t), lanes);
+        if CURVED {
+            let m = std::array::from_fn(|e| join(&a.m[e], &b.m[e]));
+            let k = CurvedInputs::new(c, [&sx, &sy], &m);
+            curved::add_terms(c, active, &t, &k, lanes);
+            continue;
+        }
+        if let Some(p) = &c.progression {
+            let st = StepStart::from_paths(p, c, &t);
+            pairs.push(p, active_steps, st, lanes);
+            continue;
+        }
+        plain_terms(c, active, &t, lanes);
     }
-    pairs.finish(p, active_steps, lanes);
+    if let Some(p) = &c.progression {
+        pairs.finish(p, active_steps, lanes);
+    }
     lanes::lane_sum(&count) as u64
+}
+
+/// Adds the linear kernels' terms of a group of rows to the lane
+/// accumulators of each wavelength in `active`: per wavelength, the
+/// exponential and the phasor.
+#[inline(always)]
+fn plain_terms<const W: usize>(
+    c: &LeafConstants,
+    active: &[usize],
+    t: &TermInputs<W>,
+    lanes: &mut [Lanes],
+) {
+    for &j in active {
+        let (inv_lambda, dir_factor) = (c.inv_lambda[j], c.dir_factor[j]);
+        let [re, im] = &mut lanes[j];
+        for i in 0..W {
+            let amp = t.weight[i] * lanes::exp(dir_factor.mul_add(t.e_dir[i], t.e_pos[i]));
+            let (s, co) = lanes::sin_cos_turns(t.path[i] * inv_lambda);
+            re[i] = amp.mul_add(co, re[i]);
+            im[i] = amp.mul_add(s, im[i]);
+        }
+    }
+}
+
+/// The lanes of `x` then those of `y`, joined in registers: halves stored
+/// apart and loaded whole would stall the store forwarding.
+#[inline(always)]
+fn join(x: &[f32; BLOCK], y: &[f32; BLOCK]) -> [f32; MAX_LANES] {
+    let mut out = [0f32; MAX_LANES];
+    out[..BLOCK].copy_from_slice(x);
+    out[BLOCK..].copy_from_slice(y);
+    out
 }
 
 /// Asks the cache for the heightfield rows a leaf block's texels and their
