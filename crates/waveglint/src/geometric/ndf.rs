@@ -7,6 +7,8 @@
 //! evaluator, so that all of them agree on which elements lie in the disc;
 //! periodic copies of the heightfield are distinct elements at their own positions.
 
+use std::cell::RefCell;
+
 use super::element::{Element, FootprintConstants};
 use super::hierarchy::{NormalHierarchy, LEAF};
 use super::terms::{exp, Pending, TermConstants};
@@ -18,36 +20,114 @@ use crate::simd::{self, Kernel, Level, Simd};
 /// `Σ_k A_k` over the disc, `A_k = exp(−|d_k|²/2(σ_c² + σ_h²))`, in O(R/l):
 /// A_k factors into `a(dx) a(dy)`, and the columns of one row inside the disc
 /// are a contiguous run, so each row is one difference of prefix sums of a(dx).
-/// The exponentials are [`exp`]'s inlined polynomial (2 ulp) rather than a
-/// libm call: a few percent of a query.
+/// The exponentials are [`exp`]'s inlined polynomial (2 ulp), a(dx) and
+/// a(dy) each in one loop that runs in vectors (through [`simd::dispatch`]).
+/// Each row's run is found from the previous row's by stepping its ends with
+/// [`in_disc`] (they move a few columns a row), not by a search: a binary
+/// search per end, its branches unpredictable, was a quarter of this
+/// function's time.
 #[must_use]
 pub(crate) fn weight_sum(hf: &Heightfield, k: &FootprintConstants, center: [f64; 2]) -> f64 {
-    let l = hf.texel();
-    let r2 = k.radius * k.radius;
-    let (c_lo, c_hi) = index_range(center[0], k.radius, l);
-    let (r_lo, r_hi) = index_range(center[1], k.radius, l);
-    let dxs: Vec<f64> = (c_lo..=c_hi)
-        .map(|i| (i as f64 + 0.5) * l - center[0])
-        .collect();
-    let mut prefix = Vec::with_capacity(dxs.len() + 1);
-    prefix.push(0.0);
-    let mut acc = 0.0;
-    for &dx in &dxs {
-        acc += exp(-dx * dx * k.inv_two_var);
-        prefix.push(acc);
+    thread_local! {
+        static AXES: RefCell<WeightAxes> = RefCell::default();
     }
-    // dx increases with the index; |dx| falls until `mid`, then rises.
-    let mid = dxs.partition_point(|&dx| dx < 0.0);
-    let mut total = 0.0;
-    for j in r_lo..=r_hi {
-        let dy = (j as f64 + 0.5) * l - center[1];
-        let lo = dxs[..mid].partition_point(|&dx| !in_disc(dx, dy, r2));
-        let hi = mid + dxs[mid..].partition_point(|&dx| in_disc(dx, dy, r2));
-        if hi > lo {
-            total += exp(-dy * dy * k.inv_two_var) * (prefix[hi] - prefix[lo]);
+    AXES.with_borrow_mut(|axes| {
+        simd::dispatch(
+            Simd::Avx512,
+            WeightSum {
+                hf,
+                k,
+                center,
+                axes,
+            },
+        )
+    })
+}
+
+/// Per-thread buffers of [`weight_sum`]: the columns' offsets dx and their
+/// a(dx) (then prefix sums), the rows' offsets dy and their a(dy).
+#[derive(Default)]
+struct WeightAxes {
+    dx: Vec<f64>,
+    prefix: Vec<f64>,
+    dy: Vec<f64>,
+    row_weight: Vec<f64>,
+}
+
+/// One [`weight_sum`], as it goes to the SIMD dispatch.
+struct WeightSum<'a> {
+    hf: &'a Heightfield,
+    k: &'a FootprintConstants,
+    center: [f64; 2],
+    axes: &'a mut WeightAxes,
+}
+
+impl Kernel for WeightSum<'_> {
+    type Output = f64;
+    #[inline(always)]
+    fn run(self, _: Level) -> f64 {
+        let WeightSum {
+            hf,
+            k,
+            center,
+            axes,
+        } = self;
+        let WeightAxes {
+            dx: dxs,
+            prefix,
+            dy: dys,
+            row_weight,
+        } = axes;
+        let l = hf.texel();
+        let r2 = k.radius * k.radius;
+        let (c_lo, c_hi) = index_range(center[0], k.radius, l);
+        let (r_lo, r_hi) = index_range(center[1], k.radius, l);
+        let offsets =
+            |lo: isize, hi: isize, x: f64| (lo..=hi).map(move |i| (i as f64 + 0.5) * l - x);
+        let weights = |d: &[f64], out: &mut Vec<f64>| {
+            out.resize(d.len(), 0.0);
+            for (a, &d) in out.iter_mut().zip(d) {
+                *a = exp(-d * d * k.inv_two_var);
+            }
+        };
+        dxs.clear();
+        dxs.extend(offsets(c_lo, c_hi, center[0]));
+        weights(dxs, prefix);
+        // In place: prefix[i] = Σ_{i' < i} a(dx_{i'}).
+        prefix.push(0.0);
+        let mut acc = 0.0;
+        for p in prefix.iter_mut() {
+            (*p, acc) = (acc, acc + *p);
         }
+        dys.clear();
+        dys.extend(offsets(r_lo, r_hi, center[1]));
+        weights(dys, row_weight);
+        // dx increases with the index; |dx| falls until `mid`, then rises, so
+        // the columns of a row in the disc are lo..mid and mid..hi.
+        let n = dxs.len();
+        let mid = dxs.partition_point(|&dx| dx < 0.0);
+        let (mut lo, mut hi) = (mid, mid);
+        let mut total = 0.0;
+        for (&dy, &a) in dys.iter().zip(row_weight.iter()) {
+            let inside = |i: usize| in_disc(dxs[i], dy, r2);
+            while lo > 0 && inside(lo - 1) {
+                lo -= 1;
+            }
+            while lo < mid && !inside(lo) {
+                lo += 1;
+            }
+            while hi < n && inside(hi) {
+                hi += 1;
+            }
+            while hi > mid && !inside(hi - 1) {
+                hi -= 1;
+            }
+            if hi > lo {
+                total += a * (prefix[hi] - prefix[lo]);
+            }
+        }
+        total
     }
-    total
 }
 
 /// `Σ_k A_k N(s; ŝ_k, Σ_k)` and `Σ_k A_k` over every element in the disc, with
