@@ -24,8 +24,8 @@ use crate::simd::{self, Kernel, Level, Simd};
 /// a(dy) each in one loop that runs in vectors (through [`simd::dispatch`]).
 /// Each row's run is found from the previous row's by stepping its ends with
 /// [`in_disc`] (they move a few columns a row), not by a search: a binary
-/// search per end, its branches unpredictable, was a quarter of this
-/// function's time.
+/// search per end, its branches unpredictable, was about a fifth of this
+/// function's time (BENCHMARKS.md, "Preparation skipped …").
 #[must_use]
 pub(crate) fn weight_sum(hf: &Heightfield, k: &FootprintConstants, center: [f64; 2]) -> f64 {
     thread_local! {
