@@ -244,6 +244,9 @@ pub(super) fn leaf_pairs<const CURVED: bool>(
         let dy = join(&[dys[0]; BLOCK], &[dys[1]; BLOCK]);
         let inputs = [&h, &sx, &sy, &valid, &dy];
         let t = TermInputs::new(c, inputs, (span.dx0, span.lf), span.r2, &mut count);
+        // The three kinds of term as in `leaf`: one helper for both loops
+        // made `leaf`'s linear single-wavelength queries 5–7% slower
+        // (BENCHMARKS.md, "Preparation skipped …").
         if CURVED {
             let m = std::array::from_fn(|e| join(&a.m[e], &b.m[e]));
             let k = CurvedInputs::new(c, [&sx, &sy], &m);
