@@ -6,7 +6,7 @@
 //! them: `tests/data/a362438.txt`, f64 bit patterns, one a line, the
 //! AVX-512 value first and, where AVX2 and the baseline (which agree) give
 //! another, that one second. Bit for bit, at the level this CPU runs,
-//! except the two sections of [`TABLED_SPECTRAL`].
+//! except the two sections of [`TABLED_SPECTRAL`] and those of [`GEOMETRIC`].
 //!
 //! The fixture is small (41 kB) and was written by this file's `cases` run
 //! on the code at a362438 (with `WAVEGLINT_WRITE_FIXTURE=path`, under
@@ -294,6 +294,15 @@ fn format_cases(cases: &[(String, Vec<f64>)]) -> String {
 /// (AVX-512), 3.9·10⁻⁷ (AVX2, baseline).
 const TABLED_SPECTRAL: [&str; 2] = ["spectral rohs, render's tables", "render pattern spectral"];
 
+/// The geometric sections since the normal boxes' per-axis bound (issue
+/// 15, `geometric/hierarchy.rs`): tighter boxes skip leaves that the old
+/// ones kept only because another element of the leaf reached far, and
+/// with them elements beyond 4σ̄ that the element test at 6σ would have
+/// kept. Their values are held to [`FIELD_TOLERANCE`] (measured 1.2·10⁻⁸),
+/// their counts of evaluated elements to at most a362438's and at least
+/// 98% of it (measured 99.3%).
+const GEOMETRIC: [&str; 2] = ["geometric rough", "geometric scratched"];
+
 /// `|√f − √f_a362438|` at most this fraction of the section's peak field.
 const FIELD_TOLERANCE: f64 = 2e-6;
 
@@ -342,14 +351,18 @@ fn values_equal_those_of_a362438() {
         // Fields √f_r relative to the section's peak field, for the
         // sections the tabled spectral kernel now computes.
         let tabled_spectral = TABLED_SPECTRAL.contains(&name.as_str());
+        let geometric = GEOMETRIC.contains(&name.as_str());
+        let geometric_counts = GEOMETRIC.iter().any(|g| *name == format!("{g} counts"));
         let peak = expected.iter().cloned().fold(0.0, f64::max).sqrt();
         let mut worst = 0.0f64;
         for (i, (v, e)) in values.iter().zip(&expected).enumerate() {
             compared += 1;
             let field = (v.sqrt() - e.sqrt()).abs() / peak;
             worst = worst.max(field);
-            let same = if tabled_spectral {
+            let same = if tabled_spectral || geometric {
                 field <= FIELD_TOLERANCE
+            } else if geometric_counts {
+                v <= e && *v >= 0.98 * e
             } else {
                 v.to_bits() == e.to_bits()
             };
@@ -360,7 +373,7 @@ fn values_equal_those_of_a362438() {
                 ));
             }
         }
-        if tabled_spectral {
+        if tabled_spectral || geometric {
             eprintln!("{name}: fields within {worst:.1e} of the peak field");
         }
     }

@@ -6,6 +6,7 @@
 use rayon::prelude::*;
 
 use super::element::{Element, FootprintConstants, NORMAL_CUT_SIGMAS};
+use super::ndf::element_cut_reach;
 use crate::heightfield::slopes::{wrap_next, wrap_prev, RowStencil};
 use crate::heightfield::Heightfield;
 pub use crate::quadtree::LEAF;
@@ -23,11 +24,16 @@ pub struct NormalHierarchy {
 impl NormalHierarchy {
     /// Builds the tree. An element at offset `d = m_k − x_c`, `|d| ≤ R`, has its
     /// mean normal at `s_k − β J_k d`, whose component i lies within
-    /// `β R ‖row i of J_k‖` of s_k (Cauchy–Schwarz); its density is below
+    /// `β R ‖row i of J_k‖` of s_k (Cauchy–Schwarz). Its density is below
     /// `exp(−NORMAL_CUT_SIGMAS²/2)` of its peak beyond `NORMAL_CUT_SIGMAS·σ̄_k`
-    /// of that mean, σ̄_k = √(σ_r² + τ²‖J_k‖²_F). A leaf's box is the union of
-    /// its elements' `s_k ± (β R ‖J_k,i‖ + NORMAL_CUT_SIGMAS·σ̄_k)`, rounded
-    /// outwards to f32; a parent's is the union of its children's.
+    /// of that mean along any axis, σ̄_k = √(σ_r² + τ²‖J_k‖²_F); and beyond
+    /// [`element_cut_reach`] along axis i it fails the leaves' element test,
+    /// which would skip it anyway. A leaf's box is the union of its elements'
+    /// `s_k ± (β R ‖J_k,i‖ + the smaller of the two)`, rounded outwards to
+    /// f32; a parent's is the union of its children's. The second bound is
+    /// about ELEMENT_CUT_SIGMAS marginal standard deviations √Σ_k,ii: the
+    /// tight one across a brushed surface's grooves, where J_k is nearly all
+    /// along one axis and σ̄_k, set by it, is wide along the other.
     #[must_use]
     pub(crate) fn build(hf: &Heightfield, k: &FootprintConstants) -> Self {
         let (cols, rows) = Quadtree::leaf_grid(hf);
@@ -100,9 +106,13 @@ fn round_up(v: f64) -> f32 {
 /// The reach of one element: `[lo x, hi x, lo y, hi y]` in f64.
 fn element_reach(e: &Element, k: &FootprintConstants) -> [f64; 4] {
     let j = &e.jacobian;
-    let grow = NORMAL_CUT_SIGMAS * k.sigma_bound(e);
-    let shift = |i: usize| k.beta * k.radius * (j[i][0] * j[i][0] + j[i][1] * j[i][1]).sqrt();
-    let (gx, gy) = (shift(0) + grow, shift(1) + grow);
+    let wide = NORMAL_CUT_SIGMAS * k.sigma_bound(e);
+    let axes = element_cut_reach(e, k);
+    let reach = |i: usize| {
+        let shift = k.beta * k.radius * (j[i][0] * j[i][0] + j[i][1] * j[i][1]).sqrt();
+        shift + wide.min(axes[i])
+    };
+    let (gx, gy) = (reach(0), reach(1));
     [
         e.normal[0] - gx,
         e.normal[0] + gx,
@@ -160,6 +170,45 @@ mod tests {
         let h = NormalHierarchy::build(&hf, &k);
         h.tree
             .assert_bounds_inside(&hf, |r, c| element_reach(&Element::fit(&hf, r, c), &k));
+    }
+
+    /// Why boxes of normals cannot prune Patch's queries much
+    /// (BENCHMARKS.md, "Geometric optics against wave optics per query"):
+    /// on its isotropic surface (h = 0.25 µm, ℓ = 10 µm) at the renderer's
+    /// settings for λ = 0.4 µm, one element's own reach spans about a
+    /// standard deviation of all the normals. So even a box per element,
+    /// the tightest any hierarchy of boxes can get, holds an s at the
+    /// distribution's peak for a third of the elements; 8×8 leaves hold
+    /// it in nearly all. Only the exact test (`ndf.rs`, `element_cut`)
+    /// prunes, and it visits every element of the footprint.
+    #[test]
+    fn element_reach_spans_the_normals_on_patch() {
+        use crate::geometric::GeometricSettings;
+        use crate::heightfield::{Isotropic, Tile};
+        let hf = Isotropic::default().tile(Tile::square(256)).unwrap();
+        let g = GeometricSettings::matching_wave(10.0, 0.4);
+        let k = FootprintConstants::new(g.footprint, g.roughness, g.cut_sigmas, hf.texel());
+        let n = hf.width();
+        let reach: Vec<[f64; 4]> = (0..n * n)
+            .map(|i| element_reach(&Element::fit(&hf, (i / n) as isize, (i % n) as isize), &k))
+            .collect();
+        let holds = |b: &[f64; 4]| b[0] <= 0.0 && 0.0 <= b[1] && b[2] <= 0.0 && 0.0 <= b[3];
+        let own = reach.iter().filter(|b| holds(b)).count() as f64 / reach.len() as f64;
+        let tree = NormalHierarchy::build(&hf, &k);
+        let (cols, rows) = Quadtree::leaf_grid(&hf);
+        let leaves = (0..rows)
+            .flat_map(|r| (0..cols).map(move |c| (c, r)))
+            .filter(|&(col, row)| {
+                let b = tree.normal_box(Node { level: 0, col, row });
+                holds(&b.map(f64::from))
+            })
+            .count() as f64
+            / (cols * rows) as f64;
+        eprintln!(
+            "s = 0: own reach holds it for {own:.3} of the elements, 8×8 leaf boxes {leaves:.3}"
+        );
+        assert!((0.25..0.5).contains(&own), "{own}");
+        assert!(leaves > 0.9, "{leaves}");
     }
 
     #[test]

@@ -26,13 +26,30 @@ use crate::simd::{self, Kernel, Level, Simd};
 /// [`in_disc`] (they move a few columns a row), not by a search: a binary
 /// search per end, its branches unpredictable, was about a fifth of this
 /// function's time (BENCHMARKS.md, "Preparation skipped …").
+///
+/// The sum depends on the texel size, the footprint and x_c alone (not on
+/// the heights, nor on the grid's size: periodic copies are elements at
+/// their own places), so each thread keeps its last one: a renderer asks
+/// again at the same x_c for each light of a shading point.
 #[must_use]
 pub(crate) fn weight_sum(hf: &Heightfield, k: &FootprintConstants, center: [f64; 2]) -> f64 {
     thread_local! {
         static AXES: RefCell<WeightAxes> = RefCell::default();
     }
+    let key = [
+        hf.texel().to_bits(),
+        k.radius.to_bits(),
+        k.inv_two_var.to_bits(),
+        center[0].to_bits(),
+        center[1].to_bits(),
+    ];
     AXES.with_borrow_mut(|axes| {
-        simd::dispatch(
+        if let Some((last, sum)) = axes.last {
+            if last == key {
+                return sum;
+            }
+        }
+        let sum = simd::dispatch(
             Simd::Avx512,
             WeightSum {
                 hf,
@@ -40,18 +57,22 @@ pub(crate) fn weight_sum(hf: &Heightfield, k: &FootprintConstants, center: [f64;
                 center,
                 axes,
             },
-        )
+        );
+        axes.last = Some((key, sum));
+        sum
     })
 }
 
 /// Per-thread buffers of [`weight_sum`]: the columns' offsets dx and their
-/// a(dx) (then prefix sums), the rows' offsets dy and their a(dy).
+/// a(dx) (then prefix sums), the rows' offsets dy and their a(dy); and the
+/// last sum with what it was computed for.
 #[derive(Default)]
 struct WeightAxes {
     dx: Vec<f64>,
     prefix: Vec<f64>,
     dy: Vec<f64>,
     row_weight: Vec<f64>,
+    last: Option<([u64; 5], f64)>,
 }
 
 /// One [`weight_sum`], as it goes to the SIMD dispatch.
@@ -77,6 +98,7 @@ impl Kernel for WeightSum<'_> {
             prefix,
             dy: dys,
             row_weight,
+            ..
         } = axes;
         let l = hf.texel();
         let r2 = k.radius * k.radius;
@@ -253,6 +275,42 @@ fn pruned_impl(
 /// element is skipped only when it fails the cut by more than 10⁻⁴ of that.
 const CUT_MARGIN: f32 = 1e-4;
 
+/// How far from the element's mean ŝ_k, along each axis, s may lie and still
+/// pass [`element_cut`]: beyond it the test skips the element whatever the
+/// other component. With Σ_k = σ_r² I + τ² J_k J_kᵀ and the test's slack,
+/// an element is skipped when `eᵀ M e > cut² det Σ_k`, `M = adj Σ_k − m I`,
+/// `m = 2·CUT_MARGIN·tr Σ_k` (twice the test's margin, so that its f32
+/// rounding cannot keep what this bound says it skips); for M positive
+/// definite the least `eᵀ M e` at a given e_x is `e_x² det M / M_yy`, so the
+/// reach along x is `√(cut² det Σ_k M_yy / det M)` (along y alike); it is
+/// infinite where M is not (Σ_k conditioned beyond about 1/m). For a
+/// well-conditioned Σ_k it is ELEMENT_CUT_SIGMAS·√Σ_k,ii.
+pub(super) fn element_cut_reach(e: &Element, k: &FootprintConstants) -> [f64; 2] {
+    let j = &e.jacobian;
+    let (t, r2) = (k.tau2, k.rough2);
+    let jx = j[0][0] * j[0][0] + j[0][1] * j[0][1];
+    let jy = j[1][0] * j[1][0] + j[1][1] * j[1][1];
+    let (a, b, c) = (
+        r2 + t * jx,
+        t * (j[0][0] * j[1][0] + j[0][1] * j[1][1]),
+        r2 + t * jy,
+    );
+    // det Σ_k as the test computes it, without cancellation.
+    let det_j = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+    let det = r2 * (r2 + t * (jx + jy)) + t * t * det_j * det_j;
+    let m = 2.0 * f64::from(CUT_MARGIN) * (a + c);
+    let (mxx, myy) = (c - m, a - m);
+    let det_m = mxx * myy - b * b;
+    if !(mxx > 0.0 && myy > 0.0 && det_m > 0.0) {
+        return [f64::INFINITY; 2];
+    }
+    let cut2 = ELEMENT_CUT_SIGMAS * ELEMENT_CUT_SIGMAS;
+    [
+        (cut2 * det * myy / det_m).sqrt(),
+        (cut2 * det * mxx / det_m).sqrt(),
+    ]
+}
+
 /// What [`element_cut`] needs besides the element, in f32.
 struct ElementCut {
     s: [f32; 2],
@@ -288,8 +346,9 @@ impl ElementCut {
 /// where it adds below `exp(−6²/2) = 1.5·10⁻⁸` of its own peak.
 ///
 /// Six rather than the boxes' [`NORMAL_CUT_SIGMAS`](super::NORMAL_CUT_SIGMAS)
-/// = 4: the boxes apply their bound along the widest axis of Σ_k and after
-/// the largest shift β R ‖J_k‖ any offset in the disc can give, so what they
+/// = 4: the boxes apply that bound along the widest axis of Σ_k (or this
+/// test's own, [`element_cut_reach`], where it is tighter) and after the
+/// largest shift β R ‖J_k‖ any offset in the disc can give, so what they
 /// skip lies far beyond 4σ in practice; the element test measures the exact
 /// distance, and at 4 it would skip elements the boxes keep at a level the
 /// tests can see (pruned vs brute force moved by 4·10⁻⁴ relative where D_P is
@@ -457,21 +516,101 @@ mod tests {
     #[test]
     fn weight_sum_matches_direct_sum() {
         let hf = Heightfield::from_fn(16, 11, 0.8, |x, y| 0.1 * (x + 2.0 * y).sin()).unwrap();
-        for (sc, c) in [
-            (2.0, [3.1, 4.7]),
-            (7.5, [0.05, 8.7]),
-            (0.1, [6.0, 2.0]),
-            (11.0, [-30.3, 100.9]),
+        let other = Heightfield::flat(13, 11, 0.7).unwrap();
+        // Repeated centres, with another footprint, cut or texel between
+        // them: each thread's last sum is kept, and must not be served there.
+        for (sc, cut, c, hf) in [
+            (2.0, 3.0, [3.1, 4.7], &hf),
+            (2.0, 3.0, [3.1, 4.7], &hf),
+            (3.0, 3.0, [3.1, 4.7], &hf),
+            (3.0, 2.0, [3.1, 4.7], &hf),
+            (3.0, 2.0, [3.1, 4.7], &other),
+            (7.5, 3.0, [0.05, 8.7], &hf),
+            (0.1, 3.0, [6.0, 2.0], &hf),
+            (11.0, 3.0, [-30.3, 100.9], &hf),
         ] {
-            let k = FootprintConstants::new(sc, 0.01, 3.0, hf.texel());
-            let fast = weight_sum(&hf, &k, c);
-            let (_, slow, count) = brute(&hf, &k, c, [0.0, 0.0]);
+            let k = FootprintConstants::new(sc, 0.01, cut, hf.texel());
+            let fast = weight_sum(hf, &k, c);
+            let (_, slow, count) = brute(hf, &k, c, [0.0, 0.0]);
             assert!(count > 0);
             assert!(
                 (fast - slow).abs() <= 1e-12 * slow,
                 "σ_c {sc}, centre {c:?}: separable {fast} vs direct {slow} over {count} elements"
             );
         }
+    }
+
+    /// [`element_cut_reach`] is a bound of the f32 element test: s just past
+    /// it along either axis, whatever the other component, fails
+    /// [`element_cut`], on surfaces from smooth to sharply scratched; and it
+    /// is tight: 3% inside it, where the test's form is least along the
+    /// line, nearly every element is kept.
+    #[test]
+    fn element_cut_reach_bounds_the_element_test() {
+        use crate::geometric::GeometricSettings;
+        use crate::heightfield::{Brushed, Isotropic, Scratched};
+        let surfaces = [
+            Scratched::default().generate(64, 64, 1.0, 3).unwrap(),
+            Isotropic::default().generate(64, 64, 1.0, 5).unwrap(),
+            Brushed::default().generate(64, 64, 1.0, 7).unwrap(),
+        ];
+        let (mut tested, mut finite, mut tight) = (0usize, 0usize, 0usize);
+        for (hf, sigma_c) in surfaces.iter().zip([10.0, 4.0, 10.0]) {
+            let g = GeometricSettings::matching_wave(sigma_c, 0.5);
+            let k = FootprintConstants::new(g.footprint, g.roughness, g.cut_sigmas, hf.texel());
+            let w = hf.width() as isize;
+            for i in 0..w * w {
+                let (row, col) = (i / w, i % w);
+                let line: [[f32; LEAF + 2]; 3] = std::array::from_fn(|dr| {
+                    std::array::from_fn(|dc| hf.at(row + dr as isize - 1, col + dc as isize - 2))
+                });
+                let e = Element::from_neighbourhood(
+                    &std::array::from_fn(|dr| std::array::from_fn(|dc| line[dr][dc + 1])),
+                    hf.texel(),
+                );
+                let reach = element_cut_reach(&e, &k);
+                for axis in 0..2 {
+                    if !reach[axis].is_finite() {
+                        continue;
+                    }
+                    finite += 1;
+                    let kept_at = |t: f64, other: f64| {
+                        let mut s = e.normal;
+                        s[axis] += t;
+                        s[1 - axis] += other;
+                        let cut = ElementCut::new(hf, &k, s, ELEMENT_CUT_SIGMAS);
+                        element_cut(&cut, [&line[0], &line[1], &line[2]], &[0.0; LEAF], 0.0)[1]
+                    };
+                    for sign in [-1.0, 1.0] {
+                        let t = sign * reach[axis] * (1.0 + 1e-6);
+                        for other in [0.0, 0.003, -0.01, 0.05, -0.2, 1.0] {
+                            tested += 1;
+                            assert!(
+                                !kept_at(t, other * reach[axis] / (reach[axis] + 1e-3)),
+                                "element ({row}, {col}), axis {axis}: kept at {t} past its reach"
+                            );
+                        }
+                        // The other component where the test's quadratic
+                        // form is least (a, b, c of Σ_k, the margin m).
+                        let j = e.jacobian;
+                        let row = |i: usize| j[i][0] * j[i][0] + j[i][1] * j[i][1];
+                        let b = k.tau2 * (j[0][0] * j[1][0] + j[0][1] * j[1][1]);
+                        let (a, c) = (k.rough2 + k.tau2 * row(0), k.rough2 + k.tau2 * row(1));
+                        let m = 2e-4 * (a + c);
+                        let least = b / if axis == 0 { a - m } else { c - m };
+                        tight += usize::from(kept_at(0.97 * t, 0.97 * t * least));
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "{tested} tests past the reach; {} finite reaches, {tight} kept at 97%",
+            2 * finite
+        );
+        assert!(
+            finite > 10_000 && tight * 10 > 2 * finite * 9,
+            "{finite} {tight}"
+        );
     }
 
     /// The element test is an approximation: it skips elements that add below
