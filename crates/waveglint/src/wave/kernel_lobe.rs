@@ -56,6 +56,7 @@ use super::kernel_subset::{lattice_point, Drawn, KernelSubset, MAX_DRAWN};
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
 use crate::heightfield::curvature::spectral_radius;
+use crate::heightfield::slopes::{central_f64, wrap_next, wrap_prev, RowStencil};
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::memory::prefetch_line;
 use crate::optics::Direction;
@@ -130,9 +131,17 @@ impl<'a> KernelLobe<'a> {
                     f64::INFINITY,
                     f64::NEG_INFINITY,
                 ];
+                let inv_2l = 0.5 / hf.texel();
                 for r in r0..(r0 + BLOCK).min(h) {
+                    // [`kernel_slope`] from the rows' slices: no modulo per height.
+                    let s = RowStencil::new(&hf, r);
                     for c in c0..(c0 + BLOCK).min(w) {
-                        let [x, y] = kernel_slope(&hf, r, c);
+                        let at = |line: &[f32], c: usize| f64::from(line[c]);
+                        let (cl, cr) = (wrap_prev(c, w), wrap_next(c, w));
+                        let [x, y] = [
+                            central_f64(at(s.row, cl), at(s.row, cr), inv_2l) as f32,
+                            central_f64(at(s.below, c), at(s.above, c), inv_2l) as f32,
+                        ];
                         (block.x[r - r0][c - c0], block.y[r - r0][c - c0]) = (x, y);
                         let (x, y) = (f64::from(x), f64::from(y));
                         bx = [bx[0].min(x), bx[1].max(x), bx[2].min(y), bx[3].max(y)];
@@ -983,6 +992,25 @@ fn runs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The table holds [`kernel_slope`] of every texel, bit for bit, on a
+    /// grid whose sides are not multiples of the block (its edges wrap).
+    #[test]
+    fn tabled_slopes_are_the_kernels_slopes() {
+        let hf = crate::quadtree::odd_heightfield();
+        let lobe = KernelLobe::new(&hf, WaveSettings::default()).unwrap();
+        for r in 0..hf.height() {
+            for c in 0..hf.width() {
+                let b = &lobe.blocks[r / BLOCK * lobe.blocks_across + c / BLOCK];
+                let (i, j) = (r % BLOCK, c % BLOCK);
+                assert_eq!(
+                    [b.x[i][j], b.y[i][j]],
+                    kernel_slope(&hf, r, c),
+                    "({r}, {c})"
+                );
+            }
+        }
+    }
 
     /// A curvature kernel's term is `|T_k|²` of the curvature Gabor term
     /// (`gabor::curvature_factor`, checked there against quadrature) for a
