@@ -178,8 +178,8 @@ mod tests {
     /// settings for λ = 0.4 µm, one element's own reach spans about a
     /// standard deviation of all the normals. So even a box per element,
     /// the tightest any hierarchy of boxes can get, holds an s at the
-    /// distribution's peak for a third of the elements; 8×8 leaves hold
-    /// it in nearly all. Only the exact test (`ndf.rs`, `element_cut`)
+    /// distribution's peak for about 30% of the elements (29% measured);
+    /// 8×8 leaves hold it in nearly all (95%). Only the exact test (`ndf.rs`, `element_cut`)
     /// prunes, and it visits every element of the footprint.
     #[test]
     fn element_reach_spans_the_normals_on_patch() {
