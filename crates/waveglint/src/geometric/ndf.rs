@@ -286,19 +286,7 @@ const CUT_MARGIN: f32 = 1e-4;
 /// infinite where M is not (Σ_k conditioned beyond about 1/m). For a
 /// well-conditioned Σ_k it is ELEMENT_CUT_SIGMAS·√Σ_k,ii.
 pub(super) fn element_cut_reach(e: &Element, k: &FootprintConstants) -> [f64; 2] {
-    let j = &e.jacobian;
-    let (t, r2) = (k.tau2, k.rough2);
-    let jx = j[0][0] * j[0][0] + j[0][1] * j[0][1];
-    let jy = j[1][0] * j[1][0] + j[1][1] * j[1][1];
-    let (a, b, c) = (
-        r2 + t * jx,
-        t * (j[0][0] * j[1][0] + j[0][1] * j[1][1]),
-        r2 + t * jy,
-    );
-    // det Σ_k as the test computes it, without cancellation.
-    let det_j = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-    let det = r2 * (r2 + t * (jx + jy)) + t * t * det_j * det_j;
-    let m = 2.0 * f64::from(CUT_MARGIN) * (a + c);
+    let ReachForm { a, b, c, det, m } = ReachForm::new(e, k);
     let (mxx, myy) = (c - m, a - m);
     let det_m = mxx * myy - b * b;
     if !(mxx > 0.0 && myy > 0.0 && det_m > 0.0) {
@@ -309,6 +297,34 @@ pub(super) fn element_cut_reach(e: &Element, k: &FootprintConstants) -> [f64; 2]
         (cut2 * det * myy / det_m).sqrt(),
         (cut2 * det * mxx / det_m).sqrt(),
     ]
+}
+
+/// What [`element_cut_reach`] reads of an element: Σ_k = [[a, b], [b, c]],
+/// det Σ_k as the test computes it (without cancellation) and the margin m.
+struct ReachForm {
+    a: f64,
+    b: f64,
+    c: f64,
+    det: f64,
+    m: f64,
+}
+
+impl ReachForm {
+    fn new(e: &Element, k: &FootprintConstants) -> Self {
+        let j = &e.jacobian;
+        let (t, r2) = (k.tau2, k.rough2);
+        let jx = j[0][0] * j[0][0] + j[0][1] * j[0][1];
+        let jy = j[1][0] * j[1][0] + j[1][1] * j[1][1];
+        let (a, c) = (r2 + t * jx, r2 + t * jy);
+        let det_j = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        Self {
+            a,
+            b: t * (j[0][0] * j[1][0] + j[0][1] * j[1][1]),
+            c,
+            det: r2 * (r2 + t * (jx + jy)) + t * t * det_j * det_j,
+            m: 2.0 * f64::from(CUT_MARGIN) * (a + c),
+        }
+    }
 }
 
 /// What [`element_cut`] needs besides the element, in f32.
@@ -591,12 +607,8 @@ mod tests {
                             );
                         }
                         // The other component where the test's quadratic
-                        // form is least (a, b, c of Σ_k, the margin m).
-                        let j = e.jacobian;
-                        let row = |i: usize| j[i][0] * j[i][0] + j[i][1] * j[i][1];
-                        let b = k.tau2 * (j[0][0] * j[1][0] + j[0][1] * j[1][1]);
-                        let (a, c) = (k.rough2 + k.tau2 * row(0), k.rough2 + k.tau2 * row(1));
-                        let m = 2e-4 * (a + c);
+                        // form is least.
+                        let ReachForm { a, b, c, m, .. } = ReachForm::new(&e, &k);
                         let least = b / if axis == 0 { a - m } else { c - m };
                         tight += usize::from(kept_at(0.97 * t, 0.97 * t * least));
                     }

@@ -90,6 +90,23 @@ impl<'a> RowStencil<'a> {
         ]
     }
 
+    /// [`Heightfield::slope`] of column `c` (< width), bit for bit, read
+    /// from the rows' slices without a modulo per height.
+    #[inline(always)]
+    pub(crate) fn slope_f64(&self, c: usize, texel: f64) -> [f64; 2] {
+        let w = self.row.len();
+        let at = |v: &[f32], c: usize| f64::from(v[c]);
+        let inv_2l = 0.5 / texel;
+        [
+            central_f64(
+                at(self.row, wrap_prev(c, w)),
+                at(self.row, wrap_next(c, w)),
+                inv_2l,
+            ),
+            central_f64(at(self.below, c), at(self.above, c), inv_2l),
+        ]
+    }
+
     /// Heights and f32 slopes of the `N` columns from `c0`, none of which
     /// wraps (`c0 ≥ 1`, `c0 + N < width`): the same values as [`slope`]
     /// column by column, read without the per-column wrap.
@@ -132,7 +149,7 @@ mod tests {
 
     /// The f32 stencil's interior read equals its column-by-column read, and
     /// both are the f64 slope rounded to f32 up to f32 rounding, on an odd
-    /// grid, edges included.
+    /// grid, edges included; its f64 read is the f64 slope exactly.
     #[test]
     fn stencil_reads_agree() {
         let hf =
@@ -142,6 +159,7 @@ mod tests {
             for c in 0..13 {
                 let f32s = s.slope(c);
                 let f64s = hf.slope(r as isize, c as isize);
+                assert_eq!(s.slope_f64(c, hf.texel()), f64s, "({r},{c})");
                 for a in 0..2 {
                     assert!(
                         (f32s[a] as f64 - f64s[a]).abs() <= 1e-6,

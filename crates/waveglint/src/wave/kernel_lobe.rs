@@ -56,7 +56,7 @@ use super::kernel_subset::{lattice_point, Drawn, KernelSubset, MAX_DRAWN};
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
 use crate::heightfield::curvature::spectral_radius;
-use crate::heightfield::slopes::{central_f64, wrap_next, wrap_prev, RowStencil};
+use crate::heightfield::slopes::RowStencil;
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::memory::prefetch_line;
 use crate::optics::Direction;
@@ -131,17 +131,11 @@ impl<'a> KernelLobe<'a> {
                     f64::INFINITY,
                     f64::NEG_INFINITY,
                 ];
-                let inv_2l = 0.5 / hf.texel();
                 for r in r0..(r0 + BLOCK).min(h) {
                     // [`kernel_slope`] from the rows' slices: no modulo per height.
                     let s = RowStencil::new(&hf, r);
                     for c in c0..(c0 + BLOCK).min(w) {
-                        let at = |line: &[f32], c: usize| f64::from(line[c]);
-                        let (cl, cr) = (wrap_prev(c, w), wrap_next(c, w));
-                        let [x, y] = [
-                            central_f64(at(s.row, cl), at(s.row, cr), inv_2l) as f32,
-                            central_f64(at(s.below, c), at(s.above, c), inv_2l) as f32,
-                        ];
+                        let [x, y] = s.slope_f64(c, hf.texel()).map(|v| v as f32);
                         (block.x[r - r0][c - c0], block.y[r - r0][c - c0]) = (x, y);
                         let (x, y) = (f64::from(x), f64::from(y));
                         bx = [bx[0].min(x), bx[1].max(x), bx[2].min(y), bx[3].max(y)];
