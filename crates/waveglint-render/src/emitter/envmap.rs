@@ -385,6 +385,89 @@ impl EnvmapSpectrum<'_> {
 mod tests {
     use super::*;
 
+    /// `eval` and `pdf_direction` against the module's definitions written
+    /// out from the map's own texels: bilinear between texel centres
+    /// (periodic in u), and the density of the cell between them, ∝ its
+    /// largest corner luminance × sin θ at its centre. A coloured map (one
+    /// value a wavelength a texel) and a grey one (one value a texel).
+    #[test]
+    fn lookups_follow_the_texels() {
+        use crate::spectrum::Wavelengths;
+        let (w, h) = (8, 4);
+        let colour = |i: usize| {
+            let t = i as f32;
+            [1.0 + (0.7 * t).sin(), 1.2 + (1.3 * t).cos(), 0.5 + 0.04 * t]
+        };
+        let coloured = LatLong {
+            width: w,
+            height: h,
+            rgb: (0..w * h).map(colour).collect(),
+        };
+        let grey = LatLong {
+            width: w,
+            height: h,
+            rgb: (0..w * h).map(|i| [colour(i)[0]; 3]).collect(),
+        };
+        let up = Upsampler::new(&Wavelengths::default());
+        for map in [coloured, grey] {
+            let env = Envmap {
+                map: Arc::new(map.clone()),
+                scale: 0.5,
+                to_world: DMat4::IDENTITY,
+            };
+            let e = env.prepare(&up);
+            let texel = |x: usize, y: usize| {
+                let p = map.rgb[y * w + x % w];
+                up.illuminant(DVec3::new(p[0].into(), p[1].into(), p[2].into())) * 0.5
+            };
+            let lum = |x: usize, y: usize| {
+                let p = map.rgb[y * w + x % w].map(f64::from);
+                0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]
+            };
+            let cell = |x: usize, y: usize| {
+                let m = [lum(x, y), lum(x + 1, y), lum(x, y + 1), lum(x + 1, y + 1)];
+                m.into_iter().fold(0.0, f64::max) * (PI * (y as f64 + 0.5) / (h - 1) as f64).sin()
+            };
+            let total: f64 = (0..h - 1)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .map(|(x, y)| cell(x, y))
+                .sum();
+            for (u, v) in [(0.3, 0.4), (0.97, 0.2), (0.01, 0.8), (0.52, 0.55)] {
+                let (phi, theta) = (2.0 * PI * u, PI * v);
+                let d = DVec3::new(
+                    phi.sin() * theta.sin(),
+                    theta.cos(),
+                    -phi.cos() * theta.sin(),
+                );
+                let px = u * w as f64 - 0.5;
+                let py = v * (h - 1) as f64;
+                let (x0, y0) = (
+                    px.floor().rem_euclid(w as f64) as usize,
+                    py.floor() as usize,
+                );
+                let (fx, fy) = (px - px.floor(), py - py.floor());
+                let want = texel(x0, y0) * ((1.0 - fx) * (1.0 - fy))
+                    + texel(x0 + 1, y0) * (fx * (1.0 - fy))
+                    + texel(x0, y0 + 1) * ((1.0 - fx) * fy)
+                    + texel(x0 + 1, y0 + 1) * (fx * fy);
+                let (got, pdf) = e.eval_pdf(d);
+                for (g, t) in got.as_slice().iter().zip(want.as_slice()) {
+                    assert!(
+                        (g - t).abs() <= 1e-5 * t,
+                        "({u}, {v}): {got:?} against {want:?}"
+                    );
+                }
+                let want_pdf =
+                    cell(x0, y0) / total * (w * (h - 1)) as f64 / (2.0 * PI * PI * theta.sin());
+                assert!(
+                    (pdf - want_pdf).abs() <= 1e-6 * want_pdf,
+                    "({u}, {v}): {pdf} against {want_pdf}"
+                );
+                assert_eq!(pdf, e.pdf_direction(d));
+            }
+        }
+    }
+
     /// A Radiance `.hdr` (RGBE, 8-bit mantissas) and a float EXR of the same
     /// map load to the same texels, to RGBE's precision.
     #[test]
