@@ -128,8 +128,10 @@ impl Path {
                         if !sh.admits(ds.wi, wi) {
                             continue;
                         }
-                        if ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
-                            let f = sh.eval(wi, Lobe::Kernels)?;
+                        // The BSDF before the shadow ray: a glinty lobe is
+                        // black in most directions, and then no ray is traced.
+                        let f = sh.eval(wi, Lobe::Kernels)?;
+                        if !f.is_black() && ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
                             point += beta * f * ds.radiance * wi.z.abs();
                         }
                     }
@@ -141,14 +143,12 @@ impl Path {
                     if let Some(ds) = ps.emitters[ps.other[pick]].sample_direction(p, u) {
                         let wi = sh.frame.to_local(ds.wi);
                         let pdf = ds.pdf / n_other;
-                        if sh.admits(ds.wi, wi)
-                            && pdf > 0.0
-                            && !ds.radiance.is_black()
-                            && ps.unoccluded(p, sh.ng, ds.wi, ds.distance)
-                        {
+                        if sh.admits(ds.wi, wi) && pdf > 0.0 && !ds.radiance.is_black() {
                             let (f, bsdf_pdf) = sh.eval_pdf(wi, Lobe::Kernels)?;
-                            let w = power_heuristic(pdf, bsdf_pdf);
-                            other += beta * f * ds.radiance * (wi.z.abs() * w / pdf);
+                            if !f.is_black() && ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
+                                let w = power_heuristic(pdf, bsdf_pdf);
+                                other += beta * f * ds.radiance * (wi.z.abs() * w / pdf);
+                            }
                         }
                     }
                 }
