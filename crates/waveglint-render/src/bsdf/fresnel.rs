@@ -84,6 +84,12 @@ pub struct FresnelSpectrum {
 }
 
 impl FresnelSpectrum {
+    /// 0 at each of its wavelengths.
+    #[must_use]
+    pub fn zero(&self) -> SampledSpectrum {
+        SampledSpectrum::zero(self.len)
+    }
+
     /// `F(λ_j, θ_d) · specular_reflectance(λ_j, uv)` at incidence cosine
     /// `cos_d` (the unpolarised conductor Fresnel equations,
     /// [`conductor_reflectance`]).

@@ -120,11 +120,11 @@ impl GlintBsdf<'_> {
 
     /// `f F(λ, θ_d)`, 0 for an f that is not a positive number.
     fn with_fresnel(&self, f: f64, wi: DVec3, wo: DVec3, uv: DVec2) -> SampledSpectrum {
-        let fresnel = self.fresnel.eval(cos_d(wi, wo), uv);
+        // Glinty lobes are 0 in most directions: no Fresnel term there.
         if !f.is_finite() || f <= 0.0 {
-            return fresnel * 0.0;
+            return self.fresnel.zero();
         }
-        fresnel * f
+        self.fresnel.eval(cos_d(wi, wo), uv) * f
     }
 
     /// ω_i from the kernel lobe (`Kernels::sample_bsdf`); the weight is F.
