@@ -14,8 +14,11 @@
 //! The query's constants are in `query.rs`, the directional test of the
 //! pruning in `slope_box.rs`, the hierarchy in `hierarchy.rs`, one kernel's
 //! f64 term in `gabor.rs` and the order of a batch in `batch.rs`. The
-//! renderer's Gaussian-only lobe for indirect light is `kernel_lobe.rs`, and
-//! its estimate from a few drawn kernels `kernel_subset.rs`.
+//! renderer's Gaussian-only lobe for indirect light is `kernel_lobe/` (the
+//! lobe in `mod.rs`, its terms and box test in `window.rs`, the position
+//! weights in `position.rs`, curvature kernels' parts in `curvature.rs`, the
+//! per-thread buffers in `scratch.rs`), and its estimate from a few drawn
+//! kernels `kernel_subset.rs`.
 
 pub mod accuracy;
 mod batch;

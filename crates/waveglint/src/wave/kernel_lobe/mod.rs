@@ -44,9 +44,18 @@
 //! each have been 0 (the box test rounds as the terms' f64 |d|² do). Linear
 //! kernels' exponentials are f32 ones (`simd::lanes::exp2`): the density is the
 //! oracle's to a few 10⁻⁷ relative, curvature kernels' to rounding.
+//!
+//! Here: the lobe, its slope table, sampling and the density's sum. A
+//! query's terms and the box test are in `window.rs`, the position weights
+//! in `position.rs`, curvature kernels' covariances and Hessians in
+//! `curvature.rs`, the per-thread buffers in `scratch.rs`.
 
-use std::cell::RefCell;
-use std::f64::consts::{PI, SQRT_2, TAU};
+mod curvature;
+mod position;
+mod scratch;
+mod window;
+
+use std::f64::consts::{PI, SQRT_2};
 
 use rayon::prelude::*;
 
@@ -55,13 +64,15 @@ use super::kernel::GaborKernel;
 use super::kernel_subset::{lattice_point, Drawn, KernelSubset, MAX_DRAWN};
 use super::query::{WaveSettings, CUT_SIGMAS};
 use crate::error::{Error, Result};
-use crate::heightfield::curvature::spectral_radius;
 use crate::heightfield::slopes::RowStencil;
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::memory::prefetch_line;
 use crate::optics::Direction;
-use crate::simd::lanes::{self, round_f64};
 use crate::simd::{self, Kernel, Level, Simd};
+use curvature::{covariance, Curvature};
+use position::{pick, runs};
+use scratch::{Scratch, Visit, SCRATCH};
+use window::Window;
 
 /// The most kernels [`KernelLobe`] takes along one side of Q (`6σ_p/l + 1`):
 /// a larger σ_c is refused rather than allocated for on every call.
@@ -497,255 +508,6 @@ impl Frame {
     }
 }
 
-/// A [`Frame`] with ψ̄: what the density's terms need.
-struct Window {
-    frame: Frame,
-    psi: [f64; 2],
-    /// (3 s_d)²: the directional cut.
-    cut2: f64,
-    /// 1/(2 s_d²).
-    inv_2s2: f64,
-    /// −log₂e/(2 s_d²): the f32 terms' exponent in base 2 per unit |d|².
-    neg_log2e_inv_2s2: f64,
-}
-
-impl Window {
-    /// `|d|²` for `d = ψ̄ + ξ3 H'_k`.
-    #[inline(always)]
-    fn d2(&self, slope: [f32; 2]) -> f64 {
-        let dx = offset(self.psi[0], self.frame.xi3, f64::from(slope[0]));
-        let dy = offset(self.psi[1], self.frame.xi3, f64::from(slope[1]));
-        dx * dx + dy * dy
-    }
-
-    /// `exp(−|d|²/2s_d²)`, 0 beyond `|d| = 3 s_d` (branch-free: the
-    /// exponential is computed and then dropped).
-    #[inline(always)]
-    fn term<const FMA: bool>(&self, d2: f64) -> f64 {
-        let t = exp_neg::<FMA>(-d2 * self.inv_2s2);
-        if d2 <= self.cut2 {
-            t
-        } else {
-            0.0
-        }
-    }
-
-    /// `acc[j] += py px[j] term(d2(H'_j))` for one row of a block, lane
-    /// by lane so that the compiler keeps the row in one f32 vector; the
-    /// rows of a block are independent, so their exponentials overlap.
-    /// |d|² and the cut are computed in f64 as in [`Window::term`] (so a
-    /// term is 0 exactly where the oracle's is, and where the box test
-    /// skips), the exponential in f32 ([`lanes::exp2`], 2.1·10⁻⁷ relative)
-    /// and the products and sums in f32: the density is the oracle's to a
-    /// few 10⁻⁷ relative, for a third of the f64 term's cost.
-    #[inline(always)]
-    fn accumulate(
-        &self,
-        acc: &mut [f32; BLOCK],
-        py: f32,
-        px: &[f32; BLOCK],
-        hx: &[f32; BLOCK],
-        hy: &[f32; BLOCK],
-    ) {
-        for j in 0..BLOCK {
-            let d2 = self.d2([hx[j], hy[j]]);
-            let t = lanes::exp2((d2 * self.neg_log2e_inv_2s2) as f32);
-            let t = if d2 <= self.cut2 { t } else { 0.0 };
-            acc[j] += py * px[j] * t;
-        }
-    }
-
-    /// Whether every term of a block with slope box `b` is 0, its terms
-    /// vanishing beyond `|d|² = cut2`. ψ̄ + ξ3 H' is computed by [`offset`]
-    /// as in [`Window::d2`]; rounding is monotone, so each term's |d|² is at
-    /// least the box's least |d|² as computed here.
-    #[inline]
-    fn misses(&self, b: &[f64; 4], cut2: f64) -> bool {
-        let gap = |psi: f64, lo: f64, hi: f64| {
-            let (lo, hi) = (
-                offset(psi, self.frame.xi3, lo),
-                offset(psi, self.frame.xi3, hi),
-            );
-            if lo > 0.0 {
-                lo
-            } else if hi < 0.0 {
-                -hi
-            } else {
-                0.0
-            }
-        };
-        let gx = gap(self.psi[0], b[0], b[1]);
-        let gy = gap(self.psi[1], b[2], b[3]);
-        gx * gx + gy * gy > cut2
-    }
-
-    /// The `|d|²` beyond which every curvature term of a block vanishes,
-    /// for `rho2` ≥ its Hessians' squared spectral radii: `dᵀΣ⁻¹d ≥
-    /// |d|²/λ_max(Σ)` and `λ_max(Σ) ≤ s_d² + ½σ_k²ξ3²ρ²`; widened by 10⁻⁶
-    /// over the rounding of the terms' quadratic forms.
-    #[inline]
-    fn curved_cut2(&self, rho2: f64) -> f64 {
-        let f = &self.frame;
-        CUT_SIGMAS * CUT_SIGMAS * (f.sd * f.sd + f.curvature * rho2) * (1.0 + 1e-6)
-    }
-
-    /// A curvature kernel's term relative to a linear one's normalisation,
-    /// `(s_d²/√det Σ) exp(−½ dᵀΣ⁻¹d)` with `d = ψ̄ + ξ3 H'`, 0 where
-    /// `dᵀΣ⁻¹d > 9`; for H'' = 0 the linear term (to rounding).
-    #[inline(always)]
-    fn curved_term<const FMA: bool>(&self, slope: [f32; 2], h: [f32; 3]) -> f64 {
-        let dx = offset(self.psi[0], self.frame.xi3, f64::from(slope[0]));
-        let dy = offset(self.psi[1], self.frame.xi3, f64::from(slope[1]));
-        let s2 = self.frame.sd * self.frame.sd;
-        let [m11, m22, m12] = covariance(s2, self.frame.curvature, h);
-        let inv_det = 1.0 / (m11 * m22 - m12 * m12);
-        let q = (m22 * dx * dx - 2.0 * m12 * dx * dy + m11 * dy * dy) * inv_det;
-        let t = exp_neg::<FMA>(-0.5 * q) * s2 * inv_det.sqrt();
-        if q <= CUT_SIGMAS * CUT_SIGMAS {
-            t
-        } else {
-            0.0
-        }
-    }
-
-    /// [`Window::accumulate`] for curvature kernels: `slopes` = (H'x, H'y)
-    /// and `hessians` = (H''xx, H''yy, H''xy) of one row of a block.
-    #[inline(always)]
-    fn accumulate_curved<const FMA: bool>(
-        &self,
-        acc: &mut [f64; BLOCK],
-        py: f64,
-        px: &[f64; BLOCK],
-        slopes: [&[f32; BLOCK]; 2],
-        hessians: [&[f32; BLOCK]; 3],
-    ) {
-        for j in 0..BLOCK {
-            let h = [hessians[0][j], hessians[1][j], hessians[2][j]];
-            acc[j] += py * px[j] * self.curved_term::<FMA>([slopes[0][j], slopes[1][j]], h);
-        }
-    }
-
-    /// `1/(2π s_d² (1 − e^{−9/2}))`, the normalisation of T.
-    fn norm(&self, disc_mass: f64) -> f64 {
-        1.0 / (TAU * self.frame.sd * self.frame.sd * disc_mass)
-    }
-}
-
-/// `Σ_k = s_d² I + c H''²` as `[Σxx, Σyy, Σxy]`, for `c = ½σ_k²ξ3²` and
-/// `h` = `[H''xx, H''yy, H''xy]`.
-#[inline(always)]
-fn covariance(s2: f64, c: f64, h: [f32; 3]) -> [f64; 3] {
-    let [xx, yy, xy] = h.map(f64::from);
-    [
-        s2 + c * (xx * xx + xy * xy),
-        s2 + c * (yy * yy + xy * xy),
-        c * xy * (xx + yy),
-    ]
-}
-
-/// The Hessians of curvature kernels, by the blocks of [`KernelLobe::blocks`].
-struct Curvature {
-    blocks: Vec<HessianBlock>,
-    /// Per block, a bound on the square of its Hessians' spectral radii.
-    rho2: Vec<f64>,
-}
-
-impl Curvature {
-    fn new(hf: &Heightfield, blocks_across: usize) -> Self {
-        let (w, h) = (hf.width(), hf.height());
-        let mut blocks = vec![HessianBlock::default(); blocks_across * h.div_ceil(BLOCK)];
-        let rho2 = blocks
-            .par_iter_mut()
-            .enumerate()
-            .map(|(b, block)| {
-                let (r0, c0) = ((b / blocks_across) * BLOCK, (b % blocks_across) * BLOCK);
-                let mut rho: f64 = 0.0;
-                for r in r0..(r0 + BLOCK).min(h) {
-                    for c in c0..(c0 + BLOCK).min(w) {
-                        let m = hf.hessian(r as isize, c as isize).map(|v| v as f32);
-                        let (i, j) = (r - r0, c - c0);
-                        (block.xx[i][j], block.yy[i][j], block.xy[i][j]) = (m[0], m[1], m[2]);
-                        rho = rho.max(f64::from(spectral_radius(m)));
-                    }
-                }
-                // Above the f32 rounding of the radius and of the terms' Σ.
-                rho * rho * (1.0 + 1e-5)
-            })
-            .collect();
-        Self { blocks, rho2 }
-    }
-}
-
-/// The Hessians of an 8×8 block of the tile (0 past the tile's edges).
-#[derive(Clone, Copy, Default)]
-#[repr(C, align(64))]
-struct HessianBlock {
-    xx: [[f32; BLOCK]; BLOCK],
-    yy: [[f32; BLOCK]; BLOCK],
-    xy: [[f32; BLOCK]; BLOCK],
-}
-
-impl HessianBlock {
-    fn at(&self, i: usize, j: usize) -> [f32; 3] {
-        [self.xx[i][j], self.yy[i][j], self.xy[i][j]]
-    }
-}
-
-/// `ψ + ξ3 h`: one coordinate of `d = ψ̄ + ξ3 H'_k`, monotone in h for ξ3 > 0.
-#[inline(always)]
-fn offset(psi: f64, xi3: f64, h: f64) -> f64 {
-    psi + xi3 * h
-}
-
-/// e^x for x ∈ [−5, 0] (the terms' exponents lie in [−9/2, 0]), branch-free
-/// so that it vectorises: `x = n ln 2 + r` with n an integer and
-/// |r| ≤ ½ ln 2 (Cody–Waite, ln 2 in two parts), the Taylor series of e^r to
-/// degree 13 (truncation below 1e-17) by Estrin's scheme, whose products
-/// overlap, and 2^n set in the exponent bits: within 5e-16 relative of
-/// `f64::exp` (tested). With `FMA` each a·b + c is
-/// one fused operation (callers compiled for AVX2 or AVX-512; elsewhere
-/// `mul_add` is a slow library call): results differ by an ulp or so.
-#[inline(always)]
-fn exp_neg<const FMA: bool>(x: f64) -> f64 {
-    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
-    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
-    let x = x.clamp(-5.0, 0.0);
-    let n = round_f64(x * std::f64::consts::LOG2_E);
-    let r = madd(n, -LN2_LO, madd(n, -LN2_HI, x));
-    let c = &INV_FACTORIAL;
-    let pair = |k: usize| madd(c[k + 1], r, c[k]);
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let low = madd(madd(pair(6), r2, pair(4)), r4, madd(pair(2), r2, pair(0)));
-    let high = madd(pair(12), r4, madd(pair(10), r2, pair(8)));
-    let p = madd(high, r4 * r4, low);
-    let two_n = f64::from_bits((n + TWO_52_PLUS_BIAS).to_bits() << 52);
-    p * two_n
-}
-
-/// 1/k! for k = 0..=13.
-const INV_FACTORIAL: [f64; 14] = [
-    1.0,
-    1.0,
-    1.0 / 2.0,
-    1.0 / 6.0,
-    1.0 / 24.0,
-    1.0 / 120.0,
-    1.0 / 720.0,
-    1.0 / 5040.0,
-    1.0 / 40_320.0,
-    1.0 / 362_880.0,
-    1.0 / 3_628_800.0,
-    1.0 / 39_916_800.0,
-    1.0 / 479_001_600.0,
-    1.0 / 6_227_020_800.0,
-];
-
-/// 2⁵² + 1023: adding it to an integer n ∈ [−1022, 0] leaves n + 1023 in the
-/// low mantissa bits, which a shift by 52 moves into the exponent: 2^n.
-const TWO_52_PLUS_BIAS: f64 = 4_503_599_627_371_519.0;
-
 /// [`KernelLobe::sum`] through the SIMD dispatch: with FMA wherever the
 /// level has it (a block row is one AVX-512 vector, or two AVX2 ones).
 struct Sum<'a, 'b> {
@@ -763,36 +525,6 @@ impl Kernel for Sum<'_, '_> {
             _ => self.lobe.sum::<true>(self.w, self.s),
         }
     }
-}
-
-/// Per-thread buffers of the position weights, reused from call to call.
-#[derive(Default)]
-struct Scratch {
-    cols: Vec<f64>,
-    rows: Vec<f64>,
-    /// Their running sums, which [`pick`] searches.
-    col_cdf: Vec<f64>,
-    row_cdf: Vec<f64>,
-    /// The (x_c in the tile, σ_p, l) that `cols` and `rows` hold the
-    /// weights of, as bits: a path vertex asks for one x_c three times (its
-    /// sample, the sample's density, an emitter sample's density).
-    filled: Option<[u64; 4]>,
-    /// Q's columns in runs within blocks of the tile, for [`KernelLobe::sum`].
-    col_runs: Vec<ColumnRun>,
-    /// The blocks [`KernelLobe::sum`] evaluates.
-    todo: Vec<Visit>,
-}
-
-/// A block of Q that survives pruning.
-struct Visit {
-    /// Index into [`KernelLobe::blocks`].
-    block: usize,
-    /// Index into [`Scratch::col_runs`].
-    run: usize,
-    /// The first of its rows in [`Scratch::rows`], and how many.
-    rows: [usize; 2],
-    /// The block's line of the first of those rows.
-    line: usize,
 }
 
 /// The slopes of an 8×8 block of the tile, `x[i][j]` = H'x of its row i,
@@ -822,170 +554,10 @@ fn prefetch_lines(values: [&f32; 2]) {
     }
 }
 
-/// Consecutive columns of Q in one block column of the tile.
-struct ColumnRun {
-    /// The block column.
-    block: usize,
-    /// Px of the block's columns: those of the run, 0 for the others.
-    px: [f64; BLOCK],
-    /// The same in f32, for linear kernels' terms.
-    px32: [f32; BLOCK],
-}
-
-thread_local! {
-    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
-}
-
-impl Scratch {
-    /// Px and Py of the query (see [`axis_weights`]).
-    /// Px and Py depend on nothing else (`first` follows from them), so
-    /// they are kept for the next query of the same x_c.
-    fn fill(&mut self, lobe: &KernelLobe, q: &Frame) {
-        let l = lobe.hf.texel();
-        let key = [q.local[0], q.local[1], q.sigma_p, l].map(f64::to_bits);
-        if self.filled == Some(key) {
-            return;
-        }
-        axis_weights(&mut self.cols, q.local[0], q.first[0], q.sigma_p, l);
-        axis_weights(&mut self.rows, q.local[1], q.first[1], q.sigma_p, l);
-        running_sums(&mut self.col_cdf, &self.cols);
-        running_sums(&mut self.row_cdf, &self.rows);
-        self.filled = Some(key);
-    }
-
-    /// The column runs of Q, after [`Scratch::fill`].
-    fn fill_runs(&mut self, lobe: &KernelLobe, q: &Frame) {
-        self.col_runs.clear();
-        for (j, col, len) in runs(q.first[0], self.cols.len(), lobe.hf.width(), BLOCK) {
-            let (block, lane) = (col / BLOCK, col % BLOCK);
-            let mut px = [0.0; BLOCK];
-            px[lane..lane + len].copy_from_slice(&self.cols[j..j + len]);
-            let px32 = px.map(|p| p as f32);
-            self.col_runs.push(ColumnRun { block, px, px32 });
-        }
-    }
-}
-
-/// Px(c) for c = `first`, `first` + 1, … into `out`: the normal density of
-/// standard deviation σ_p about x integrated over `[c l, (c + 1) l] ∩
-/// [x − 3σ_p, x + 3σ_p]`, a difference of [`erf_within_cut`] at the two
-/// ends, normalised to sum to 1.
-fn axis_weights(out: &mut Vec<f64>, x: f64, first: isize, sigma_p: f64, l: f64) {
-    let half = CUT_SIGMAS * sigma_p;
-    let (lo, hi) = (x - half, x + half);
-    let scale = 1.0 / (SQRT_2 * sigma_p);
-    // Texels c = first … first + n − 1 start below hi; n + 1 boundaries.
-    let mut n = 0;
-    while ((first + n as isize) as f64) * l < hi {
-        n += 1;
-    }
-    out.clear();
-    out.extend((0..=n).map(|j| (((first + j as isize) as f64 * l).clamp(lo, hi) - x) * scale));
-    simd::dispatch(Simd::Avx512, ErfInPlace(out));
-    for j in 0..n {
-        out[j] = out[j + 1] - out[j];
-    }
-    out.truncate(n);
-    let norm = 1.0 / out.iter().sum::<f64>();
-    for w in out.iter_mut() {
-        *w *= norm;
-    }
-}
-
-/// [`erf_within_cut`] of each value in place, through the SIMD dispatch:
-/// the polynomial in vectors, with FMA where the level has it.
-struct ErfInPlace<'a>(&'a mut [f64]);
-
-impl Kernel for ErfInPlace<'_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self, _: Level) {
-        for t in self.0 {
-            *t = erf_within_cut(*t);
-        }
-    }
-}
-
-/// erf(x) for |x| ≤ 3/√2, the cut at 3σ (within 1e-15 there, tested against
-/// libm): x·P(x²) with P of degree 18 interpolating erf(√y)/√y at the
-/// Chebyshev nodes of y ∈ [0, 9/2]. A polynomial, so the boundaries of a
-/// query's texels are evaluated in vectors.
-#[inline(always)]
-fn erf_within_cut(x: f64) -> f64 {
-    let y = x * x;
-    let mut p = ERF_COEFFICIENTS[18];
-    for c in ERF_COEFFICIENTS[..18].iter().rev() {
-        p = p * y + c;
-    }
-    x * p
-}
-
-/// The coefficients of [`erf_within_cut`]'s P, ascending.
-#[allow(clippy::excessive_precision)]
-const ERF_COEFFICIENTS: [f64; 19] = [
-    std::f64::consts::FRAC_2_SQRT_PI,
-    -0.3761263890318374,
-    0.1128379167095486,
-    -0.026866170645103018,
-    0.005223977625283747,
-    -0.0008548327018019763,
-    0.00012055332857944764,
-    -1.4925648373064199e-05,
-    1.6462091136526183e-06,
-    -1.636564111853983e-07,
-    1.4805832854738872e-08,
-    -1.2283551581225095e-09,
-    9.394790524765668e-11,
-    -6.624676407738055e-12,
-    4.25545939693629e-13,
-    -2.401855206703438e-14,
-    1.1040958323888752e-15,
-    -3.586154238619412e-17,
-    5.99965634540391e-19,
-];
-
-/// The index j at which the running sum of the weights first exceeds u ∈
-/// [0, 1), from their running sums `cdf` (the last index if rounding leaves
-/// the total below u): a binary search.
-fn pick(cdf: &[f64], u: f64) -> usize {
-    cdf.partition_point(|&c| c <= u).min(cdf.len() - 1)
-}
-
-/// The running sums of `w` into `out`, added in order.
-fn running_sums(out: &mut Vec<f64>, w: &[f64]) {
-    out.clear();
-    let mut acc = 0.0;
-    out.extend(w.iter().map(|p| {
-        acc += p;
-        acc
-    }));
-}
-
-/// Runs of consecutive texels of one axis of Q that stay in one block of the
-/// tile: (index into the weights, texel of the tile where the run starts,
-/// length), for the `n` texels from unwrapped index `first` on an axis of
-/// `period` texels.
-fn runs(
-    first: isize,
-    n: usize,
-    period: usize,
-    block: usize,
-) -> impl Iterator<Item = (usize, usize, usize)> {
-    let mut j = 0;
-    std::iter::from_fn(move || {
-        (j < n).then(|| {
-            let t = (first + j as isize).rem_euclid(period as isize) as usize;
-            let len = (block - t % block).min(period - t).min(n - j);
-            let run = (j, t, len);
-            j += len;
-            run
-        })
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::TAU;
 
     /// The table holds [`kernel_slope`] of every texel, bit for bit, on a
     /// grid whose sides are not multiples of the block (its edges wrap).
@@ -1094,83 +666,5 @@ mod tests {
                 "lobe {k} at {c:?}"
             );
         }
-    }
-
-    #[test]
-    fn runs_cover_the_axis_within_blocks() {
-        for (first, n, period) in [(-5, 44, 1024), (1020, 44, 1024), (-30, 44, 13), (3, 2, 8)] {
-            let mut next = 0;
-            for (j, t, len) in runs(first, n, period, BLOCK) {
-                assert_eq!(j, next);
-                assert!(len > 0);
-                assert_eq!(t, (first + j as isize).rem_euclid(period as isize) as usize);
-                assert_eq!(t / BLOCK, (t + len - 1) / BLOCK, "run crosses a block");
-                assert!(t + len <= period, "run crosses the tile's edge");
-                next += len;
-            }
-            assert_eq!(next, n);
-        }
-    }
-
-    /// The weights are the normal CDF's differences over the texels: for a
-    /// texel wholly inside Q, `(Φ(b) − Φ(a)) / (Φ(3) − Φ(−3))` from erfc.
-    #[test]
-    fn axis_weights_are_normal_cdf_differences() {
-        let (x, sp, l) = (3.3f64, 7.0, 1.0);
-        let first = ((x - 3.0 * sp) / l).floor() as isize;
-        let mut w = Vec::new();
-        axis_weights(&mut w, x, first, sp, l);
-        assert_eq!(w.len(), 43);
-        let phi = |t: f64| 0.5 * libm::erfc(-t / SQRT_2);
-        let total = phi(3.0) - phi(-3.0);
-        for (j, p) in w.iter().enumerate().skip(1).take(41) {
-            let a = ((first + j as isize) as f64 * l - x) / sp;
-            let want = (phi(a + l / sp) - phi(a)) / total;
-            assert!((p - want).abs() < 1e-14, "texel {j}: {p} vs {want}");
-        }
-        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
-        assert!(w.iter().all(|&p| p > 0.0));
-    }
-
-    #[test]
-    fn erf_within_cut_matches_libm() {
-        let top = 3.0 / SQRT_2 * (1.0 + 1e-9);
-        let mut worst = 0.0f64;
-        for k in -200_000..=200_000 {
-            let x = top * k as f64 / 200_000.0;
-            worst = worst.max((erf_within_cut(x) - libm::erf(x)).abs());
-        }
-        assert!(worst < 1.5e-15, "worst absolute error {worst:e}");
-    }
-
-    #[test]
-    fn exp_neg_matches_std() {
-        let mut worst = [0.0f64; 2];
-        for k in 0..=500_000 {
-            let x = -5.0 * k as f64 / 500_000.0;
-            let e = x.exp();
-            worst[0] = worst[0].max((exp_neg::<false>(x) - e).abs() / e);
-            worst[1] = worst[1].max((exp_neg::<true>(x) - e).abs() / e);
-        }
-        assert!(
-            worst[0] < 5e-16 && worst[1] < 5e-16,
-            "worst relative errors {worst:?}"
-        );
-        assert_eq!(exp_neg::<false>(0.0), 1.0);
-        assert_eq!(exp_neg::<true>(0.0), 1.0);
-    }
-
-    #[test]
-    fn pick_inverts_the_cdf() {
-        let mut w = Vec::new();
-        running_sums(&mut w, &[0.25, 0.5, 0.25]);
-        assert_eq!(pick(&w, 0.0), 0);
-        assert_eq!(pick(&w, 0.2499), 0);
-        assert_eq!(pick(&w, 0.25), 1);
-        assert_eq!(pick(&w, 0.7499), 1);
-        assert_eq!(pick(&w, 0.9999), 2);
-        // A total rounded below u: the last index.
-        running_sums(&mut w, &[0.5, 0.4999]);
-        assert_eq!(pick(&w, 0.99995), 1);
     }
 }
