@@ -88,10 +88,11 @@ impl Direct {
                 if !sh.admits(ds.wi, wi) || pdf.is_nan() || pdf <= 0.0 || ds.radiance.is_black() {
                     continue;
                 }
-                if !ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
+                // The BSDF before the shadow ray, as in `path.rs`.
+                let (f, bsdf_pdf) = sh.eval_pdf(wi, Lobe::Kernels)?;
+                if f.is_black() || !ps.unoccluded(p, sh.ng, ds.wi, ds.distance) {
                     continue;
                 }
-                let (f, bsdf_pdf) = sh.eval_pdf(wi, Lobe::Kernels)?;
                 let w = power_heuristic(pdf * frac_e, bsdf_pdf * frac_b) / ne;
                 other += f * ds.radiance * (wi.z.abs() * w / pdf);
             }
