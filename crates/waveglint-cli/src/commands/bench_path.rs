@@ -231,7 +231,10 @@ fn compare(dir: &Path, runs: u32) -> Result<(), Box<dyn std::error::Error>> {
         };
         let rays = match c {
             Contender::Ours(_) => format!("{rays_per_sample:.2} rays a sample, counted"),
-            Contender::Mitsuba(_) => "the same algorithm: waveglint's rays a sample".to_string(),
+            Contender::Mitsuba(_) => {
+                "the same algorithm: waveglint's rays a sample (it skips shadow rays where the BSDF is 0)"
+                    .to_string()
+            }
         };
         println!(
             "  {label:<38} {secs:7.2} s   {:6.2} M samples/s   {:6.2} M rays/s{speed}   ({rays})",

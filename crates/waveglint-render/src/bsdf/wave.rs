@@ -209,6 +209,10 @@ impl WaveBsdf<'_> {
             return (SampledSpectrum::zero(n), 0.0);
         }
         let (f, pdf) = self.kernels.f_pdf(self.center(uv), wi, wo);
+        // The lobe is 0 in most directions: no Fresnel term there.
+        if f == 0.0 {
+            return (SampledSpectrum::zero(n), pdf);
+        }
         (
             SampledSpectrum::splat(n, f) * self.fresnel.eval(cos_d(wi, wo), uv),
             pdf,

@@ -411,11 +411,11 @@ mod tests {
         let up = Upsampler::new(&Wavelengths::default());
         for map in [coloured, grey] {
             let env = Envmap {
-                map: Arc::new(map.clone()),
+                map: Arc::new(map),
                 scale: 0.5,
                 to_world: DMat4::IDENTITY,
             };
-            let e = env.prepare(&up);
+            let (e, map) = (env.prepare(&up), &*env.map);
             let texel = |x: usize, y: usize| {
                 let p = map.rgb[y * w + x % w];
                 up.illuminant(DVec3::new(p[0].into(), p[1].into(), p[2].into())) * 0.5
