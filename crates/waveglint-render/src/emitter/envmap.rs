@@ -432,7 +432,11 @@ mod tests {
                 .flat_map(|y| (0..w).map(move |x| (x, y)))
                 .map(|(x, y)| cell(x, y))
                 .sum();
-            for (u, v) in [(0.3, 0.4), (0.97, 0.2), (0.01, 0.8), (0.52, 0.55)] {
+            let near_poles = [(0.61, 0.002), (0.13, 0.998)];
+            for (u, v) in [(0.3, 0.4), (0.97, 0.2), (0.01, 0.8), (0.52, 0.55)]
+                .into_iter()
+                .chain(near_poles)
+            {
                 let (phi, theta) = (2.0 * PI * u, PI * v);
                 let d = DVec3::new(
                     phi.sin() * theta.sin(),
