@@ -138,16 +138,27 @@ impl FootprintConstants {
             e.normal[1] - b * (j[1][0] * d[0] + j[1][1] * d[1]),
         ];
         let (ex, ey) = (s[0] - mean[0], s[1] - mean[1]);
-        let (t, r2) = (self.tau2, self.rough2);
-        let a = r2 + t * (j[0][0] * j[0][0] + j[0][1] * j[0][1]);
-        let bb = t * (j[0][0] * j[1][0] + j[0][1] * j[1][1]);
-        let c = r2 + t * (j[1][0] * j[1][0] + j[1][1] * j[1][1]);
-        let det_j = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        let det = r2 * r2 + r2 * t * e.jacobian_norm2() + t * t * det_j * det_j;
+        let ([a, bb, c], det) = self.covariance(e);
         let inv_det = 1.0 / det;
         let maha = (c * ex * ex - 2.0 * bb * ex * ey + a * ey * ey) * inv_det;
         let pos = (d[0] * d[0] + d[1] * d[1]) * self.inv_two_var;
         (-pos - 0.5 * maha).exp() * inv_det.sqrt() * (0.5 / PI)
+    }
+
+    /// Σ_k = σ_r² I + τ² J_k J_kᵀ of element `e` as `[Σxx, Σxy, Σyy]`, and
+    /// det Σ_k expanded so that it does not cancel:
+    /// `σ_r⁴ + σ_r² τ² ‖J_k‖²_F + τ⁴ (det J_k)²`.
+    #[inline]
+    #[must_use]
+    pub fn covariance(&self, e: &Element) -> ([f64; 3], f64) {
+        let j = &e.jacobian;
+        let (t, r2) = (self.tau2, self.rough2);
+        let a = r2 + t * (j[0][0] * j[0][0] + j[0][1] * j[0][1]);
+        let b = t * (j[0][0] * j[1][0] + j[0][1] * j[1][1]);
+        let c = r2 + t * (j[1][0] * j[1][0] + j[1][1] * j[1][1]);
+        let det_j = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        let det = r2 * r2 + r2 * t * e.jacobian_norm2() + t * t * det_j * det_j;
+        ([a, b, c], det)
     }
 
     /// A_k alone, the element's share of the footprint.

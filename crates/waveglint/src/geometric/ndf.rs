@@ -299,8 +299,8 @@ pub(super) fn element_cut_reach(e: &Element, k: &FootprintConstants) -> [f64; 2]
     ]
 }
 
-/// What [`element_cut_reach`] reads of an element: Σ_k = [[a, b], [b, c]],
-/// det Σ_k as the test computes it (without cancellation) and the margin m.
+/// What [`element_cut_reach`] reads of an element: Σ_k = [[a, b], [b, c]]
+/// and det Σ_k ([`FootprintConstants::covariance`]), and the margin m.
 struct ReachForm {
     a: f64,
     b: f64,
@@ -311,17 +311,12 @@ struct ReachForm {
 
 impl ReachForm {
     fn new(e: &Element, k: &FootprintConstants) -> Self {
-        let j = &e.jacobian;
-        let (t, r2) = (k.tau2, k.rough2);
-        let jx = j[0][0] * j[0][0] + j[0][1] * j[0][1];
-        let jy = j[1][0] * j[1][0] + j[1][1] * j[1][1];
-        let (a, c) = (r2 + t * jx, r2 + t * jy);
-        let det_j = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        let ([a, b, c], det) = k.covariance(e);
         Self {
             a,
-            b: t * (j[0][0] * j[1][0] + j[0][1] * j[1][1]),
+            b,
             c,
-            det: r2 * (r2 + t * (jx + jy)) + t * t * det_j * det_j,
+            det,
             m: 2.0 * f64::from(CUT_MARGIN) * (a + c),
         }
     }
