@@ -10,6 +10,11 @@ mod progress;
 
 use std::process::ExitCode;
 
+/// Huge pages behind the large tables renders read at random (BENCHMARKS.md,
+/// "Huge pages for every large allocation").
+#[global_allocator]
+static ALLOC: waveglint::memory::HugePageAlloc = waveglint::memory::HugePageAlloc;
+
 use clap::{Parser, Subcommand};
 
 use commands::{

@@ -13,6 +13,12 @@ mod spectrum;
 
 use pyo3::prelude::*;
 
+/// Huge pages behind the large tables renders read at random, as in the
+/// `waveglint` program (BENCHMARKS.md, "Huge pages for every large
+/// allocation").
+#[global_allocator]
+static ALLOC: waveglint::memory::HugePageAlloc = waveglint::memory::HugePageAlloc;
+
 #[pymodule]
 fn _waveglint(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<heightfield::PyHeightfield>()?;
