@@ -11,7 +11,7 @@ mod progress;
 use std::process::ExitCode;
 
 /// Huge pages behind the large tables renders read at random (BENCHMARKS.md,
-/// "Huge pages for every large allocation").
+/// "Table 1 on the AVX2 host, and huge pages …").
 #[global_allocator]
 static ALLOC: waveglint::memory::HugePageAlloc = waveglint::memory::HugePageAlloc;
 

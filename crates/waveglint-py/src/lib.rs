@@ -14,8 +14,8 @@ mod spectrum;
 use pyo3::prelude::*;
 
 /// Huge pages behind the large tables renders read at random, as in the
-/// `waveglint` program (BENCHMARKS.md, "Huge pages for every large
-/// allocation").
+/// `waveglint` program (BENCHMARKS.md, "Table 1 on the AVX2 host, and huge
+/// pages …").
 #[global_allocator]
 static ALLOC: waveglint::memory::HugePageAlloc = waveglint::memory::HugePageAlloc;
 

@@ -39,17 +39,17 @@ pub(crate) fn zeroed_in_huge_pages(n: usize) -> Vec<f32> {
 
 /// The system allocator, with huge pages asked for behind every allocation
 /// of at least [`HugePageAlloc::MIN_BYTES`] (heightfields, hierarchies, the
-/// kernel lobe's tables, environment maps). Allocations that large come
-/// from fresh `mmap`s, so the advice precedes their first touch. Install it
-/// in a program with
+/// kernel lobe's tables, environment maps). glibc serves allocations that
+/// large from a fresh `mmap` (until its threshold has grown past them), so
+/// the advice precedes their first touch. Install it in a program with
 ///
 /// ```ignore
 /// #[global_allocator]
 /// static ALLOC: waveglint::memory::HugePageAlloc = waveglint::memory::HugePageAlloc;
 /// ```
 ///
-/// as the `waveglint` program does (BENCHMARKS.md, "Huge pages for every
-/// large allocation").
+/// as the `waveglint` program does (BENCHMARKS.md, "Table 1 on the AVX2
+/// host, and huge pages …").
 pub struct HugePageAlloc;
 
 impl HugePageAlloc {
