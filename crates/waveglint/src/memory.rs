@@ -158,22 +158,20 @@ mod tests {
     #[cfg(target_os = "linux")]
     fn vm_flags_at(addr: usize) -> String {
         let smaps = std::fs::read_to_string("/proc/self/smaps").unwrap();
+        // A mapping's header line: `start-end perms offset dev inode path`.
+        let range = |line: &str| {
+            let (s, e) = line.split_once(' ')?.0.split_once('-')?;
+            Some((
+                usize::from_str_radix(s, 16).ok()?,
+                usize::from_str_radix(e, 16).ok()?,
+            ))
+        };
         let mut inside = false;
         for line in smaps.lines() {
-            if let Some((range, _)) = line.split_once(' ') {
-                if let Some((s, e)) = range.split_once('-') {
-                    if let (Ok(s), Ok(e)) =
-                        (usize::from_str_radix(s, 16), usize::from_str_radix(e, 16))
-                    {
-                        inside = (s..e).contains(&addr);
-                        continue;
-                    }
-                }
-            }
-            if inside {
-                if let Some(flags) = line.strip_prefix("VmFlags:") {
-                    return flags.to_string();
-                }
+            if let Some((s, e)) = range(line) {
+                inside = (s..e).contains(&addr);
+            } else if let Some(flags) = line.strip_prefix("VmFlags:").filter(|_| inside) {
+                return flags.to_string();
             }
         }
         panic!("no mapping holds {addr:#x}");
