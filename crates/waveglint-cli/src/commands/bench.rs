@@ -107,7 +107,6 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     // Without tables (as `eval` and `lobe`), then with the phase tables a
     // renderer builds for a fixed wavelength.
     let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
-    let mut untabled = 0.0;
     for (label, brdf) in [("", &brdf), (", phase tables", &tabled)] {
         let [qps, qps_batch, qps_brute] = point_queries(brdf, a.queries, a.runs)?;
         println!(
@@ -118,9 +117,6 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             "  the same as one batch (eval_batch)    wave {qps_batch:10.0}/s   batch/one by one {:6.2}×",
             qps_batch / qps
         );
-        if untabled == 0.0 {
-            untabled = qps;
-        }
     }
     // Curvature kernels: never tabled (their phase depends on ψ̄ and H'').
     let curved = WaveSettings {
@@ -128,11 +124,15 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         ..WaveSettings::default()
     };
     let curved = WaveBrdf::new(&iso, curved)?.with_wavelengths(&[0.5]);
-    let [qps_c, _, _] = point_queries(&curved, a.queries, a.runs)?;
+    // Timed in turn with both linear forms: the ratios are medians of
+    // rounds, which a noisy machine's drift does not skew.
+    let rounds = interleaved_times([&brdf, &tabled, &curved], a.queries, a.runs)?;
+    let cost = |of: usize, to: usize| median_of(rounds.iter().map(|t| t[of] / t[to]).collect());
+    let qps_c = a.queries as f64 / median_of(rounds.iter().map(|t| t[2]).collect());
     println!(
-        "point queries, curvature kernels       wave {qps_c:10.0}/s   cost against linear, untabled {:.2}×, tabled {:.2}×",
-        untabled / qps_c,
-        point_queries(&tabled, a.queries, a.runs)?[0] / qps_c
+        "point queries, curvature kernels       wave {qps_c:10.0}/s   cost against linear, untabled {:.2}×, tabled {:.2}× (interleaved)",
+        cost(2, 0),
+        cost(2, 1)
     );
     let pruned_c = median(a.runs, || {
         Lobe::compute(&curved, Optics::Wave, center, wi, 0.5, grid, &none).map(drop)
@@ -425,8 +425,22 @@ pub(crate) fn median_of(mut t: Vec<f64>) -> f64 {
 /// one [`WaveBrdf::eval_batch`]; and brute force one by one once, on a
 /// smaller batch.
 fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<[f64; 3]> {
-    use rayon::prelude::*;
-    let [ex, ey] = brdf.heightfield().extent();
+    let queries = scattered_queries(brdf.heightfield(), n);
+    let batch = || {
+        brdf.eval_batch(Optics::Wave, &queries)
+            .map(|f| drop(std::hint::black_box(f)))
+    };
+    let wave = median(runs, || one_by_one(brdf, Optics::Wave, &queries))?;
+    let wave_batch = median(runs, batch)?;
+    let m = (n / 50).max(1);
+    let brute = median(1, || one_by_one(brdf, Optics::Brute, &queries[..m]))?;
+    Ok([n as f64 / wave, n as f64 / wave_batch, m as f64 / brute])
+}
+
+/// `n` queries at random x_c over `hf`, random ω_i with |ω_i.xy| < 0.7 and
+/// ω_o within 0.3 of the mirror direction, λ = 0.5 µm (the same every call).
+fn scattered_queries(hf: &Heightfield, n: usize) -> Vec<Query> {
+    let [ex, ey] = hf.extent();
     let mut rng = Pcg64::seed_from_u64(7);
     let mut queries = Vec::with_capacity(n);
     while queries.len() < n {
@@ -449,20 +463,36 @@ fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<[f64
             wavelength: 0.5,
         });
     }
-    let one_by_one = |optics: Optics, qs: &[Query]| -> waveglint::Result<()> {
-        let f = qs.par_iter().map(|q| brdf.eval(optics, q));
-        std::hint::black_box(f.collect::<waveglint::Result<Vec<f64>>>()?);
-        Ok(())
-    };
-    let batch = || {
-        brdf.eval_batch(Optics::Wave, &queries)
-            .map(|f| drop(std::hint::black_box(f)))
-    };
-    let wave = median(runs, || one_by_one(Optics::Wave, &queries))?;
-    let wave_batch = median(runs, batch)?;
-    let m = (n / 50).max(1);
-    let brute = median(1, || one_by_one(Optics::Brute, &queries[..m]))?;
-    Ok([n as f64 / wave, n as f64 / wave_batch, m as f64 / brute])
+    queries
+}
+
+/// Evaluates `queries` one by one, in parallel.
+fn one_by_one(brdf: &WaveBrdf, optics: Optics, queries: &[Query]) -> waveglint::Result<()> {
+    use rayon::prelude::*;
+    let f = queries.par_iter().map(|q| brdf.eval(optics, q));
+    std::hint::black_box(f.collect::<waveglint::Result<Vec<f64>>>()?);
+    Ok(())
+}
+
+/// Per round, the times of `brdfs` on the same scattered point queries,
+/// each timed in turn so that the machine's drift hits them alike.
+fn interleaved_times<const N: usize>(
+    brdfs: [&WaveBrdf; N],
+    n: usize,
+    runs: u32,
+) -> waveglint::Result<Vec<[f64; N]>> {
+    let queries = scattered_queries(brdfs[0].heightfield(), n);
+    let mut rounds = Vec::new();
+    for _ in 0..runs {
+        let mut t = [0.0; N];
+        for (t, brdf) in t.iter_mut().zip(brdfs) {
+            let start = Instant::now();
+            one_by_one(brdf, Optics::Wave, &queries)?;
+            *t = start.elapsed().as_secs_f64();
+        }
+        rounds.push(t);
+    }
+    Ok(rounds)
 }
 
 /// Accuracy at speed on a rough surface (rms slope 0.1): 1 and 2×2 linear

@@ -8,7 +8,8 @@
 //! `ξ2 w · exp(−κ Re Q) · conj(√D)/|D| · e^{i2π(p/λ − κ Im Q/2π)}`,
 //! `Q = eᵀ adj(N) e / D = (|e|² + iτ q)/D`, `q = H''yy ex² − 2H''xy ex ey + H''xx ey²`:
 //! one real exponential and one sine/cosine pair as a linear kernel's, plus
-//! two square roots, one division and a few multiply-adds.
+//! two square roots, two divisions and a few multiply-adds. The leaves take
+//! rows in pairs for these terms (`leaf.rs`, `leaf_pairs`).
 
 use super::leaf::TermInputs;
 use super::{Lanes, LeafConstants};
@@ -64,25 +65,22 @@ pub(super) fn add_terms<const W: usize>(
             let q = tau * k.q[i];
             let dr = 1.0 - tau * tau * k.det[i];
             let di = tau * k.tr[i];
-            // 1/√D = conj(√D)/|D| without cancellation: the larger part of
-            // √D is √((|D| + |Re D|)/2) =: √h, the other Im D/(2√h); one
-            // division, 1/(√h|D|), gives them over |D| and 1/|D|² too.
             let n2 = dr.mul_add(dr, di * di);
+            // −κ/|D|² by its own division, so that the exponential and the
+            // phase do not wait for the square roots.
+            let scale = -dir_factor / n2;
+            // 1/√D = conj(√D)/|D|, √D = √h + i Im D/(2√h), h = (|D| + Re D)/2:
+            // h ≥ |D|/2 where Re D ≥ 0, and h ≥ 1 where Re D < 0 (then
+            // τ² det H'' > 1, and (tr H'')² ≥ 4 det H'' gives |D| ≥ |Re D| + 2),
+            // so h never cancels and one branch serves every Hessian.
             let abs_d = n2.sqrt();
-            let h = 0.5 * (abs_d + dr.abs());
+            let h = 0.5 * (abs_d + dr);
             let root_h = h.sqrt();
             let inv = 1.0 / (root_h * abs_d);
-            let inv_n2 = inv * inv * h;
-            let (big, small) = (h * inv, 0.5 * di * inv);
-            let (root_re, root_im) = if dr >= 0.0 {
-                (big, small)
-            } else {
-                (small.abs(), big.copysign(di))
-            };
-            let re_q = e2.mul_add(dr, q * di) * inv_n2;
-            let im_q = q.mul_add(dr, -e2 * di) * inv_n2;
-            let amp = t.weight[i] * lanes::exp((-dir_factor).mul_add(re_q, t.e_pos[i]));
-            let turns = (-dir_factor * INV_TAU).mul_add(im_q, t.path[i] * inv_lambda);
+            let (root_re, root_im) = (h * inv, 0.5 * di * inv);
+            let arg = e2.mul_add(dr, q * di).mul_add(scale, t.e_pos[i]);
+            let amp = t.weight[i] * lanes::exp(arg);
+            let turns = (q.mul_add(dr, -e2 * di) * scale).mul_add(INV_TAU, t.path[i] * inv_lambda);
             let (s, co) = lanes::sin_cos_turns(turns);
             // (1/√D) · e^{iφ}, with 1/√D = root_re − i root_im.
             let pr = root_re.mul_add(co, root_im * s);
@@ -116,6 +114,7 @@ mod tests {
         c.tau.push(tau);
         let sx: [f32; BLOCK] = std::array::from_fn(|i| 0.02 * i as f32 - 0.07);
         let sy: [f32; BLOCK] = std::array::from_fn(|i| 0.05 - 0.015 * i as f32);
+        let mut negative_re_d = 0;
         for scale in [1e-4f32, 0.02, 0.1, 0.4] {
             let m: [[f32; BLOCK]; 3] = [
                 std::array::from_fn(|i| scale * (0.8 - 0.2 * i as f32)),
@@ -137,6 +136,9 @@ mod tests {
             for (d, e) in t.e_dir.iter_mut().zip(&e) {
                 *d = -(e[0] * e[0] + e[1] * e[1]) as f32;
             }
+            negative_re_d += (0..BLOCK)
+                .filter(|&i| 1.0 - tau * tau * (m[0][i] * m[1][i] - m[2][i] * m[2][i]) < 0.0)
+                .count();
             let k = CurvedInputs::new(&c, [&sx, &sy], &m);
             let mut lanes = vec![[[0f32; 2 * BLOCK]; 2]];
             add_terms(&c, &[0], &t, &k, &mut lanes);
@@ -150,5 +152,6 @@ mod tests {
                 );
             }
         }
+        assert!(negative_re_d > 0, "no lane had Re D < 0");
     }
 }

@@ -147,18 +147,18 @@ impl Span {
     }
 }
 
-/// Adds the terms of one leaf block's texels within `r` of `center` to the
-/// lane accumulators of each wavelength in `active`; returns how many texels
-/// it evaluated. Rows go eight texels at a time: the wavelength-independent
-/// parts (position weight, slope offset, path length, ξ2) once, then the
-/// exponential and the phasor per wavelength (or, for wavenumbers in
-/// progression, by [`steps`]' recurrences; for curvature kernels, `CURVED`,
-/// by `curved.rs`), all in fixed-width arrays that the compiler vectorises.
-/// Rows whose texels all miss the disc are skipped.
+/// Adds the linear kernels' terms of one leaf block's texels within `r` of
+/// `center` to the lane accumulators of each wavelength in `active`; returns
+/// how many texels it evaluated. Rows go eight texels at a time: the
+/// wavelength-independent parts (position weight, slope offset, path length,
+/// ξ2) once, then the exponential and the phasor per wavelength (or, for
+/// wavenumbers in progression, by [`steps`]' recurrences), all in
+/// fixed-width arrays that the compiler vectorises. Rows whose texels all
+/// miss the disc are skipped.
 ///
 /// [`steps`]: super::progression::steps
 #[inline(always)]
-pub(super) fn leaf<const CURVED: bool>(
+pub(super) fn leaf(
     hf: &Heightfield,
     [c0, c1, r0, r1]: [usize; 4],
     center: [f64; 2],
@@ -176,15 +176,10 @@ pub(super) fn leaf<const CURVED: bool>(
         if span.nearest2(dy) > span.r2 {
             continue;
         }
-        let x = RowInputs::read::<CURVED>(hf, row, [c0, c1]);
+        let x = RowInputs::read::<false>(hf, row, [c0, c1]);
         let dy = [dy; BLOCK];
         let inputs = [&x.h, &x.sx, &x.sy, &x.valid, &dy];
         let t = TermInputs::new(c, inputs, (span.dx0, span.lf), span.r2, &mut count);
-        if CURVED {
-            let k = CurvedInputs::new(c, [&x.sx, &x.sy], &x.m);
-            curved::add_terms(c, active, &t, &k, lanes);
-            continue;
-        }
         if let Some(p) = &c.progression {
             let st = StepStart::from_paths(p, c, &t);
             pairs.push(p, active_steps, st, lanes);
@@ -198,11 +193,12 @@ pub(super) fn leaf<const CURVED: bool>(
     lanes::lane_sum(&count) as u64
 }
 
-/// [`leaf`] with rows two at a time, in `2·BLOCK` lanes (AVX-512), for
-/// wavenumbers in progression (the recurrences' chains then fill a register
-/// each) and curvature kernels (whose terms compiled for AVX-512 in one
-/// row's eight lanes ran 1.4× slower than in AVX2's). Pairs whose rows both
-/// miss the disc are skipped.
+/// [`leaf`] with rows two at a time, in `2·BLOCK` lanes, for wavenumbers in
+/// progression under AVX-512 (the recurrences' chains then fill a register
+/// each) and, `CURVED`, for curvature kernels at every level (their terms,
+/// `curved.rs`, have long chains of square roots and divisions that a
+/// second row's independent work hides). Pairs whose rows both miss the
+/// disc are skipped.
 #[inline(always)]
 pub(super) fn leaf_pairs<const CURVED: bool>(
     hf: &Heightfield,

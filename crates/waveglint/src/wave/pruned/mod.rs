@@ -232,16 +232,18 @@ fn eval_impl<const W: usize>(q: Pruned, avx512: Option<Avx512>) -> u64 {
                 .as_ref()
                 .map_or(0, |p| p.active_steps(|j| excess <= t[j].grow));
             let which = (active.as_slice(), active_steps);
-            // Rows in pairs for the recurrences and for curvature kernels
-            // (1.6× on spectral curvature renders, BENCHMARKS.md); other
-            // wavelength sets keep one row a vector.
-            let curved = !consts.tau.is_empty();
-            let pairs = W == MAX_LANES && (curved || consts.progression.is_some());
-            count += match (pairs, curved) {
-                (true, false) => leaf_pairs::<false>(hf, range, local, r, consts, which, lanes),
-                (true, true) => leaf_pairs::<true>(hf, range, local, r, consts, which, lanes),
-                (false, false) => leaf::<false>(hf, range, local, r, consts, which, lanes),
-                (false, true) => leaf::<true>(hf, range, local, r, consts, which, lanes),
+            // Curvature kernels take rows in pairs at every level: a second
+            // row's independent work hides their terms' long chains (1.6× on
+            // spectral curvature renders under AVX-512, 1.3× under AVX2;
+            // BENCHMARKS.md). The recurrences take pairs where the level
+            // gives sixteen lanes; other wavelength sets keep one row a
+            // vector.
+            count += if !consts.tau.is_empty() {
+                leaf_pairs::<true>(hf, range, local, r, consts, which, lanes)
+            } else if W == MAX_LANES && consts.progression.is_some() {
+                leaf_pairs::<false>(hf, range, local, r, consts, which, lanes)
+            } else {
+                leaf(hf, range, local, r, consts, which, lanes)
             };
             // Column by column into f64: no horizontal sum per leaf.
             for &j in active.iter() {
@@ -287,8 +289,8 @@ mod tests {
     /// The one-row (8 lanes) and two-row (16 lanes, portable and AVX-512)
     /// leaf loops give the same sums to float rounding: one wavelength with
     /// and without tables, wavenumbers in progression (the recurrences)
-    /// with and without tables, and curvature kernels at one wavelength and
-    /// at several (which run their own terms, `curved.rs`),
+    /// with and without tables (curvature kernels take rows in pairs at
+    /// every width; `tests/curvature.rs` checks them against brute force),
     /// on a surface whose odd size leaves partial blocks at the edges, with
     /// discs that wrap, and with the same kernel counts, also where the
     /// slope-box test prunes part of the disc (the AVX-512 block row has its
@@ -301,16 +303,12 @@ mod tests {
         }
         .generate(84, 76, 1.0, 3)
         .unwrap();
-        let trees = GaborKernel::ALL.map(|kernel| Hierarchy::build_for(&hf, kernel));
-        let linear = WaveSettings {
+        let tree = Hierarchy::build_for(&hf, GaborKernel::Linear);
+        let settings = WaveSettings {
             model: Model::Rohs,
             coherence: 6.0,
             kernel: GaborKernel::Linear,
             ..WaveSettings::default()
-        };
-        let curvature = WaveSettings {
-            kernel: GaborKernel::Curvature,
-            ..linear
         };
         let (k_lo, k_hi) = (1.0 / 0.8, 1.0 / 0.4);
         let progression: Vec<f64> = (0..8)
@@ -319,16 +317,14 @@ mod tests {
         let single = [0.5];
         let tabled = PhaseTables::build(&hf, 2.0, &single).unwrap();
         let tabled8 = PhaseTables::build(&hf, 2.0, &progression).unwrap();
-        let cases: [(&[f64], Option<&PhaseTables>, WaveSettings); 6] = [
-            (&single, None, linear),
-            (&single, Some(&tabled), linear),
-            (&progression, None, linear),
-            (&progression, Some(&tabled8), linear),
-            (&single, None, curvature),
-            (&progression, None, curvature),
+        let cases: [(&[f64], Option<&PhaseTables>); 4] = [
+            (&single, None),
+            (&single, Some(&tabled)),
+            (&progression, None),
+            (&progression, Some(&tabled8)),
         ];
         let mut compared = 0;
-        for (k, &(wavelengths, tables, settings)) in cases.iter().enumerate() {
+        for (k, &(wavelengths, tables)) in cases.iter().enumerate() {
             for (m, center) in [[3.0, 70.0], [40.2, 37.9], [83.0, 1.0]]
                 .into_iter()
                 .enumerate()
@@ -358,8 +354,7 @@ mod tests {
                             Pruned {
                                 s: &mut s,
                                 hf: &hf,
-                                tree: &trees
-                                    [usize::from(settings.kernel == GaborKernel::Curvature)],
+                                tree: &tree,
                                 center,
                                 t: &t,
                                 out: $out,
@@ -385,6 +380,6 @@ mod tests {
                 }
             }
         }
-        assert_eq!(compared, 2 * 5 * 3 * (1 + 1 + 8 + 8 + 1 + 8));
+        assert_eq!(compared, 2 * 5 * 3 * (1 + 1 + 8 + 8));
     }
 }
