@@ -134,12 +134,21 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         cost(2, 0),
         cost(2, 1)
     );
-    let pruned_c = median(a.runs, || {
-        Lobe::compute(&curved, Optics::Wave, center, wi, 0.5, grid, &none).map(drop)
-    })?;
+    // The same lobe with linear then curvature kernels, round by round (a
+    // lobe takes a few hundredths of a second: at least nine rounds).
+    let lobe_time = |brdf: &WaveBrdf| -> waveglint::Result<f64> {
+        let start = Instant::now();
+        Lobe::compute(brdf, Optics::Wave, center, wi, 0.5, grid, &none)?;
+        Ok(start.elapsed().as_secs_f64())
+    };
+    let mut rounds = Vec::new();
+    for _ in 0..a.runs.max(9) {
+        rounds.push([lobe_time(&brdf)?, lobe_time(&curved)?]);
+    }
+    let pruned_c = median_of(rounds.iter().map(|t| t[1]).collect());
     println!(
-        "128² lobe pixel by pixel, curvature kernels   wave {pruned_c:8.4} s   against linear wave {:.2}×, grid {:.2}×",
-        pruned_c / pruned,
+        "128² lobe pixel by pixel, curvature kernels   wave {pruned_c:8.4} s   against linear wave {:.2}× (interleaved), grid {:.2}×",
+        median_of(rounds.iter().map(|t| t[1] / t[0]).collect()),
         pruned_c / single
     );
 
