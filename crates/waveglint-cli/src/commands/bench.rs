@@ -141,14 +141,14 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         Lobe::compute(brdf, Optics::Wave, center, wi, 0.5, grid, &none)?;
         Ok(start.elapsed().as_secs_f64())
     };
-    let mut rounds = Vec::new();
+    let mut lobe_rounds = Vec::new();
     for _ in 0..a.runs.max(9) {
-        rounds.push([lobe_time(&brdf)?, lobe_time(&curved)?]);
+        lobe_rounds.push([lobe_time(&brdf)?, lobe_time(&curved)?]);
     }
-    let pruned_c = median_of(rounds.iter().map(|t| t[1]).collect());
+    let pruned_c = median_of(lobe_rounds.iter().map(|t| t[1]).collect());
     println!(
         "128² lobe pixel by pixel, curvature kernels   wave {pruned_c:8.4} s   against linear wave {:.2}× (interleaved), grid {:.2}×",
-        median_of(rounds.iter().map(|t| t[1] / t[0]).collect()),
+        median_of(lobe_rounds.iter().map(|t| t[1] / t[0]).collect()),
         pruned_c / single
     );
 
@@ -428,11 +428,10 @@ pub(crate) fn median_of(mut t: Vec<f64>) -> f64 {
     t[t.len() / 2]
 }
 
-/// Queries per second at random x_c over the surface, random ω_i with
-/// |ω_i.xy| < 0.7 and ω_o within 0.3 of the mirror direction, in parallel
-/// (the median of `runs` passes): one by one in the order drawn, then as
-/// one [`WaveBrdf::eval_batch`]; and brute force one by one once, on a
-/// smaller batch.
+/// Queries per second on [`scattered_queries`], in parallel (the median of
+/// `runs` passes): one by one in the order drawn, then as one
+/// [`WaveBrdf::eval_batch`]; and brute force one by one once, on a smaller
+/// batch.
 fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<[f64; 3]> {
     let queries = scattered_queries(brdf.heightfield(), n);
     let batch = || {
