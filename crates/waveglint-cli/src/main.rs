@@ -10,16 +10,16 @@ mod progress;
 
 use std::process::ExitCode;
 
-/// Huge pages behind the large tables renders read at random (BENCHMARKS.md,
-/// "Table 1 on the AVX2 host, and huge pages …").
-#[global_allocator]
-static ALLOC: waveglint::memory::HugePageAlloc = waveglint::memory::HugePageAlloc;
-
 use clap::{Parser, Subcommand};
 
 use commands::{
     animate, assemble, bench, demo, envmap, eval, figures, heightfield, lobe, render, scene,
 };
+
+/// Huge pages behind the large tables renders read at random (BENCHMARKS.md,
+/// "Table 1 on the AVX2 host, and huge pages …").
+#[global_allocator]
+static ALLOC: waveglint::memory::HugePageAlloc = waveglint::memory::HugePageAlloc;
 
 /// Wave-optics reflection from micron-scale surface detail (Yan et al., SIGGRAPH 2018).
 #[derive(Parser, Debug)]

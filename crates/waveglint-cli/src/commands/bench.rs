@@ -126,29 +126,27 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let curved = WaveBrdf::new(&iso, curved)?.with_wavelengths(&[0.5]);
     // Timed in turn with both linear forms: the ratios are medians of
     // rounds, which a noisy machine's drift does not skew.
-    let rounds = interleaved_times([&brdf, &tabled, &curved], a.queries, a.runs)?;
-    let cost = |of: usize, to: usize| median_of(rounds.iter().map(|t| t[of] / t[to]).collect());
+    let queries = scattered_queries(&iso, a.queries);
+    let points = |brdf: &WaveBrdf| one_by_one(brdf, Optics::Wave, &queries);
+    let rounds = interleaved_times(
+        a.runs,
+        [&|| points(&brdf), &|| points(&tabled), &|| points(&curved)],
+    )?;
     let qps_c = a.queries as f64 / median_of(rounds.iter().map(|t| t[2]).collect());
     println!(
         "point queries, curvature kernels       wave {qps_c:10.0}/s   cost against linear, untabled {:.2}×, tabled {:.2}× (interleaved)",
-        cost(2, 0),
-        cost(2, 1)
+        median_ratio(&rounds, 2, 0),
+        median_ratio(&rounds, 2, 1)
     );
-    // The same lobe with linear then curvature kernels, round by round (a
-    // lobe takes a few hundredths of a second: at least nine rounds).
-    let lobe_time = |brdf: &WaveBrdf| -> waveglint::Result<f64> {
-        let start = Instant::now();
-        Lobe::compute(brdf, Optics::Wave, center, wi, 0.5, grid, &none)?;
-        Ok(start.elapsed().as_secs_f64())
-    };
-    let mut lobe_rounds = Vec::new();
-    for _ in 0..a.runs.max(9) {
-        lobe_rounds.push([lobe_time(&brdf)?, lobe_time(&curved)?]);
-    }
-    let pruned_c = median_of(lobe_rounds.iter().map(|t| t[1]).collect());
+    // The same lobe with linear then curvature kernels (a lobe takes a few
+    // hundredths of a second: at least nine rounds).
+    let lobe =
+        |brdf: &WaveBrdf| Lobe::compute(brdf, Optics::Wave, center, wi, 0.5, grid, &none).map(drop);
+    let rounds = interleaved_times(a.runs.max(9), [&|| lobe(&brdf), &|| lobe(&curved)])?;
+    let pruned_c = median_of(rounds.iter().map(|t| t[1]).collect());
     println!(
         "128² lobe pixel by pixel, curvature kernels   wave {pruned_c:8.4} s   against linear wave {:.2}× (interleaved), grid {:.2}×",
-        median_of(lobe_rounds.iter().map(|t| t[1] / t[0]).collect()),
+        median_ratio(&rounds, 1, 0),
         pruned_c / single
     );
 
@@ -482,25 +480,28 @@ fn one_by_one(brdf: &WaveBrdf, optics: Optics, queries: &[Query]) -> waveglint::
     Ok(())
 }
 
-/// Per round, the times of `brdfs` on the same scattered point queries,
-/// each timed in turn so that the machine's drift hits them alike.
+/// Per round, the time of each of `jobs`, run in turn so that the machine's
+/// drift hits them alike.
 fn interleaved_times<const N: usize>(
-    brdfs: [&WaveBrdf; N],
-    n: usize,
     runs: u32,
+    jobs: [&dyn Fn() -> waveglint::Result<()>; N],
 ) -> waveglint::Result<Vec<[f64; N]>> {
-    let queries = scattered_queries(brdfs[0].heightfield(), n);
     let mut rounds = Vec::new();
     for _ in 0..runs {
         let mut t = [0.0; N];
-        for (t, brdf) in t.iter_mut().zip(brdfs) {
+        for (t, job) in t.iter_mut().zip(jobs) {
             let start = Instant::now();
-            one_by_one(brdf, Optics::Wave, &queries)?;
+            job()?;
             *t = start.elapsed().as_secs_f64();
         }
         rounds.push(t);
     }
     Ok(rounds)
+}
+
+/// The median over `rounds` of job `of`'s time over job `to`'s.
+fn median_ratio<const N: usize>(rounds: &[[f64; N]], of: usize, to: usize) -> f64 {
+    median_of(rounds.iter().map(|t| t[of] / t[to]).collect())
 }
 
 /// Accuracy at speed on a rough surface (rms slope 0.1): 1 and 2×2 linear

@@ -234,10 +234,10 @@ fn eval_impl<const W: usize>(q: Pruned, avx512: Option<Avx512>) -> u64 {
             let which = (active.as_slice(), active_steps);
             // Curvature kernels take rows in pairs at every level: a second
             // row's independent work hides their terms' long chains (1.6× on
-            // spectral curvature renders under AVX-512, 1.3× under AVX2;
-            // BENCHMARKS.md). The recurrences take pairs where the level
-            // gives sixteen lanes; other wavelength sets keep one row a
-            // vector.
+            // spectral curvature renders under AVX-512, 1.16× on point
+            // queries under AVX2; BENCHMARKS.md). The recurrences take pairs
+            // where the level gives sixteen lanes; other wavelength sets keep
+            // one row a vector.
             count += if !consts.tau.is_empty() {
                 leaf_pairs::<true>(hf, range, local, r, consts, which, lanes)
             } else if W == MAX_LANES && consts.progression.is_some() {
