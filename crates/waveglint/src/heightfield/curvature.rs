@@ -11,7 +11,7 @@
 //! evaluate), and f64 of the f32 heights ([`Heightfield::hessian`]) for the
 //! brute-force oracle.
 
-use super::slopes::{wrap_next, wrap_prev, RowStencil};
+use super::slopes::{wrap_next, wrap_prev, RowStencil, StencilRow, StencilRows};
 use super::Heightfield;
 
 /// A symmetric 2×2 Hessian `[H''xx, H''yy, H''xy]`, in 1/µm.
@@ -34,18 +34,28 @@ impl RowStencil<'_> {
     }
 
     /// The f32 Hessians of the `N` columns from `c0`, none of which wraps
-    /// (`c0 ≥ 1`, `c0 + N < width`): [`RowStencil::hessian`] column by
-    /// column, read without the per-column wrap.
+    /// (`c0 ≥ 1`, `c0 + N < width`): [`StencilRows::interior_hessian`] of
+    /// this row alone.
     #[inline(always)]
     pub(crate) fn interior_hessian<const N: usize>(&self, c0: usize) -> [[f32; N]; 3] {
-        let at = |v: &[f32], start: usize| -> [f32; N] {
-            v[start..start + N].try_into().expect("N wide")
-        };
-        let inv_l2 = 4.0 * self.inv_2l * self.inv_2l;
-        let (left, mid, right) = (at(self.row, c0 - 1), at(self.row, c0), at(self.row, c0 + 1));
-        let (below, above) = (at(self.below, c0), at(self.above, c0));
-        let (bl, br) = (at(self.below, c0 - 1), at(self.below, c0 + 1));
-        let (al, ar) = (at(self.above, c0 - 1), at(self.above, c0 + 1));
+        StencilRows([*self]).interior_hessian(c0)
+    }
+}
+
+impl<const P: usize> StencilRows<'_, P> {
+    /// The f32 Hessians of the `N / P` columns from `c0` of each row, none
+    /// of which wraps (`c0 ≥ 1`, `c0 + N / P < width`): [`RowStencil::hessian`]
+    /// column by column, read without the per-column wrap.
+    #[inline(always)]
+    pub(crate) fn interior_hessian<const N: usize>(&self, c0: usize) -> [[f32; N]; 3] {
+        use StencilRow::{Above, Below, Centre};
+        let inv_2l = self.0[0].inv_2l;
+        let inv_l2 = 4.0 * inv_2l * inv_2l;
+        let at = |which, start| self.lanes::<N>(which, start);
+        let (left, mid, right) = (at(Centre, c0 - 1), at(Centre, c0), at(Centre, c0 + 1));
+        let (below, above) = (at(Below, c0), at(Above, c0));
+        let (bl, br) = (at(Below, c0 - 1), at(Below, c0 + 1));
+        let (al, ar) = (at(Above, c0 - 1), at(Above, c0 + 1));
         let mut out = [[0.0; N]; 3];
         for i in 0..N {
             let centre = 2.0 * mid[i];
@@ -137,10 +147,17 @@ mod tests {
                     assert!((s.hessian(col)[k] as f64 - h[k]).abs() < 2e-4);
                 }
             }
+            let next = RowStencil::new(&hf, r + 1);
             for c0 in 1..16 - 4 {
                 let m = s.interior_hessian::<4>(c0);
                 for (i, col) in (c0..c0 + 4).enumerate() {
                     assert_eq!(m.map(|v| v[i]), s.hessian(col));
+                }
+                // Two rows in eight lanes: this row's four, then the next's.
+                let m = StencilRows([s, next]).interior_hessian::<8>(c0);
+                for i in 0..8 {
+                    let stencil = if i < 4 { &s } else { &next };
+                    assert_eq!(m.map(|v| v[i]), stencil.hessian(c0 + i % 4));
                 }
             }
         }

@@ -58,6 +58,7 @@ pub(crate) fn wrap_next(i: usize, n: usize) -> usize {
 
 /// Row r of a heightfield with the rows below (r − 1) and above (r + 1) it,
 /// periodic: all the f32 stencil reads for the texels of row r.
+#[derive(Clone, Copy)]
 pub(crate) struct RowStencil<'a> {
     pub below: &'a [f32],
     pub row: &'a [f32],
@@ -108,21 +109,62 @@ impl<'a> RowStencil<'a> {
     }
 
     /// Heights and f32 slopes of the `N` columns from `c0`, none of which
-    /// wraps (`c0 ≥ 1`, `c0 + N < width`): the same values as [`slope`]
-    /// column by column, read without the per-column wrap.
-    ///
-    /// [`slope`]: RowStencil::slope
+    /// wraps (`c0 ≥ 1`, `c0 + N < width`): [`StencilRows::interior`] of this
+    /// row alone.
     #[inline(always)]
     pub(crate) fn interior<const N: usize>(&self, c0: usize) -> [[f32; N]; 3] {
-        let at = |v: &[f32], start: usize| -> [f32; N] {
-            v[start..start + N].try_into().expect("N wide")
-        };
-        let (left, right) = (at(self.row, c0 - 1), at(self.row, c0 + 1));
-        let (below, above) = (at(self.below, c0), at(self.above, c0));
-        let mut out = [at(self.row, c0), [0.0; N], [0.0; N]];
+        StencilRows([*self]).interior(c0)
+    }
+}
+
+/// Which of a stencil's three rows a read takes.
+#[derive(Clone, Copy)]
+pub(crate) enum StencilRow {
+    Below,
+    Centre,
+    Above,
+}
+
+/// The stencils of `P` rows read as one of `N` lanes, `N / P` columns from
+/// each row in turn: one row, or the two rows that the wave leaves take at
+/// once (`wave/pruned/leaf.rs`), whose lanes then come straight from the
+/// heightfield rather than from two rows' results joined.
+pub(crate) struct StencilRows<'a, const P: usize>(pub [RowStencil<'a>; P]);
+
+impl<const P: usize> StencilRows<'_, P> {
+    /// `N` lanes of row `which` from column `start` of each stencil in turn.
+    #[inline(always)]
+    pub(crate) fn lanes<const N: usize>(&self, which: StencilRow, start: usize) -> [f32; N] {
+        let n = N / P;
+        let mut out = [0.0; N];
+        for (p, s) in self.0.iter().enumerate() {
+            let row = match which {
+                StencilRow::Below => s.below,
+                StencilRow::Centre => s.row,
+                StencilRow::Above => s.above,
+            };
+            out[p * n..(p + 1) * n].copy_from_slice(&row[start..start + n]);
+        }
+        out
+    }
+
+    /// Heights and f32 slopes of the `N / P` columns from `c0` of each row,
+    /// none of which wraps (`c0 ≥ 1`, `c0 + N / P < width`): the same values
+    /// as [`RowStencil::slope`] column by column, read without the
+    /// per-column wrap.
+    #[inline(always)]
+    pub(crate) fn interior<const N: usize>(&self, c0: usize) -> [[f32; N]; 3] {
+        use StencilRow::{Above, Below, Centre};
+        let inv_2l = self.0[0].inv_2l;
+        let (left, right) = (
+            self.lanes::<N>(Centre, c0 - 1),
+            self.lanes::<N>(Centre, c0 + 1),
+        );
+        let (below, above) = (self.lanes::<N>(Below, c0), self.lanes::<N>(Above, c0));
+        let mut out = [self.lanes(Centre, c0), [0.0; N], [0.0; N]];
         for i in 0..N {
-            out[1][i] = central_f32(left[i], right[i], self.inv_2l);
-            out[2][i] = central_f32(below[i], above[i], self.inv_2l);
+            out[1][i] = central_f32(left[i], right[i], inv_2l);
+            out[2][i] = central_f32(below[i], above[i], inv_2l);
         }
         out
     }
@@ -167,11 +209,20 @@ mod tests {
                     );
                 }
             }
+            let next = RowStencil::new(&hf, (r + 1) % 7);
             for c0 in 1..13 - 4 {
                 let [h, sx, sy] = s.interior::<4>(c0);
                 for i in 0..4 {
                     assert_eq!(h[i], hf.at(r as isize, (c0 + i) as isize));
                     assert_eq!([sx[i], sy[i]], s.slope(c0 + i));
+                }
+                // Two rows in eight lanes: this row's four, then the next's.
+                let [h, sx, sy] = StencilRows([s, next]).interior::<8>(c0);
+                for i in 0..8 {
+                    let (row, col) = (r as isize + (i / 4) as isize, c0 + i % 4);
+                    let stencil = if i < 4 { &s } else { &next };
+                    assert_eq!(h[i], hf.at(row, col as isize));
+                    assert_eq!([sx[i], sy[i]], stencil.slope(col));
                 }
             }
         }

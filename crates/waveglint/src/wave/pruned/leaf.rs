@@ -5,7 +5,7 @@
 use super::curved::{self, CurvedInputs};
 use super::progression::{RowPairs, StepStart};
 use super::{Lanes, LeafConstants, MAX_LANES};
-use crate::heightfield::slopes::RowStencil;
+use crate::heightfield::slopes::{RowStencil, StencilRows};
 use crate::heightfield::Heightfield;
 use crate::memory::prefetch_line;
 use crate::simd::lanes;
@@ -221,45 +221,78 @@ pub(super) fn leaf_pairs<const CURVED: bool>(
             continue;
         }
         // Both rows read, branch-free (the second repeats the first past the
-        // block), so that the joins stay in registers; a row past the block
-        // or missing the disc gets invalid lanes.
+        // block); a row past the block or missing the disc gets invalid lanes.
         let second = if first + 1 < r1 { first + 1 } else { first };
-        let (mut a, mut b) = (
+        let keep = [in_a, in_b].map(|inside| if inside { 1.0 } else { 0.0 });
+        let dy = std::array::from_fn(|i| dys[i / BLOCK]);
+        // Away from the left and right edges each quantity's lanes come
+        // straight from the two rows: two rows' `RowInputs` joined went
+        // through memory, and curvature queries took 1.1× as long on AVX2
+        // (BENCHMARKS.md, "Curvature leaves read their two rows' lanes").
+        // The gain was lost when both reads fed one set of lanes, or when
+        // the stencils came from an array's `map`: each read adds its own
+        // terms, and the stencils are built one by one.
+        if c1 - c0 == BLOCK && c0 > 0 && c1 < hf.width() {
+            let s = StencilRows([RowStencil::new(hf, first), RowStencil::new(hf, second)]);
+            let [h, sx, sy] = s.interior::<MAX_LANES>(c0);
+            let m = if CURVED {
+                s.interior_hessian::<MAX_LANES>(c0)
+            } else {
+                [[0.0; MAX_LANES]; 3]
+            };
+            let valid = std::array::from_fn(|i| keep[i / BLOCK]);
+            let inputs = [&h, &sx, &sy, &valid, &dy];
+            let into = (&mut pairs, &mut count, &mut *lanes);
+            pair_terms::<CURVED>(c, &span, inputs, &m, (active, active_steps), into);
+            continue;
+        }
+        let (a, b) = (
             RowInputs::read::<CURVED>(hf, first, [c0, c1]),
             RowInputs::read::<CURVED>(hf, second, [c0, c1]),
         );
-        let keep = |inside: bool| if inside { 1.0 } else { 0.0 };
-        a.valid = a.valid.map(|v| v * keep(in_a));
-        b.valid = b.valid.map(|v| v * keep(in_b));
-        let (h, sx, sy, valid) = (
-            join(&a.h, &b.h),
-            join(&a.sx, &b.sx),
-            join(&a.sy, &b.sy),
-            join(&a.valid, &b.valid),
-        );
-        let dy = join(&[dys[0]; BLOCK], &[dys[1]; BLOCK]);
+        let valid = join(&a.valid.map(|v| v * keep[0]), &b.valid.map(|v| v * keep[1]));
+        let (h, sx, sy) = (join(&a.h, &b.h), join(&a.sx, &b.sx), join(&a.sy, &b.sy));
+        let m = std::array::from_fn(|e| join(&a.m[e], &b.m[e]));
         let inputs = [&h, &sx, &sy, &valid, &dy];
-        let t = TermInputs::new(c, inputs, (span.dx0, span.lf), span.r2, &mut count);
-        // The three kinds of term as in `leaf`: one helper for both loops
-        // made `leaf`'s linear single-wavelength queries 5–7% slower
-        // (BENCHMARKS.md, "Preparation skipped …").
-        if CURVED {
-            let m = std::array::from_fn(|e| join(&a.m[e], &b.m[e]));
-            let k = CurvedInputs::new(c, [&sx, &sy], &m);
-            curved::add_terms(c, active, &t, &k, lanes);
-            continue;
-        }
-        if let Some(p) = &c.progression {
-            let st = StepStart::from_paths(p, c, &t);
-            pairs.push(p, active_steps, st, lanes);
-            continue;
-        }
-        plain_terms(c, active, &t, lanes);
+        let into = (&mut pairs, &mut count, &mut *lanes);
+        pair_terms::<CURVED>(c, &span, inputs, &m, (active, active_steps), into);
     }
     if let Some(p) = &c.progression {
         pairs.finish(p, active_steps, lanes);
     }
     lanes::lane_sum(&count) as u64
+}
+
+/// Adds the terms of a pair of rows of [`leaf_pairs`] with heights, slopes,
+/// validity and offsets from x_c along y (`inputs`, as [`TermInputs::new`]
+/// takes them) and Hessians `m` (read only if `CURVED`) to the recurrences'
+/// row pairs, the disc's texel count and the lane accumulators (`into`).
+#[inline(always)]
+fn pair_terms<const CURVED: bool>(
+    c: &LeafConstants,
+    span: &Span,
+    inputs: [&[f32; MAX_LANES]; 5],
+    m: &[[f32; MAX_LANES]; 3],
+    (active, active_steps): (&[usize], u64),
+    (pairs, count, lanes): (
+        &mut RowPairs<MAX_LANES>,
+        &mut [f32; MAX_LANES],
+        &mut [Lanes],
+    ),
+) {
+    let t = TermInputs::new(c, inputs, (span.dx0, span.lf), span.r2, count);
+    // The three kinds of term as in `leaf`: one helper for both loops
+    // made `leaf`'s linear single-wavelength queries 5–7% slower
+    // (BENCHMARKS.md, "Preparation skipped …").
+    if CURVED {
+        let k = CurvedInputs::new(c, [inputs[1], inputs[2]], m);
+        curved::add_terms(c, active, &t, &k, lanes);
+    } else if let Some(p) = &c.progression {
+        let st = StepStart::from_paths(p, c, &t);
+        pairs.push(p, active_steps, st, lanes);
+    } else {
+        plain_terms(c, active, &t, lanes);
+    }
 }
 
 /// Adds the linear kernels' terms of a group of rows to the lane
