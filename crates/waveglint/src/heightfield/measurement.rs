@@ -211,8 +211,8 @@ impl Measurement {
     /// attribute, else 1 µm), any NaN an invalid point.
     pub fn load(path: &Path) -> Result<Self> {
         match HeightfieldFormat::from_path(path)? {
-            HeightfieldFormat::X3p => super::x3p::read(path),
-            HeightfieldFormat::Gsf => super::gsf::read(path),
+            HeightfieldFormat::X3p => super::io::x3p::read(path),
+            HeightfieldFormat::Gsf => super::io::gsf::read(path),
             _ => super::io::read_raster(path),
         }
     }
@@ -238,8 +238,8 @@ impl Measurement {
     /// for invalid points; square pixels only, origin not kept).
     pub fn save(&self, path: &Path) -> Result<()> {
         let bytes = match HeightfieldFormat::from_path(path)? {
-            HeightfieldFormat::X3p => super::x3p::encode(self, path)?,
-            HeightfieldFormat::Gsf => super::gsf::encode(self),
+            HeightfieldFormat::X3p => super::io::x3p::encode(self, path)?,
+            HeightfieldFormat::Gsf => super::io::gsf::encode(self),
             HeightfieldFormat::Png => {
                 return Err(Error::invalid(format!(
                     "{}: a measurement is written as .x3p, .gsf, .exr or .npy, not PNG",

@@ -4,7 +4,6 @@
 pub(crate) mod curvature;
 mod fill;
 mod generate;
-mod gsf;
 mod io;
 mod level;
 mod measured_like;
@@ -17,7 +16,6 @@ mod resample;
 mod shared;
 pub(crate) mod slopes;
 mod stats;
-mod x3p;
 
 pub use generate::{Brushed, Isotropic, Scratched, Tile};
 pub use io::HeightfieldFormat;

@@ -8,10 +8,10 @@
 
 use std::path::Path;
 
-use super::measurement::check_declared;
 use super::x3p::snap;
-use super::Measurement;
 use crate::error::{Error, Result};
+use crate::heightfield::measurement::check_declared;
+use crate::heightfield::Measurement;
 
 const MAGIC: &[u8] = b"Gwyddion Simple Field 1.0\n";
 /// Largest text header read, in bytes.
@@ -23,7 +23,7 @@ const MAX_HEADER: usize = 1 << 20;
 /// heights. XReal and YReal give the field's
 /// width and height, so the spacing is XReal/XRes; without them the texel is
 /// 1 µm, as for the other unitless formats.
-pub(super) fn read(path: &Path) -> Result<Measurement> {
+pub(in crate::heightfield) fn read(path: &Path) -> Result<Measurement> {
     let bad = |what: String| Error::format(path, what);
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     if !bytes.starts_with(MAGIC) {
@@ -118,7 +118,7 @@ pub(super) fn read(path: &Path) -> Result<Measurement> {
 
 /// The GSF file of `m`: lengths and heights in metres (XYUnits = ZUnits =
 /// m, as Gwyddion writes them), f32, NaN for invalid points.
-pub(super) fn encode(m: &Measurement) -> Vec<u8> {
+pub(in crate::heightfield) fn encode(m: &Measurement) -> Vec<u8> {
     let [dx, dy] = m.spacing();
     let [x0, y0] = m.origin();
     let metres = |um: f64| um * 1e-6;

@@ -20,9 +20,9 @@ use zip::result::ZipError;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipArchive, ZipWriter};
 
-use super::measurement::check_declared;
-use super::Measurement;
 use crate::error::{Error, Result};
+use crate::heightfield::measurement::check_declared;
+use crate::heightfield::Measurement;
 
 /// µm per metre: X3P stores every length in metres.
 const UM_PER_M: f64 = 1e6;
@@ -77,7 +77,7 @@ impl ZType {
 /// the header gives them; a mismatch is an error. Heights and positions are
 /// converted from metres to µm; points that the validity file marks
 /// invalid, and non-finite ones, are invalid.
-pub(super) fn read(path: &Path) -> Result<Measurement> {
+pub(in crate::heightfield) fn read(path: &Path) -> Result<Measurement> {
     let bad = |what: String| Error::format(path, what);
     let file = File::open(path).map_err(|e| Error::io(path, e))?;
     let mut zip = ZipArchive::new(BufReader::new(file)).map_err(|e| {
@@ -267,7 +267,7 @@ pub(super) fn read(path: &Path) -> Result<Measurement> {
 /// The X3P file of `m` in memory: an ISO 25178-72:2017 `main.xml`
 /// (revision "ISO5436 - 2000"), heights as D (f64 metres, NaN for invalid
 /// points) in `bindata/data.bin`, the checksums, deflated.
-pub(super) fn encode(m: &Measurement, path: &Path) -> Result<Vec<u8>> {
+pub(in crate::heightfield) fn encode(m: &Measurement, path: &Path) -> Result<Vec<u8>> {
     let mut points = Vec::with_capacity(8 * m.data().len());
     for &z in m.data() {
         points.extend_from_slice(&(z / UM_PER_M).to_le_bytes());
