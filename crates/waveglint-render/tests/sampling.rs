@@ -9,7 +9,7 @@ use common::chi2::{chi2, Domain};
 use glam::{DMat4, DVec2, DVec3};
 use waveglint::heightfield::{Brushed, Isotropic};
 use waveglint::optics::Model;
-use waveglint::wave::WaveSettings;
+use waveglint::wave::{GaborKernel, WaveSettings};
 use waveglint::Heightfield;
 use waveglint_render::bsdf::{
     Bsdf, BumpMap, ConductorFresnel, Diffuse, Distribution, Glint, Ior, Lobe, Mask, Material,
@@ -216,10 +216,9 @@ fn wave_and_glint_sample_their_kernel_lobe() {
         }
         let glint = Bsdf::Glint(Glint {
             micro: micro(),
-            coherence: 10.0,
+            wave: WaveSettings::default(),
             roughness: None,
             fresnel: perfect(),
-            lobe_model: Model::Rohs,
             lobe_kernels,
         });
         let wo = dir(0.3, -0.2);
@@ -237,6 +236,61 @@ fn wave_and_glint_sample_their_kernel_lobe() {
             domain,
             WAVE_SAMPLES,
         );
+    }
+}
+
+/// A `wave` BSDF rendered with geometric optics keeps its own kernel lobe
+/// (model and kernels, curvature ones included) for light other than direct
+/// point light: the lobe's draws, densities and values are the wave
+/// optics', to the bit.
+#[test]
+fn geometric_optics_keeps_a_wave_bsdfs_kernel_lobe() {
+    let surfaces = [Isotropic::default().generate(128, 128, 1.0, 5).unwrap()];
+    let wl = Wavelengths::Single(0.5);
+    let up = Upsampler::new(&wl);
+    let ctx = |optics| PrepareContext {
+        wavelengths: &wl,
+        upsampler: &up,
+        optics,
+        surfaces: &surfaces,
+        kernel_lobes: true,
+    };
+    let (wo, uv) = (dir(0.2, 0.1), DVec2::new(0.37, 0.61));
+    for kernel in [GaborKernel::Linear, GaborKernel::Curvature] {
+        for lobe_kernels in [0, DEFAULT_DRAWN] {
+            let name = format!("{kernel:?} kernels, lobe_kernels {lobe_kernels}");
+            let bsdf = Bsdf::Wave(Wave {
+                micro: micro(),
+                settings: WaveSettings {
+                    model: Model::Kirchhoff,
+                    kernel,
+                    ..WaveSettings::default()
+                },
+                subdivide: waveglint_render::bsdf::Subdivide::Fixed(1),
+                fresnel: perfect(),
+                lobe_kernels,
+            });
+            let wave = bsdf.prepare(&ctx(SurfaceOptics::Wave)).unwrap();
+            let geometric = bsdf.prepare(&ctx(SurfaceOptics::Geometric)).unwrap();
+            let mut rng = common::chi2::SplitMix(5);
+            let mut drawn = 0;
+            for _ in 0..200 {
+                let u = [rng.next(), rng.next(), rng.next(), rng.next()];
+                let (a, b) = (wave.sample(wo, uv, u), geometric.sample(wo, uv, u));
+                let key = |s: &waveglint_render::bsdf::BsdfSample| (s.wi, s.pdf.to_bits());
+                assert_eq!(a.as_ref().map(key), b.as_ref().map(key), "{name}: draws");
+                let Some(s) = a else { continue };
+                drawn += 1;
+                let f = |p: &waveglint_render::bsdf::Prepared| {
+                    p.eval(s.wi, wo, uv, Lobe::Kernels)
+                        .unwrap()
+                        .get(0)
+                        .to_bits()
+                };
+                assert_eq!(f(&wave), f(&geometric), "{name}: f at {}", s.wi);
+            }
+            assert!(drawn > 100, "{name}: {drawn} of 200 draws");
+        }
     }
 }
 

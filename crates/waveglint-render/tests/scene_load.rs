@@ -1053,11 +1053,11 @@ fn glint_bsdf() {
         other => panic!("{other:?}"),
     };
     assert_eq!(g(0).roughness, None);
-    assert_eq!(g(0).coherence, 10.0);
+    assert_eq!(g(0).wave.coherence, 10.0);
     assert_eq!(g(0).micro.uv_scale, 10_000.0);
     assert_eq!(g(0).fresnel.ior, Ior::Metal(Metal::Al));
     assert_eq!(g(1).roughness, Some(0.02));
-    assert_eq!(g(1).coherence, 5.0);
+    assert_eq!(g(1).wave.coherence, 5.0);
     assert_eq!(g(1).micro.uv_scale, 100.0);
     assert_eq!(g(1).micro.surface, 1);
     assert_eq!(g(1).fresnel.ior, Ior::Metal(Metal::Fe));

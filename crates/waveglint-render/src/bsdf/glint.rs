@@ -17,7 +17,6 @@
 
 use glam::{DVec2, DVec3};
 use waveglint::geometric::{GeometricBrdf, GeometricSettings};
-use waveglint::optics::Model;
 use waveglint::wave::WaveSettings;
 
 use super::kernels::Kernels;
@@ -32,14 +31,14 @@ use crate::spectrum::{SampledSpectrum, Wavelengths};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Glint {
     pub micro: Microgeometry,
-    /// σ_c in µm.
-    pub coherence: f64,
+    /// The wave optics this BSDF stands beside: σ_c in µm (the footprint's
+    /// and the kernel lobe's) and the kernel lobe's model and kernels. R-OHS
+    /// with linear kernels for a scene's `glint`; the `wave` BSDF's own when
+    /// it renders with geometric optics, so that its kernel lobe is the same.
+    pub wave: WaveSettings,
     /// σ_r; `None` for the wave lobe's own blur at the render's wavelength.
     pub roughness: Option<f64>,
     pub fresnel: ConductorFresnel,
-    /// The diffraction model of the kernel lobe: R-OHS for a scene's `glint`,
-    /// the `wave` BSDF's own when it renders with geometric optics.
-    pub lobe_model: Model,
     /// Kernels drawn for the kernel lobe at a vertex, 0 for its whole sum.
     pub lobe_kernels: usize,
 }
@@ -53,21 +52,16 @@ impl Glint {
             Wavelengths::Single(l) => *l,
             Wavelengths::Spectral(_) => Wavelengths::REFERENCE,
         };
-        let mut settings = GeometricSettings::matching_wave(self.coherence, lambda);
+        let mut settings = GeometricSettings::matching_wave(self.wave.coherence, lambda);
         if let Some(r) = self.roughness {
             settings.roughness = r;
         }
-        let lobe_settings = WaveSettings {
-            model: self.lobe_model,
-            coherence: self.coherence,
-            ..WaveSettings::default()
-        };
         Ok(GlintBsdf {
             micro: self.micro,
             brdf: GeometricBrdf::new(hf, settings)?,
             kernels: Kernels::new(
                 hf,
-                lobe_settings,
+                self.wave,
                 ctx.wavelengths,
                 self.lobe_kernels,
                 ctx.kernel_lobes,

@@ -4,9 +4,9 @@
 //! |----------------------|-----------------|----------|-----------------------------------------------------------|
 //! | heightfield          | string          | —        | the surface, generated at load: isotropic, brushed, scratched or flat (the flat form, which Mitsuba 3 with waveglint's plugin reads too) |
 //! | size, seed, …        | integer, float  | the generator's | the generator's parameters, on the BSDF itself (see [`crate::scene::heightfield`]) |
-//! | filename             | string          | —        | or: a heightfield file (EXR, 16-bit PNG, .npy, X3P, GSF), heights in µm |
+//! | filename             | string          | —        | or: a heightfield file (EXR, 8- or 16-bit PNG, .npy, X3P, GSF), heights in µm |
 //! | texel                | float           | file's, or 1 | µm per texel (of the file, or of the generator)      |
-//! | vertical_scale       | float           | 1        | µm per unit of a 16-bit PNG's [0, 1] values (a file only) |
+//! | vertical_scale       | float           | 1        | µm per unit of a PNG's sample values (0–65535, or 0–255; a file only) |
 //! | (nested) heightfield | `<heightfield>` | —        | or: the surface as a nested element with the same parameters (waveglint's own form; Mitsuba's parser refuses it) |
 //!
 //! The BSDF takes exactly one of `heightfield`, `filename` and a nested
@@ -133,15 +133,15 @@ impl Wave {
 
     /// The same surface, σ_c and metal in geometric optics (the paper's
     /// comparison, Fig. 12's bottom row); its kernel lobe keeps this BSDF's
-    /// model, so that light other than direct point light renders the same.
+    /// settings (model and kernels), so that light other than direct point
+    /// light renders the same.
     #[must_use]
     pub fn as_glint(&self) -> Glint {
         Glint {
             micro: self.micro,
-            coherence: self.settings.coherence,
+            wave: self.settings,
             roughness: None,
             fresnel: self.fresnel.clone(),
-            lobe_model: self.settings.model,
             lobe_kernels: self.lobe_kernels,
         }
     }

@@ -145,10 +145,12 @@ impl Builder {
                 };
                 Bsdf::Glint(Glint {
                     micro: self.microgeometry(e, source)?,
-                    coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
+                    wave: WaveSettings {
+                        coherence: positive(e, "coherence", e.float_or("coherence", 10.0)?)?,
+                        ..WaveSettings::default()
+                    },
                     roughness,
                     fresnel: fresnel(e, "Al", colour(e, "specular_reflectance", 1.0)?.into())?,
-                    lobe_model: Model::Rohs,
                     lobe_kernels: lobe_kernels(e)?,
                 })
             }
