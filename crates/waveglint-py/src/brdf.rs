@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyDict};
 use waveglint::geometric::{GeometricBrdf, GeometricSettings};
 use waveglint::lobe::{Lobe, LobeGrid};
-use waveglint::optics::{Direction, Model, SpectralSampling};
+use waveglint::optics::{BinSpacing, Direction, Model, SpectralSampling};
 use waveglint::wave::accuracy::{self, Plan, Roughness, MAX_SUBDIVISION};
 use waveglint::wave::{GaborKernel, KernelLobe, Optics, Query, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
@@ -190,7 +190,10 @@ impl PyWaveBrdf {
             b = b.center([x, y]);
         }
         if let Some(n) = bins {
-            b = b.spectral(SpectralSampling::new(n).map_err(to_py)?);
+            // The command line's bins (equal in 1/λ), as `spectral_wavelengths`.
+            let sampling =
+                SpectralSampling::with_spacing(n, BinSpacing::default()).map_err(to_py)?;
+            b = b.spectral(sampling);
         }
         if let Some((x, y, half)) = window {
             b = b.window([x, y], half);

@@ -9,9 +9,10 @@ use crate::arrays::{rows, values};
 use crate::errors::{invalid, to_py};
 
 /// The K sample wavelengths (µm) of `bins` bins over 0.36–0.83 µm, equal in
-/// λ ("wavelength", the paper's) or in 1/λ ("wavenumber").
+/// 1/λ ("wavenumber", the default, as `render` and `lobe(spectral=…)` take
+/// them) or in λ ("wavelength", the paper's).
 #[pyfunction]
-#[pyo3(signature = (bins=SpectralSampling::DEFAULT_BINS, spacing="wavelength"))]
+#[pyo3(signature = (bins=SpectralSampling::DEFAULT_BINS, spacing="wavenumber"))]
 pub fn spectral_wavelengths(bins: usize, spacing: &str) -> PyResult<Vec<f64>> {
     let spacing: BinSpacing = spacing.parse().map_err(to_py)?;
     Ok(SpectralSampling::with_spacing(bins, spacing)
@@ -37,7 +38,7 @@ fn sampling_of(wavelengths: &[f64]) -> PyResult<SpectralSampling> {
     }
     Err(invalid(format!(
         "the {k} wavelengths are not the samples of {k} bins over 0.36–0.83 µm; \
-         take them from spectral_wavelengths({k}) (or its spacing=\"wavenumber\")"
+         take them from spectral_wavelengths({k}) (or its spacing=\"wavelength\")"
     )))
 }
 

@@ -95,9 +95,9 @@ class Heightfield:
 
     @classmethod
     def load(cls, path: PathLike, texel: Optional[float] = None, vertical_scale: float = 1.0) -> "Heightfield":
-        """Reads an EXR, 16-bit PNG, .npy, X3P or GSF heightfield; ``texel``
-        (µm) overrides the file's, ``vertical_scale`` is µm per unit of a
-        PNG's [0, 1] values."""
+        """Reads an EXR, 8- or 16-bit PNG, .npy, X3P or GSF heightfield;
+        ``texel`` (µm) overrides the file's, ``vertical_scale`` is µm per
+        unit of a PNG's sample values (0–65535, or 0–255)."""
         return cls._wrap(
             _native.Heightfield.load(os.fspath(path), None if texel is None else float(texel), float(vertical_scale))
         )
@@ -351,9 +351,10 @@ class GeometricBrdf:
         return f"GeometricBrdf({self._hf!r})"
 
 
-def spectral_wavelengths(bins: int = 8, spacing: str = "wavelength") -> np.ndarray:
+def spectral_wavelengths(bins: int = 8, spacing: str = "wavenumber") -> np.ndarray:
     """The K sample wavelengths (µm) of ``bins`` bins over 0.36–0.83 µm, equal
-    in λ ("wavelength", the paper's) or in 1/λ ("wavenumber")."""
+    in 1/λ ("wavenumber", the default, as ``render`` and ``lobe(spectral=…)``
+    take them) or in λ ("wavelength", the paper's)."""
     return np.array(_native.spectral_wavelengths(_count(bins, "bins"), spacing))
 
 
