@@ -30,8 +30,8 @@
 //! |             | depth, width, length | float | 0.2, 1, 300 | µm                                  |
 //! |             | noise_rms, noise_correlation | float | 0.01, 1 | isotropic noise added on top     |
 //! | flat        | —                 |         |         | zero everywhere (a mirror)                |
-//! | file (nested only) | filename   | string  | —       | EXR, 16-bit PNG, .npy, X3P or GSF heights |
-//! |             | vertical_scale    | float   | 1       | µm per unit of a PNG's [0, 1] values      |
+//! | file (nested only) | filename   | string  | —       | EXR, 8/16-bit PNG, .npy, X3P or GSF heights |
+//! |             | vertical_scale    | float   | 1       | µm per unit of a PNG's sample values      |
 //!
 //! The generators and their parameters are the library's one table
 //! ([`waveglint::heightfield::generator_parameters`]). The float
