@@ -6,7 +6,7 @@ use std::io::{Read, Write};
 use std::path::Path;
 
 mod common;
-use common::waveglint;
+use common::{p, waveglint};
 
 fn ok(args: &[&str]) -> String {
     let o = waveglint(args);
@@ -23,10 +23,6 @@ fn fails(args: &[&str], needle: &str, out: &str) {
     assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
     assert!(err.contains(needle), "{args:?}: {err:?} lacks {needle:?}");
     assert!(!Path::new(out).exists(), "{args:?} wrote {out}");
-}
-
-fn p(dir: &Path, name: &str) -> String {
-    dir.join(name).to_string_lossy().into_owned()
 }
 
 #[test]

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod common;
-use common::{stderr, waveglint};
+use common::{read_rgb_exr, stderr, waveglint};
 
 fn scene_file(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -14,19 +14,6 @@ fn scene_file(name: &str) -> String {
         .join(format!("{name}.xml"))
         .to_string_lossy()
         .into_owned()
-}
-
-/// An EXR's RGB pixels.
-fn read_rgb_exr(path: &Path) -> Vec<[f32; 3]> {
-    let img = exr::prelude::read_first_rgba_layer_from_file(
-        path,
-        |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
-        |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-            px[pos.y() * *w + pos.x()] = [r, g, b]
-        },
-    )
-    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    img.layer_data.channel_data.pixels.1
 }
 
 /// `scene generate all` into a fresh folder.
@@ -70,7 +57,7 @@ fn each_scene_renders_wave_geometric_and_single_wavelength() {
             args.extend(defines.iter().map(String::as_str));
             let o = waveglint(&args);
             assert!(o.status.success(), "{name} {mode}: {}", stderr(&o));
-            let px = read_rgb_exr(&out);
+            let px = read_rgb_exr(&out).2;
             assert_eq!(px.len(), 24 * 16);
             // Finite; a spectral pixel may be slightly negative in linear
             // sRGB, where a diffracted colour lies outside its gamut.
@@ -219,7 +206,7 @@ fn animate_moves_the_highlight_monotonically() {
     assert!(o.status.success(), "animate: {}", stderr(&o));
 
     let columns: Vec<f64> = (0..5)
-        .map(|k| highlight_column(&read_rgb_exr(&out.join(format!("frame_{k:04}.exr"))), 128))
+        .map(|k| highlight_column(&read_rgb_exr(out.join(format!("frame_{k:04}.exr"))).2, 128))
         .collect();
     eprintln!("highlight columns {columns:?}");
     let steps: Vec<f64> = columns.windows(2).map(|w| w[1] - w[0]).collect();
@@ -273,8 +260,8 @@ fn animate_frames_share_sample_positions() {
     args.extend(flags.iter().map(String::as_str));
     let o = waveglint(&args);
     assert!(o.status.success(), "animate: {}", stderr(&o));
-    let a = read_rgb_exr(&out.join("frame_0000.exr"));
-    let b = read_rgb_exr(&out.join("frame_0001.exr"));
+    let a = read_rgb_exr(out.join("frame_0000.exr")).2;
+    let b = read_rgb_exr(out.join("frame_0001.exr")).2;
     assert!(a.iter().any(|p| p[1] > 0.0));
     assert_eq!(a, b);
 }

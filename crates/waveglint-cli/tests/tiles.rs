@@ -6,12 +6,8 @@
 use std::path::Path;
 
 mod common;
-use common::{fails, stderr, waveglint};
+use common::{fails, p, stderr, waveglint};
 use waveglint_render::Image;
-
-fn p(dir: &Path, name: &str) -> String {
-    dir.join(name).to_string_lossy().into_owned()
-}
 
 /// A small scene with every layer lit: a wave patch on a diffuse floor
 /// beside a diffuse wall, a point light at `$light_x` (direct and indirect point light) and a

@@ -5,6 +5,27 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+/// `dir/name` as a command-line argument.
+pub fn p(dir: &Path, name: &str) -> String {
+    dir.join(name).to_string_lossy().into_owned()
+}
+
+/// An EXR's size and its RGB pixels, row-major.
+pub fn read_rgb_exr(path: impl AsRef<Path>) -> (usize, usize, Vec<[f32; 3]>) {
+    let path = path.as_ref();
+    let img = exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
+        |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            px[pos.y() * *w + pos.x()] = [r, g, b]
+        },
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let size = img.layer_data.size;
+    let (_, px) = img.layer_data.channel_data.pixels;
+    (size.width(), size.height(), px)
+}
+
 /// `waveglint ARGS`, run to completion.
 pub fn waveglint(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_waveglint"))
