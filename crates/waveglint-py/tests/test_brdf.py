@@ -81,7 +81,11 @@ def test_spectral_lobe_is_the_colour_of_its_wavelengths(brdf):
     assert rgb.shape == (n, n, 3)
     lam = wg.spectral_wavelengths(4)
     per = np.stack([brdf.lobe((0.1, 0.0), resolution=n, wavelength=l, optics="wave") for l in lam], axis=-1)
-    np.testing.assert_allclose(rgb, wg.spectrum_to_rgb(per, lam), rtol=1e-9, atol=1e-12)
+    want = wg.spectrum_to_rgb(per, lam)
+    # The bins' wavenumbers are in progression, so the spectral lobe steps
+    # by recurrences in f32: equal to the separate lobes to f32 rounding
+    # (measured 5e-7 of the peak); other bins would differ by far more.
+    np.testing.assert_allclose(rgb, want, rtol=0, atol=1e-5 * np.abs(want).max())
 
 
 def test_eval_releases_the_gil(hf):
