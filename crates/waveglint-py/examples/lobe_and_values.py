@@ -13,7 +13,8 @@ brdf = wg.WaveBrdf(hf, model="rohs", coherence=10.0)
 lobe = brdf.lobe((0.2, 0.1), resolution=128, window=(-0.2, -0.1, 0.3))  # (128, 128) in 1/sr
 print("lobe", lobe.shape, "peak", lobe.max())
 
-# 100 coherence areas along a line, at the paper's 8 wavelengths: (100, 8).
+# 100 coherence areas along a line, at the 8 default wavelengths (bins equal
+# in 1/λ; spacing="wavelength" for the paper's): (100, 8).
 lam = wg.spectral_wavelengths(8)
 centers = np.stack([np.linspace(0, 500, 100), np.full(100, 256.0)], axis=-1)
 f = brdf.eval(centers, (0.2, 0.1), (-0.2, -0.1), lam)

@@ -89,7 +89,7 @@ pub enum HeightfieldCommand {
         #[arg(long)]
         mirror: bool,
         /// Cross-fade the last WIDTH µm of each axis into the first: continuous heights and slopes
-        #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_name = "WIDTH", value_parser = positive, allow_negative_numbers = true)]
         blend: Option<f64>,
     },
 }

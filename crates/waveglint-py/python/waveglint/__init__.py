@@ -260,7 +260,8 @@ class WaveBrdf:
         ``center`` (default: the middle of the heightfield); ``resolution``
         N pixels on a side; ``window`` (x, y, half_width) of ω_o.xy (default:
         the whole disc). Returns (N, N) at ``wavelength`` µm, or with
-        ``spectral`` (True: the paper's 8 bins; an int: that many bins) the
+        ``spectral`` (True: 8 bins; an int: that many; equal in 1/λ, those of
+        ``spectral_wavelengths()``) the
         linear sRGB (N, N, 3). Row r is ω_o.y, column c ω_o.x, both
         ascending. ``optics`` defaults to grid where the model allows it,
         else wave."""

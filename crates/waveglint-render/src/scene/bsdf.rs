@@ -586,7 +586,6 @@ fn given_ior(e: &Element, eta: IorValue, k: IorValue) -> Result<Ior> {
     })
 }
 
-/// An rgb or grey colour parameter with components in [0, ∞).
 /// Fails unless Mitsuba's `flip_invalid_normals` and
 /// `use_shadowing_function` of `e`, where given, are true (the only way
 /// waveglint tilts a frame).
@@ -602,6 +601,7 @@ fn always_on(e: &Element) -> Result<()> {
     Ok(())
 }
 
+/// An rgb or grey colour parameter with components in [0, ∞).
 pub(super) fn colour(e: &Element, name: &str, default: f64) -> Result<DVec3> {
     let c = e.rgb(name)?.unwrap_or(DVec3::splat(default));
     if !(c.is_finite() && c.min_element() >= 0.0) {

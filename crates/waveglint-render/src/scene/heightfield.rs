@@ -16,7 +16,7 @@
 //!
 //! | type        | parameter         | type    | default | meaning                                   |
 //! |-------------|-------------------|---------|---------|-------------------------------------------|
-//! | all         | size              | integer | 1024    | texels along each side (the tile is square), 4 to 16384 |
+//! | all         | size              | integer | 1024    | texels along each side (the tile is square), 4 to 8192 (flat: 16384) |
 //! |             | texel             | float   | 1       | µm per texel                              |
 //! |             | seed              | integer | 1       | random seed                               |
 //! | isotropic   | rms_height        | float   | 0.25    | h in µm                                   |

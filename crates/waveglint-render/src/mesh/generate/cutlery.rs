@@ -103,7 +103,7 @@ fn handle(x: f64, x0: f64, x1: f64, neck: f64, wide: f64, length: f64) -> f64 {
 fn fork() -> Sheet {
     const LENGTH: f64 = 0.185;
     const GAP: f64 = 0.0022;
-    // The slots between the tines end in half circles at x = SLOT_END.
+    // The slots between the tines end in half circles at x = SLOT.
     const SLOT: f64 = 0.034;
     const TINES: usize = 4;
     let head = 0.0125;
