@@ -72,9 +72,24 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let grid = LobeGrid::full(128);
     let none = |_| {};
 
-    let single = median(a.runs, || {
-        Lobe::compute(&brdf, Optics::Grid, center, wi, 0.5, grid, &none).map(drop)
-    })?;
+    // The CLI's default spectral sampling: 8 bins equal in wavenumber.
+    let sampling =
+        SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())?;
+    // Grid, pruned and spectral lobes in turn, so that the spectral ratio
+    // is a median of rounds that met the machine alike.
+    let lobes = interleaved_times(
+        a.runs,
+        [
+            &|| Lobe::compute(&brdf, Optics::Grid, center, wi, 0.5, grid, &none).map(drop),
+            &|| Lobe::compute(&brdf, Optics::Wave, center, wi, 0.5, grid, &none).map(drop),
+            &|| {
+                Lobe::compute_spectral(&brdf, Optics::Grid, center, wi, &sampling, grid, &none)
+                    .map(drop)
+            },
+        ],
+    )?;
+    let [single, pruned, spectral] =
+        [0, 1, 2].map(|j| median_of(lobes.iter().map(|t| t[j]).collect()));
     let brute = median(a.runs.min(3), || {
         Lobe::compute(&brdf, Optics::Brute, center, wi, 0.5, grid, &none).map(drop)
     })?;
@@ -82,24 +97,14 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         "128² lobe, λ = 0.5 µm     grid {single:8.4} s   brute {brute:8.4} s   brute/grid {:6.1}×",
         brute / single
     );
-    let pruned = median(a.runs, || {
-        Lobe::compute(&brdf, Optics::Wave, center, wi, 0.5, grid, &none).map(drop)
-    })?;
     println!(
         "  the same lobe pixel by pixel, pruned   wave {pruned:8.4} s   brute/wave {:6.1}×",
         brute / pruned
     );
-
-    // The CLI's default spectral sampling: 8 bins equal in wavenumber.
-    let sampling =
-        SpectralSampling::with_spacing(SpectralSampling::DEFAULT_BINS, BinSpacing::default())?;
-    let spectral = median(a.runs, || {
-        Lobe::compute_spectral(&brdf, Optics::Grid, center, wi, &sampling, grid, &none).map(drop)
-    })?;
     println!(
-        "128² lobe, 8 λ ({} bins)   grid {spectral:8.4} s   spectral/single {:6.2}×",
+        "128² lobe, 8 λ ({} bins)   grid {spectral:8.4} s   spectral/single {:6.2}× (interleaved)",
         sampling.spacing(),
-        spectral / single
+        median_ratio(&lobes, 2, 0)
     );
 
     lobe_processes(&iso, a.runs)?;
@@ -108,14 +113,13 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     // renderer builds for a fixed wavelength.
     let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
     for (label, brdf) in [("", &brdf), (", phase tables", &tabled)] {
-        let [qps, qps_batch, qps_brute] = point_queries(brdf, a.queries, a.runs)?;
+        let [qps, qps_batch, qps_brute, speedup] = point_queries(brdf, a.queries, a.runs)?;
         println!(
             "point queries, λ = 0.5 µm{label:<14}  wave {qps:10.0}/s   brute {qps_brute:10.0}/s   wave/brute {:6.1}×",
             qps / qps_brute
         );
         println!(
-            "  the same as one batch (eval_batch)    wave {qps_batch:10.0}/s   batch/one by one {:6.2}×",
-            qps_batch / qps
+            "  the same as one batch (eval_batch)    wave {qps_batch:10.0}/s   batch/one by one {speedup:6.2}× (interleaved)"
         );
     }
     // Curvature kernels: never tabled (their phase depends on ψ̄ and H'').
@@ -426,21 +430,29 @@ pub(crate) fn median_of(mut t: Vec<f64>) -> f64 {
     t[t.len() / 2]
 }
 
-/// Queries per second on [`scattered_queries`], in parallel (the median of
-/// `runs` passes): one by one in the order drawn, then as one
-/// [`WaveBrdf::eval_batch`]; and brute force one by one once, on a smaller
-/// batch.
-fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<[f64; 3]> {
+/// Queries per second on [`scattered_queries`], in parallel (medians of
+/// `runs` passes): one by one in the order drawn, and as one
+/// [`WaveBrdf::eval_batch`], in turn; brute force one by one once, on a
+/// smaller batch. Also the median over the rounds of batch / one by one.
+fn point_queries(brdf: &WaveBrdf, n: usize, runs: u32) -> waveglint::Result<[f64; 4]> {
     let queries = scattered_queries(brdf.heightfield(), n);
-    let batch = || {
-        brdf.eval_batch(Optics::Wave, &queries)
-            .map(|f| drop(std::hint::black_box(f)))
-    };
-    let wave = median(runs, || one_by_one(brdf, Optics::Wave, &queries))?;
-    let wave_batch = median(runs, batch)?;
+    let rounds = interleaved_times(
+        runs,
+        [&|| one_by_one(brdf, Optics::Wave, &queries), &|| {
+            brdf.eval_batch(Optics::Wave, &queries)
+                .map(|f| drop(std::hint::black_box(f)))
+        }],
+    )?;
+    let [wave, wave_batch] = [0, 1].map(|j| median_of(rounds.iter().map(|t| t[j]).collect()));
     let m = (n / 50).max(1);
     let brute = median(1, || one_by_one(brdf, Optics::Brute, &queries[..m]))?;
-    Ok([n as f64 / wave, n as f64 / wave_batch, m as f64 / brute])
+    let speedup = 1.0 / median_ratio(&rounds, 1, 0);
+    Ok([
+        n as f64 / wave,
+        n as f64 / wave_batch,
+        m as f64 / brute,
+        speedup,
+    ])
 }
 
 /// `n` queries at random x_c over `hf`, random ω_i with |ω_i.xy| < 0.7 and
