@@ -55,7 +55,7 @@
 
 use std::sync::Arc;
 
-use waveglint::heightfield::{generate_named, generator_parameters, Tile, GENERATORS};
+use waveglint::heightfield::{generate_named, generator_parameters, Tile, GENERATORS, MAX_SIDE};
 use waveglint::Heightfield;
 
 use crate::error::Result;
@@ -129,10 +129,16 @@ impl Generator {
             .find(|&k| k == kind)
             .ok_or_else(|| e.error(format!("unknown heightfield type \"{kind}\"")))?;
         let size = e.integer_or("size", 1024)?;
-        if !(4..=16384).contains(&size) {
+        // A flat tile is only zeros; the generators stop at their own limit.
+        let max = if kind == "flat" {
+            16384
+        } else {
+            MAX_SIDE as i64
+        };
+        if !(4..=max).contains(&size) {
             return Err(e.error_for(
                 "size",
-                format!("size = {size} is not within 4 to 16384 texels"),
+                format!("size = {size} is not within 4 to {max} texels for a {kind} heightfield"),
             ));
         }
         let mut tile = Tile::square(size as usize);

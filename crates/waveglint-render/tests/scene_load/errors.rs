@@ -190,6 +190,14 @@ fn wave_heightfield_errors() {
         "type=\"flat\"",
         &["<heightfield type=\"flat\">", "size = 2"],
     );
+    // A generator's own limit, before it allocates; a flat tile may be larger.
+    fails_at(
+        &scene(&rect(
+            "<bsdf type=\"wave\">\n<heightfield type=\"isotropic\">\n<integer name=\"size\" value=\"16384\"/>\n</heightfield>\n</bsdf>",
+        )),
+        "type=\"isotropic\"",
+        &["<heightfield type=\"isotropic\">", "size = 16384", "4 to 8192"],
+    );
     fails_at(
         &scene(&rect(
             "<bsdf type=\"wave\">\n<heightfield type=\"flat\">\n<integer name=\"size\" value=\"16\"/>\n<float name=\"texel\" value=\"-1\"/>\n</heightfield>\n</bsdf>",

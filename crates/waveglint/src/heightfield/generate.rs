@@ -20,7 +20,7 @@ use super::Heightfield;
 use crate::error::{Error, Result};
 
 /// Largest side of a generated tile, in texels.
-const MAX_SIDE: usize = 8192;
+pub const MAX_SIDE: usize = 8192;
 
 /// The tile a generator makes: its size in texels, the texel size and the
 /// seed (the `heightfield generate` command's defaults: 1024², 1 µm, seed 1).

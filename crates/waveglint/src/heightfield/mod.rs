@@ -17,7 +17,7 @@ mod shared;
 pub(crate) mod slopes;
 mod stats;
 
-pub use generate::{Brushed, Isotropic, Scratched, Tile};
+pub use generate::{Brushed, Isotropic, Scratched, Tile, MAX_SIDE};
 pub use io::HeightfieldFormat;
 pub use level::MAX_LEVEL_ORDER;
 pub use measured_like::MeasuredLike;
