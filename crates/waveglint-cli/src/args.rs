@@ -59,19 +59,21 @@ pub fn finite(s: &str) -> Result<f64, String> {
     }
 }
 
-/// "N" or "WxH", each side 1 to 16384.
-pub fn size(s: &str) -> Result<[usize; 2], String> {
-    let side = |t: &str| match t.trim().parse::<usize>() {
-        Ok(v) if (1..=16384).contains(&v) => Ok(v),
-        _ => Err(format!(
-            "'{t}' is not a size; expected N or WxH with sides from 1 to 16384"
-        )),
-    };
-    match s.split_once(['x', 'X']) {
-        Some((w, h)) => Ok([side(w)?, side(h)?]),
-        None => {
-            let n = side(s)?;
-            Ok([n, n])
+/// "N" or "WxH", each side 1 to `max`.
+pub fn size(max: usize) -> impl Fn(&str) -> Result<[usize; 2], String> + Clone + Send + Sync {
+    move |s: &str| {
+        let side = |t: &str| match t.trim().parse::<usize>() {
+            Ok(v) if (1..=max).contains(&v) => Ok(v),
+            _ => Err(format!(
+                "'{t}' is not a size; expected N or WxH with sides from 1 to {max}"
+            )),
+        };
+        match s.split_once(['x', 'X']) {
+            Some((w, h)) => Ok([side(w)?, side(h)?]),
+            None => {
+                let n = side(s)?;
+                Ok([n, n])
+            }
         }
     }
 }
@@ -511,9 +513,11 @@ mod tests {
         assert!(direction("0.8,0.8").is_err());
         assert!(positive("0").is_err());
         assert!(positive("-1").is_err());
-        assert_eq!(size("300x170").unwrap(), [300, 170]);
-        assert_eq!(size("64").unwrap(), [64, 64]);
-        assert!(size("0").is_err());
+        assert_eq!(size(512)("300x170").unwrap(), [300, 170]);
+        assert_eq!(size(512)("64").unwrap(), [64, 64]);
+        assert_eq!(size(512)("512x1").unwrap(), [512, 1]);
+        assert!(size(512)("0").is_err());
+        assert!(size(512)("64x513").unwrap_err().contains("from 1 to 512"));
         assert_eq!(spacing("wavenumber").unwrap(), BinSpacing::Wavenumber);
         assert_eq!(spacing("wavelength").unwrap(), BinSpacing::Wavelength);
         assert!(spacing("lambda")

@@ -104,6 +104,28 @@ fn flags_checked_before_the_work() {
 }
 
 #[test]
+fn a_generated_tile_past_the_generators_limit_is_a_bad_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("hf.exr").to_string_lossy().into_owned();
+    for size in ["8193", "64x9000"] {
+        fails(
+            &[
+                "heightfield",
+                "generate",
+                "isotropic",
+                "--size",
+                size,
+                "--out",
+                &out,
+            ],
+            2,
+            "expected N or WxH with sides from 1 to 8192",
+            Some(&out),
+        );
+    }
+}
+
+#[test]
 fn lobe_refuses_before_the_work() {
     fn as_strs(v: &[String]) -> Vec<&str> {
         v.iter().map(String::as_str).collect()

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 use waveglint::heightfield::{
     write_preview_png, Brushed, Isotropic, MeasuredLike, Measurement, Periodize, Scratched, Tile,
-    MAX_LEVEL_ORDER,
+    MAX_LEVEL_ORDER, MAX_SIDE,
 };
 use waveglint::Heightfield;
 
@@ -69,7 +69,7 @@ pub enum HeightfieldCommand {
         #[arg(long, value_name = "COL,ROW", value_parser = index_pair)]
         from: [usize; 2],
         /// Points kept: N, or WxH
-        #[arg(long, value_parser = size)]
+        #[arg(long, value_parser = size(16384))]
         size: [usize; 2],
     },
     /// Resample onto square texels by bicubic (Catmull-Rom) interpolation
@@ -124,8 +124,8 @@ impl Read {
 /// Options every generated kind shares.
 #[derive(Args, Debug)]
 pub struct Common {
-    /// Size in texels: N, or WxH
-    #[arg(long, value_parser = size, default_value = "1024")]
+    /// Size in texels: N, or WxH, each side up to the generators' limit
+    #[arg(long, value_parser = size(MAX_SIDE), default_value = "1024")]
     size: [usize; 2],
     /// The file to write (.exr, .npy, .x3p or .gsf)
     #[arg(long, value_name = "F.exr", value_parser = heightfield_path)]
