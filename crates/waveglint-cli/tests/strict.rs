@@ -125,6 +125,46 @@ fn a_generated_tile_past_the_generators_limit_is_a_bad_flag() {
     }
 }
 
+/// Counts that used to panic (`bench --queries 0`) or ask for gigabytes
+/// (`--holes 1000000000`) are bad flags.
+#[test]
+fn counts_out_of_range_are_bad_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.x3p").to_string_lossy().into_owned();
+    fails(
+        &[
+            "bench",
+            "--queries",
+            "0",
+            "--size",
+            "64",
+            "--big",
+            "0",
+            "--runs",
+            "1",
+        ],
+        2,
+        "'0' is not a query count; expected a whole number from 1 to 100000000",
+        None,
+    );
+    fails(
+        &[
+            "heightfield",
+            "generate",
+            "measured-like",
+            "--size",
+            "64",
+            "--holes",
+            "1000000000",
+            "--out",
+            &out,
+        ],
+        2,
+        "expected a whole number from 0 to 1000",
+        Some(&out),
+    );
+}
+
 #[test]
 fn lobe_refuses_before_the_work() {
     fn as_strs(v: &[String]) -> Vec<&str> {

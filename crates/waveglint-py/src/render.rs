@@ -21,8 +21,11 @@ use crate::errors::{invalid, render_to_py as to_py};
 /// --vary`) and its value in each of `frames` frames, as defines.
 #[pyfunction]
 pub fn animation_defines(vary: &str, frames: u32) -> PyResult<(String, Vec<String>)> {
-    if frames == 0 {
-        return Err(invalid("an animation has at least 1 frame"));
+    let max = waveglint_render::animation::MAX_FRAMES;
+    if !(1..=max).contains(&frames) {
+        return Err(invalid(format!(
+            "an animation has 1 to {max} frames, not {frames}"
+        )));
     }
     let v: Vary = vary.parse().map_err(to_py)?;
     let values = (0..frames)

@@ -127,5 +127,11 @@ def test_bad_input_fails_before_any_task(client, repo, tmp_path):
         wd.render(scene, client, tiles=2, out=tmp_path / "anim", defines=SIZE, frames=2)
     with pytest.raises(ValueError, match="bands of rows"):
         wd.render(scene, client, tiles=0, out=tmp_path / "anim", defines=SIZE, frames=2, vary="intensity=0:1")
+    # A frame count past the command line's limit (2**32 - 1 aborted on a
+    # 100 GB allocation).
+    for frames in [10_001, 2**32 - 1]:
+        with pytest.raises(ValueError, match="1 to 10000 frames"):
+            wd.render(scene, client, tiles=2, out=tmp_path / "anim", defines=SIZE, frames=frames,
+                      vary="intensity=0:1")
     assert not (tmp_path / "anim").exists()
     assert not (tmp_path / "a.exr").exists()

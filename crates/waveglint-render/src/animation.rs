@@ -70,6 +70,9 @@ impl std::str::FromStr for Vary {
     }
 }
 
+/// The most frames an animation has.
+pub const MAX_FRAMES: u32 = 10_000;
+
 /// The most bytes of 8-bit frames an animation holds in memory (2 GiB).
 pub const MAX_BYTES: u64 = 1 << 31;
 

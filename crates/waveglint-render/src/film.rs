@@ -120,6 +120,20 @@ impl Image {
                 tile.width, tile.height, crop.x, crop.y, self.width, self.height
             )));
         }
+        // Each layer as large as its image (an Image made by hand may not be).
+        for (image, what) in [(&*self, "image"), (tile, "tile")] {
+            let n = image.width as usize * image.height as usize;
+            let layers = image.layers.iter().map(|l| (l.name.as_str(), l.rgb.len()));
+            if let Some((name, len)) = std::iter::once(("rgb", image.rgb.len()))
+                .chain(layers)
+                .find(|&(_, len)| len != n)
+            {
+                return Err(Error::Invalid(format!(
+                    "the {what}'s {name} has {len} pixels; a {}×{} {what} has {n}",
+                    image.width, image.height
+                )));
+            }
+        }
         let copy = |dst_px: &mut [[f32; 3]], src_px: &[[f32; 3]]| {
             for row in 0..tile.height {
                 let src = (row * tile.width) as usize;
@@ -270,5 +284,31 @@ impl Image {
         let scaled: Vec<[f32; 3]> = self.rgb.iter().map(|p| p.map(|c| c * scale)).collect();
         waveglint::image::write_srgb_png(path, self.width as usize, self.height as usize, &scaled)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tile whose layer is smaller than its rgb (as Python's `assemble`
+    /// could pass) is an error, not a panic; a matching one is copied.
+    #[test]
+    fn paste_checks_every_layer_of_the_tile() {
+        let mut frame = Image::black(4, 2, &["direct"]);
+        let mut tile = Image::black(4, 1, &["direct"]);
+        tile.rgb = vec![[1.0; 3]; 4];
+        let crop = Crop {
+            x: 0,
+            y: 1,
+            width: 4,
+            height: 1,
+        };
+        let mut short = tile.clone();
+        short.layers[0].rgb.truncate(1);
+        let err = frame.paste(&short, crop).unwrap_err().to_string();
+        assert!(err.contains("tile's direct has 1 pixels"), "{err}");
+        frame.paste(&tile, crop).unwrap();
+        assert_eq!(frame.rgb[4..], [[1.0; 3]; 4]);
     }
 }

@@ -31,7 +31,7 @@ pub struct AnimateArgs {
     #[arg(long, value_name = "NAME=FROM:TO", value_parser = vary, allow_hyphen_values = true)]
     pub vary: Vary,
     /// Number of frames: FROM in the first, TO in the last
-    #[arg(long, value_parser = crate::args::count(1, 10000, "a frame count"))]
+    #[arg(long, value_parser = crate::args::count(1, waveglint_render::animation::MAX_FRAMES, "a frame count"))]
     pub frames: u32,
     /// Folder for frame_0000.exr, frame_0000.png, … and animation.png (made if missing)
     #[arg(long, short, value_name = "DIR", value_parser = crate::args::output_folder)]

@@ -26,8 +26,8 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 5, value_parser = crate::args::count(1, 100, "a repetition count"))]
     pub runs: u32,
     /// Number of random point queries
-    #[arg(long, default_value_t = 200_000)]
-    pub queries: usize,
+    #[arg(long, default_value_t = 200_000, value_parser = crate::args::count(1, 100_000_000, "a query count"))]
+    pub queries: u32,
     /// Instead: Table 1 for a scene: patch (the default), cutlery, laptop or tumbler, rendered geometric, single-wavelength and spectral
     #[arg(long, value_name = "NAME", num_args = 0..=1, default_missing_value = "patch", value_parser = table1_scene)]
     pub scene: Option<String>,
@@ -113,7 +113,7 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     // renderer builds for a fixed wavelength.
     let tabled = WaveBrdf::new(&iso, WaveSettings::default())?.with_wavelengths(&[0.5]);
     for (label, brdf) in [("", &brdf), (", phase tables", &tabled)] {
-        let [qps, qps_batch, qps_brute, speedup] = point_queries(brdf, a.queries, a.runs)?;
+        let [qps, qps_batch, qps_brute, speedup] = point_queries(brdf, a.queries as usize, a.runs)?;
         println!(
             "point queries, λ = 0.5 µm{label:<14}  wave {qps:10.0}/s   brute {qps_brute:10.0}/s   wave/brute {:6.1}×",
             qps / qps_brute
@@ -130,7 +130,7 @@ pub fn run(a: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let curved = WaveBrdf::new(&iso, curved)?.with_wavelengths(&[0.5]);
     // Timed in turn with both linear forms: the ratios are medians of
     // rounds, which a noisy machine's drift does not skew.
-    let queries = scattered_queries(&iso, a.queries);
+    let queries = scattered_queries(&iso, a.queries as usize);
     let points = |brdf: &WaveBrdf| one_by_one(brdf, Optics::Wave, &queries);
     let rounds = interleaved_times(
         a.runs,

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 use waveglint::heightfield::{
     write_preview_png, Brushed, Isotropic, MeasuredLike, Measurement, Periodize, Scratched, Tile,
-    MAX_LEVEL_ORDER, MAX_SIDE,
+    MAX_HOLES, MAX_LEVEL_ORDER, MAX_SIDE,
 };
 use waveglint::Heightfield;
 
@@ -211,8 +211,8 @@ pub enum Kind {
         #[arg(long, value_parser = non_negative)]
         dropout: Option<f64>,
         /// Number of missing discs [default: 3]
-        #[arg(long)]
-        holes: Option<usize>,
+        #[arg(long, value_parser = crate::args::count(0, MAX_HOLES as u32, "a number of discs"))]
+        holes: Option<u32>,
     },
 }
 
@@ -313,7 +313,7 @@ fn generate(kind: Kind) -> waveglint::Result<()> {
                 tilt: tilt.unwrap_or(d.tilt),
                 bow: bow.unwrap_or(d.bow),
                 dropout: dropout.unwrap_or(d.dropout),
-                holes: holes.unwrap_or(d.holes),
+                holes: holes.map_or(d.holes, |n| n as usize),
                 ..d
             };
             let [w, h] = common.size;

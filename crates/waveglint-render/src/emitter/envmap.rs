@@ -31,8 +31,10 @@ use crate::distribution::Distribution2D;
 use crate::error::{Error, Result};
 use crate::spectrum::{SampledSpectrum, Upsampler, MAX_WAVELENGTHS};
 
-/// The largest side a map may have, to refuse absurd files before reading.
-pub const MAX_WIDTH: usize = 1 << 16;
+/// The largest width a map may have (its height is half of it), to refuse
+/// absurd files before reading: 16384 × 8192 is the largest HDRI in common
+/// use, already 1.6 GB of RGB.
+pub const MAX_WIDTH: usize = 1 << 14;
 
 /// A latitude-longitude image: `width = 2 · height` linear RGB texels,
 /// row-major from the zenith.
@@ -90,7 +92,7 @@ impl LatLong {
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         let map = match ext.as_deref() {
-            Some("exr") => read_exr(path).map_err(bad)?,
+            Some("exr") => read_exr(path, [MAX_WIDTH, MAX_WIDTH / 2]).map_err(bad)?,
             Some("hdr") => read_hdr(path).map_err(bad)?,
             _ => {
                 return Err(bad(
@@ -114,8 +116,9 @@ impl LatLong {
 }
 
 /// Reads a float OpenEXR file's R, G, B (or its one channel) as linear RGB
-/// texels (also used by the `bitmap` texture).
-pub(crate) fn read_exr(path: &Path) -> std::result::Result<LatLong, String> {
+/// texels (also used by the `bitmap` texture), refusing one larger than
+/// `max` (width, height) before reading its pixels.
+pub(crate) fn read_exr(path: &Path, max: [usize; 2]) -> std::result::Result<LatLong, String> {
     use exr::prelude::*;
     let unreadable = |e: exr::error::Error| format!("not a readable OpenEXR file ({e})");
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
@@ -123,12 +126,10 @@ pub(crate) fn read_exr(path: &Path) -> std::result::Result<LatLong, String> {
         .map_err(unreadable)?;
     let header = meta.headers.first().ok_or("OpenEXR file has no layers")?;
     let size = header.layer_size;
-    if size.0 > MAX_WIDTH || size.1 > MAX_WIDTH / 2 {
+    if size.0 > max[0] || size.1 > max[1] {
         return Err(format!(
-            "is {}×{}, larger than {MAX_WIDTH}×{}",
-            size.0,
-            size.1,
-            MAX_WIDTH / 2
+            "is {}×{}, larger than {}×{}",
+            size.0, size.1, max[0], max[1]
         ));
     }
     let names: Vec<String> = header
@@ -189,7 +190,7 @@ fn read_hdr(path: &Path) -> std::result::Result<LatLong, String> {
             MAX_WIDTH / 2
         ));
     }
-    let mut bytes = vec![0u8; decoder.total_bytes() as usize];
+    let mut bytes = zeroed(decoder.total_bytes())?;
     decoder
         .read_image(&mut bytes)
         .map_err(|e| format!("not a readable Radiance .hdr file ({e})"))?;
@@ -205,6 +206,17 @@ fn read_hdr(path: &Path) -> std::result::Result<LatLong, String> {
         height: h,
         rgb,
     })
+}
+
+/// `len` zero bytes, or an error where they cannot be had (a file's header
+/// may ask for gigabytes that its data will not fill).
+pub(crate) fn zeroed(len: u64) -> std::result::Result<Vec<u8>, String> {
+    let too_large = || format!("needs {len} bytes to decode, more than this machine can give");
+    let len = usize::try_from(len).map_err(|_| too_large())?;
+    let mut bytes = Vec::new();
+    bytes.try_reserve_exact(len).map_err(|_| too_large())?;
+    bytes.resize(len, 0);
+    Ok(bytes)
 }
 
 /// An environment map: the image, a scale and an orientation.
@@ -498,5 +510,23 @@ mod tests {
         std::fs::write(dir.path().join("x.hdr"), b"not an image").unwrap();
         assert!(LatLong::load(&dir.path().join("x.hdr")).is_err());
         assert!(LatLong::load(&dir.path().join("x.png")).is_err());
+    }
+
+    /// A header past [`MAX_WIDTH`] is refused before its pixels are
+    /// allocated: this 60-byte file declares 32768 × 16384 texels (6 GB).
+    #[test]
+    fn an_hdr_header_past_the_largest_map_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("huge.hdr");
+        std::fs::write(
+            &path,
+            b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 16384 +X 32768\n",
+        )
+        .unwrap();
+        let err = LatLong::load(&path).unwrap_err().to_string();
+        assert!(
+            err.ends_with("is 32768×16384, larger than 16384×8192"),
+            "{err}"
+        );
     }
 }

@@ -23,8 +23,8 @@ use glam::{DVec2, DVec3};
 
 use super::UvTransform;
 
-/// The largest side a bitmap may have.
-pub const MAX_SIDE: usize = 1 << 15;
+/// The largest side a bitmap may have (16384² texels are 3.2 GB of RGB).
+pub const MAX_SIDE: usize = 1 << 14;
 
 /// How values between texel centres are found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -118,7 +118,7 @@ impl BitmapImage {
         let image = match extension.as_deref() {
             Some("png") => read_png(path, raw)?,
             Some("exr") => {
-                let map = crate::emitter::envmap::read_exr(path)?;
+                let map = crate::emitter::envmap::read_exr(path, [MAX_SIDE; 2])?;
                 Self {
                     width: map.width,
                     height: map.height,
@@ -170,14 +170,15 @@ fn read_png(path: &Path, raw: bool) -> std::result::Result<BitmapImage, String> 
     let len = reader
         .output_buffer_size()
         .ok_or_else(|| "PNG too large".to_string())?;
-    let mut buf = vec![0u8; len];
+    let mut buf = crate::emitter::envmap::zeroed(len as u64)?;
     reader.next_frame(&mut buf).map_err(unreadable)?;
-    let values: Vec<f64> = match depth {
-        png::BitDepth::Sixteen => buf
-            .chunks_exact(2)
-            .map(|b| f64::from(u16::from_be_bytes([b[0], b[1]])) / 65535.0)
-            .collect(),
-        png::BitDepth::Eight => buf.iter().map(|&b| f64::from(b) / 255.0).collect(),
+    let sample = |p: &[u8], i: usize| match depth {
+        png::BitDepth::Sixteen => f64::from(u16::from_be_bytes([p[2 * i], p[2 * i + 1]])) / 65535.0,
+        _ => f64::from(p[i]) / 255.0,
+    };
+    let bytes = match depth {
+        png::BitDepth::Sixteen => 2,
+        png::BitDepth::Eight => 1,
         other => return Err(format!("has {other:?}-bit samples; expected 8 or 16")),
     };
     let channels = match colour {
@@ -187,15 +188,18 @@ fn read_png(path: &Path, raw: bool) -> std::result::Result<BitmapImage, String> 
         png::ColorType::Rgba => 4,
         png::ColorType::Indexed => return Err("has a palette that did not expand".into()),
     };
-    let decode = |c: f64| (if raw { c } else { srgb_decode(c) }) as f32;
-    let rgb: Vec<[f32; 3]> = values
-        .chunks_exact(channels)
+    let decode = |p: &[u8], i: usize| {
+        let c = sample(p, i);
+        (if raw { c } else { srgb_decode(c) }) as f32
+    };
+    let rgb: Vec<[f32; 3]> = buf
+        .chunks_exact(channels * bytes)
         .take(width * height)
         .map(|p| {
             if channels < 3 {
-                [decode(p[0]); 3]
+                [decode(p, 0); 3]
             } else {
-                [decode(p[0]), decode(p[1]), decode(p[2])]
+                [decode(p, 0), decode(p, 1), decode(p, 2)]
             }
         })
         .collect();
@@ -456,5 +460,21 @@ mod tests {
         assert!(BitmapImage::load(&bad, false)
             .unwrap_err()
             .contains("not a readable PNG"));
+    }
+
+    /// A side past [`MAX_SIDE`] is refused from the header, before its
+    /// pixels are allocated (a tiny file may declare gigabytes).
+    #[test]
+    fn a_png_past_the_largest_side_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("wide.png");
+        let file = std::fs::File::create(&path).unwrap();
+        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), MAX_SIDE as u32 + 1, 1);
+        enc.set_color(png::ColorType::Grayscale);
+        enc.set_depth(png::BitDepth::Eight);
+        let data = vec![7u8; MAX_SIDE + 1];
+        enc.write_header().unwrap().write_image_data(&data).unwrap();
+        let err = BitmapImage::load(&path, false).unwrap_err();
+        assert_eq!(err, "is 16385×1, larger than 16384 a side");
     }
 }

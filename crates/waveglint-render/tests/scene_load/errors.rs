@@ -86,6 +86,28 @@ fn unknown_plugin_types() {
     );
 }
 
+/// 20,000 nested shapes overflowed the parser's stack; past 64 levels a
+/// file is refused at the first element too deep.
+#[test]
+fn elements_nested_too_deep() {
+    let n = 20_000;
+    let xml = format!(
+        "<scene version=\"3.0.0\">\n{}{}</scene>",
+        "<shape type=\"sphere\">\n".repeat(n),
+        "</shape>".repeat(n)
+    );
+    let message = load_err(&xml);
+    assert_at(
+        &message,
+        FILE,
+        65,
+        &[
+            "<shape type=\"sphere\">",
+            "nested more than 64 elements deep",
+        ],
+    );
+}
+
 #[test]
 fn unknown_parameters_name_themselves_at_their_line() {
     let xml = scene(&rect(&wave(

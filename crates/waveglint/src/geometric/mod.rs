@@ -101,10 +101,11 @@ pub use settings::{GeometricSettings, DEFAULT_CUT_SIGMAS};
 
 use rayon::prelude::*;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::lobe::{Lobe, LobeGrid};
 use crate::optics::Direction;
+use crate::wave::MAX_KERNELS_PER_SIDE;
 use element::FootprintConstants;
 
 /// A heightfield prepared for geometric-optics queries: the surface, the
@@ -127,6 +128,15 @@ impl<'a> GeometricBrdf<'a> {
             settings.cut_sigmas,
             hf.texel(),
         );
+        // The disc of elements a query sums, bounded as the wave BRDF's is.
+        let across = 2.0 * k.radius / hf.texel();
+        if across.is_nan() || across > MAX_KERNELS_PER_SIDE as f64 {
+            return Err(Error::invalid(format!(
+                "the footprint σ = {} µm spans {across:.0} elements of {} µm across its disc; at most {MAX_KERNELS_PER_SIDE} are supported",
+                settings.footprint,
+                hf.texel()
+            )));
+        }
         Ok(Self {
             tree: NormalHierarchy::build(&hf, &k),
             hf,
@@ -325,6 +335,16 @@ mod tests {
                 ..GeometricSettings::default()
             };
             assert!(GeometricBrdf::new(&hf, s).is_err(), "{s:?} accepted");
+        }
+        // A footprint out of proportion to the texel (1e300 µm panicked on
+        // a capacity overflow; 1e4 µm took minutes a query).
+        for footprint in [1e4, 1e300] {
+            let s = GeometricSettings {
+                footprint,
+                ..GeometricSettings::default()
+            };
+            let err = GeometricBrdf::new(&hf, s).err().map(|e| e.to_string());
+            assert!(err.is_some_and(|e| e.contains("at most 4096")), "{s:?}");
         }
         let ok = GeometricSettings {
             footprint: 1e-3,

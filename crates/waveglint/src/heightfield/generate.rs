@@ -263,6 +263,17 @@ impl Scratched {
         positive("scratch depth", self.depth)?;
         positive("scratch width", self.width)?;
         positive("scratch length", self.length)?;
+        // Texels carved, on average: each scratch visits the texels of its
+        // length by 8 widths, again at every turn it wraps around the tile.
+        let carved =
+            self.count as f64 * (self.length / texel + 1.0) * (8.0 * self.width / texel + 1.0);
+        if carved.is_nan() || carved > MAX_CARVED {
+            return Err(Error::invalid(format!(
+                "{} scratches {} µm long and {} µm wide would carve about {carved:.1e} texels, \
+                 more than {MAX_CARVED:.0e}; use fewer, shorter or narrower scratches",
+                self.count, self.length, self.width
+            )));
+        }
         let noise = noise_layer(self.noise_rms, self.noise_correlation, "scratched")?;
 
         let period = [width as f64 * texel, height as f64 * texel];
@@ -285,6 +296,10 @@ impl Scratched {
         })
     }
 }
+
+/// The most texels [`Scratched::generate`] carves (a few seconds' work):
+/// the default's 200 scratches a mm² carve 2.4·10³ each.
+const MAX_CARVED: f64 = 2e9;
 
 /// One straight scratch, in µm.
 struct Scratch {
@@ -758,6 +773,33 @@ mod tests {
             sc.generate(50, 30, 1.0, 11).unwrap(),
             noise.generate(50, 30, 1.0, 11).unwrap()
         );
+    }
+
+    /// Scratches that would take minutes (or forever: a length of 1e300
+    /// µm) are refused before any is carved; the paper-size tile's default
+    /// count is well within the limit.
+    #[test]
+    fn scratches_past_the_work_limit_are_refused() {
+        for (count, length, width) in [(10_000_000, 300.0, 1.0), (1, 1e9, 1.0), (1, 300.0, 1e300)] {
+            let sc = Scratched {
+                count,
+                length,
+                width,
+                ..Default::default()
+            };
+            let err = sc.generate(16, 16, 1.0, 1).unwrap_err().to_string();
+            assert!(err.contains("more than 2e9"), "{err}");
+        }
+        let tile = Tile {
+            width: 8192,
+            height: 8192,
+            texel: 1.0,
+            seed: 1,
+        };
+        let d = Scratched::default();
+        let carved =
+            Scratched::default_count(tile) as f64 * (d.length + 1.0) * (8.0 * d.width + 1.0);
+        assert!(carved < MAX_CARVED / 10.0, "{carved}");
     }
 
     #[test]

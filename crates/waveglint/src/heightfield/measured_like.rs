@@ -11,6 +11,9 @@ use crate::error::{Error, Result};
 /// again, must stay within the generators' 8192.
 const MAX_SIDE: usize = 5461;
 
+/// Most missing discs a map may have: each is tested at every point.
+pub const MAX_HOLES: usize = 1000;
+
 /// A "measured-like" brushed surface with what a profilometer adds: a tilt,
 /// a bow, missing points and edges that do not tile.
 ///
@@ -76,6 +79,12 @@ impl MeasuredLike {
             return Err(Error::invalid(
                 "tilt, bow and hole radius must be finite (the radius ≥ 0)".to_string(),
             ));
+        }
+        if self.holes > MAX_HOLES {
+            return Err(Error::invalid(format!(
+                "{} holes is too many; a measured-like map has at most {MAX_HOLES}",
+                self.holes
+            )));
         }
         // The texture's tile is half as large again: keep it within the
         // generator's limit, and say so in the map's terms.
@@ -156,6 +165,15 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("5461"));
+        let holey = MeasuredLike {
+            holes: MAX_HOLES + 1,
+            ..MeasuredLike::default()
+        };
+        assert!(holey
+            .generate(8, 8, 1.0, 1)
+            .unwrap_err()
+            .to_string()
+            .contains("at most 1000"));
         // The same seed, the same map.
         assert!(g
             .generate(128, 96, 1.0, 4)

@@ -282,13 +282,15 @@ impl Heightfield {
     }
 }
 
-/// `Ok` if a spacing is a positive number of µm.
+/// `Ok` if a spacing (µm) is within [`super::TEXEL_RANGE`].
 fn check_spacing(s: f64) -> Result<()> {
-    if s.is_finite() && s > 0.0 {
+    if super::TEXEL_RANGE.contains(&s) {
         Ok(())
     } else {
         Err(Error::invalid(format!(
-            "point spacing {s} µm is not a positive number"
+            "point spacing {s} µm is not within {:e} to {:e} µm",
+            super::TEXEL_RANGE.start(),
+            super::TEXEL_RANGE.end()
         )))
     }
 }

@@ -60,6 +60,10 @@ pub struct ArealParameters {
     pub str: Option<f64>,
 }
 
+/// The most points [`Measurement::areal_parameters`] takes: the zero-padded
+/// autocorrelation of 8192² points is 16384² complex values, 2 GiB.
+const MAX_POINTS: usize = 8192 * 8192;
+
 impl Measurement {
     /// The ISO 25178-2 areal parameters of the heights about their mean.
     ///
@@ -67,8 +71,8 @@ impl Measurement {
     /// `f(τ) = Σ z(x) z(x+τ) / (number of overlapping points)`, computed by
     /// a zero-padded FFT and normalised to 1 at τ = 0; along each of 720
     /// directions the first lag where it falls to s is found by bilinear
-    /// interpolation. Fails while any point is invalid (fill first) or on a
-    /// flat map.
+    /// interpolation. Fails while any point is invalid (fill first), on a
+    /// flat map, or past 8192² points.
     pub fn areal_parameters(&self) -> Result<ArealParameters> {
         let n = self.invalid_count();
         if n > 0 {
@@ -77,6 +81,12 @@ impl Measurement {
             )));
         }
         let (w, h) = (self.width(), self.height());
+        if w * h > MAX_POINTS {
+            return Err(Error::invalid(format!(
+                "a {w}x{h} map is too large for its autocorrelation (Sal, Str); \
+                 at most {MAX_POINTS} points (8192²), crop it first"
+            )));
+        }
         let [dx, dy] = self.spacing();
         let z = self.data();
         let count = z.len() as f64;
@@ -209,11 +219,14 @@ fn autocorrelation_lengths(
                 + fv * ((1.0 - fu) * acf(i, j + 1)? + fu * acf(i + 1, j + 1)?),
         )
     };
-    let step = 0.25 * dx.min(dy);
     let decay: Vec<Option<f64>> = (0..RAYS)
         .into_par_iter()
         .map(|k| {
             let (s, c) = (std::f64::consts::PI * k as f64 / RAYS as f64).sin_cos();
+            // A quarter lag a step along the axis the ray crosses faster, so
+            // that a ray ends within 4·max(W, H) steps however uneven the
+            // spacings are.
+            let step = 0.25 / (c.abs() / dx).max(s.abs() / dy);
             let mut prev = (0.0, 1.0);
             for i in 1.. {
                 let t = i as f64 * step;
@@ -350,5 +363,17 @@ mod tests {
         assert!(s > 0.0 && s <= 1.0, "Str {s}");
         let flat = Measurement::from_fn(3, 3, [1.0, 1.0], |_, _| 2.0).unwrap();
         assert!(flat.areal_parameters().is_err());
+        // The same cosine along y, on points 1e6 times farther apart along x
+        // (each ray stepped by the finer spacing ran 10⁹ steps).
+        let m = Measurement::from_fn(60, 200, [1e6, 1.0], |x, y| {
+            (2.0 * PI * y / period).cos() + 1e-3 * (x * 0.37e-6).sin()
+        })
+        .unwrap();
+        let sal = m.areal_parameters().unwrap().sal.unwrap();
+        assert!((sal - want).abs() < 0.02 * want, "Sal {sal} vs {want}");
+        // Past 8192² points the padded transform (8 GB at 16384²) is refused.
+        let big = Measurement::new(8193, 8192, [1.0; 2], vec![0.0; 8193 * 8192]).unwrap();
+        let err = big.areal_parameters().unwrap_err().to_string();
+        assert!(err.contains("too large for its autocorrelation"), "{err}");
     }
 }

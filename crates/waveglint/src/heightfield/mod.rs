@@ -20,7 +20,7 @@ mod stats;
 pub use generate::{Brushed, Isotropic, Scratched, Tile, MAX_SIDE};
 pub use io::HeightfieldFormat;
 pub use level::MAX_LEVEL_ORDER;
-pub use measured_like::MeasuredLike;
+pub use measured_like::{MeasuredLike, MAX_HOLES};
 pub use measurement::Measurement;
 pub use metrology::{ArealParameters, ACF_THRESHOLD};
 pub use named::{generate_named, generator_parameters, GENERATORS};
@@ -31,6 +31,24 @@ pub use shared::HeightfieldRef;
 pub use stats::HeightfieldStats;
 
 use crate::error::{Error, Result};
+
+/// The texel sizes (and a measurement's point spacings) accepted, in µm:
+/// from 1 pm to 1 m. Beyond them the optics' products of lengths overflow
+/// or underflow, and no surface of interest lies there.
+pub const TEXEL_RANGE: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
+
+/// `Ok` if `texel` (µm) is within [`TEXEL_RANGE`].
+pub(crate) fn check_texel(texel: f64) -> Result<()> {
+    if TEXEL_RANGE.contains(&texel) {
+        Ok(())
+    } else {
+        Err(Error::invalid(format!(
+            "texel size {texel} µm is not within {:e} to {:e} µm",
+            TEXEL_RANGE.start(),
+            TEXEL_RANGE.end()
+        )))
+    }
+}
 
 /// A periodic grid of heights `H[row][col]` in µm with square texels of side
 /// `texel` µm. Texel (r, c) has its centre at `((c + 0.5) l, (r + 0.5) l)`;
@@ -46,7 +64,7 @@ pub struct Heightfield {
 impl Heightfield {
     /// A heightfield of `width` columns by `height` rows from row-major heights
     /// in µm. Fails on an empty grid, a length mismatch, a non-finite height or
-    /// a non-positive texel size.
+    /// a texel size outside [`TEXEL_RANGE`].
     pub fn new(width: usize, height: usize, texel: f64, data: Vec<f32>) -> Result<Self> {
         if width == 0 || height == 0 {
             return Err(Error::invalid(format!(
@@ -60,11 +78,7 @@ impl Heightfield {
                 data.len()
             )));
         }
-        if !(texel.is_finite() && texel > 0.0) {
-            return Err(Error::invalid(format!(
-                "texel size {texel} µm is not a positive number"
-            )));
-        }
+        check_texel(texel)?;
         if let Some(i) = data.iter().position(|h| !h.is_finite()) {
             return Err(Error::invalid(format!(
                 "height at row {}, column {} is {} ; heights must be finite",
@@ -119,11 +133,7 @@ impl Heightfield {
     }
     /// The same heights with another texel size.
     pub fn with_texel(mut self, texel: f64) -> Result<Self> {
-        if !(texel.is_finite() && texel > 0.0) {
-            return Err(Error::invalid(format!(
-                "texel size {texel} µm is not a positive number"
-            )));
-        }
+        check_texel(texel)?;
         self.texel = texel;
         Ok(self)
     }
@@ -330,5 +340,14 @@ mod tests {
         assert!(Heightfield::new(0, 2, 1.0, vec![]).is_err());
         assert!(Heightfield::new(2, 2, 0.0, vec![0.0; 4]).is_err());
         assert!(Heightfield::new(2, 2, 1.0, vec![0.0; 3]).is_err());
+        // Texels of 1e±300 µm made the geometric evaluator overflow.
+        for texel in [1e-300, 1e300, 0.999e-6, 1.001e6] {
+            assert!(Heightfield::new(2, 2, texel, vec![0.0; 4]).is_err());
+            let flat = Heightfield::flat(2, 2, 1.0).unwrap();
+            assert!(flat.with_texel(texel).is_err());
+        }
+        for texel in [1e-6, 1e6] {
+            assert!(Heightfield::new(2, 2, texel, vec![0.0; 4]).is_ok());
+        }
     }
 }

@@ -46,6 +46,15 @@ impl Measurement {
         let z = self.data();
         let (data, nw, nh) = match how {
             Periodize::Mirror => {
+                let max = super::io::MAX_TEXELS;
+                if 4 * w * h > max {
+                    return Err(Error::invalid(format!(
+                        "mirroring a {w}x{h} map makes {}x{} points, more than the {max} \
+                         a map may have",
+                        2 * w,
+                        2 * h
+                    )));
+                }
                 let mirror = |k: usize, n: usize| if k < n { k } else { 2 * n - 1 - k };
                 let mut data = Vec::with_capacity(4 * w * h);
                 for r in 0..2 * h {
@@ -150,6 +159,15 @@ mod tests {
             assert_eq!(z[299 * 400 + c], z[c]);
         }
         assert_eq!(z[5 * 400 + 7], m.data()[5 * 200 + 7]);
+    }
+
+    /// A mirror past the size limit is refused before it is built (a
+    /// 12000² map grew to 24000², 4.6 GB).
+    #[test]
+    fn a_mirror_past_the_size_limit_is_refused() {
+        let big = Measurement::new(8193, 8192, [1.0; 2], vec![0.0; 8193 * 8192]).unwrap();
+        let err = big.periodize(Periodize::Mirror).unwrap_err().to_string();
+        assert!(err.contains("makes 16386x16384 points"), "{err}");
     }
 
     #[test]

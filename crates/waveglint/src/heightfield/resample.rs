@@ -16,11 +16,7 @@ impl Measurement {
     /// `⌊(n−1)·d/texel⌋ + 1` along each axis. Fails while any point is
     /// invalid (fill first), or if the new grid would be absurdly large.
     pub fn resample(&self, texel: f64) -> Result<Measurement> {
-        if !(texel.is_finite() && texel > 0.0) {
-            return Err(Error::invalid(format!(
-                "texel size {texel} µm is not a positive number"
-            )));
-        }
+        super::check_texel(texel)?;
         let n = self.invalid_count();
         if n > 0 {
             return Err(Error::invalid(format!(

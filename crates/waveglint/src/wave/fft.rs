@@ -8,6 +8,7 @@ use rustfft::FftPlanner;
 use std::f64::consts::{PI, TAU};
 
 use super::query::WaveSettings;
+use crate::error::{Error, Result};
 use crate::heightfield::{catmull_rom_weights, Heightfield};
 use crate::optics::{Direction, Model};
 
@@ -18,6 +19,9 @@ const WINDOW_SIGMAS: f64 = 4.0;
 /// Zero padding: the FFT is this many times longer than the window, so that
 /// the transform is sampled finely enough to interpolate.
 const PAD: usize = 4;
+/// The largest transform side: 16384² complex values are 4 GiB, reached at
+/// σ_c ≈ 64 µm on 0.125 µm samples; larger coherence areas are refused.
+const MAX_SIDE: usize = 16384;
 
 /// The coherence-weighted surface samples around one query centre:
 /// `s_j = x_c + j Δ` for `j ∈ [−m, m]²`.
@@ -33,9 +37,25 @@ struct Window {
 }
 
 impl Window {
-    fn new(hf: &Heightfield, center: [f64; 2], sigma_c: f64, need_gradient: bool) -> Self {
+    /// The sample spacing and half-width m, or an error where the transform
+    /// would pass [`MAX_SIDE`].
+    fn plan(hf: &Heightfield, sigma_c: f64) -> Result<(f64, usize)> {
         let spacing = FFT_SPACING.min(hf.texel() / 8.0);
-        let m = (WINDOW_SIGMAS * sigma_c / spacing).ceil() as usize;
+        let m = (WINDOW_SIGMAS * sigma_c / spacing).ceil();
+        if m.is_nan() || m >= (MAX_SIDE / PAD / 2) as f64 {
+            let side = PAD as f64 * (2.0 * m + 1.0);
+            return Err(Error::invalid(format!(
+                "the FFT ground truth at coherence σ_c = {sigma_c} µm would need a \
+                 {side:.0}² transform of {spacing} µm samples, larger than {MAX_SIDE}²; \
+                 use a σ_c below {:.0} µm, or another evaluator",
+                (MAX_SIDE / PAD / 2) as f64 * spacing / WINDOW_SIGMAS
+            )));
+        }
+        Ok((spacing, m as usize))
+    }
+
+    fn new(hf: &Heightfield, center: [f64; 2], sigma_c: f64, need_gradient: bool) -> Result<Self> {
+        let (spacing, m) = Self::plan(hf, sigma_c)?;
         let n = 2 * m + 1;
         let norm = 1.0 / (PI.sqrt() * sigma_c);
         let rows: Vec<Vec<(f64, f64, [f64; 2])>> = (0..n)
@@ -66,13 +86,13 @@ impl Window {
                 gradient.push(g);
             }
         }
-        Self {
+        Ok(Self {
             spacing,
             m,
             weight,
             height,
             gradient,
-        }
+        })
     }
 
     fn side(&self) -> usize {
@@ -89,7 +109,6 @@ impl Window {
 /// serves every direction, read at `ψ̄/λ` by Catmull-Rom interpolation of the
 /// complex transform. For GHS, R-GHS and Kirchhoff, R(s) changes with ω_o, so
 /// the transform is summed directly for each direction (slow, exact).
-#[must_use]
 pub(crate) fn eval_many(
     hf: &Heightfield,
     settings: &WaveSettings,
@@ -97,10 +116,10 @@ pub(crate) fn eval_many(
     incident: Direction,
     wavelength: f64,
     outgoing: &[Direction],
-) -> Vec<f64> {
+) -> Result<Vec<f64>> {
     let model = settings.model;
-    let win = Window::new(hf, center, settings.coherence, model == Model::Kirchhoff);
-    if model.depends_on_directions() {
+    let win = Window::new(hf, center, settings.coherence, model == Model::Kirchhoff)?;
+    Ok(if model.depends_on_directions() {
         outgoing
             .par_iter()
             .map(|&wo| direct(&win, model, incident, wo, wavelength))
@@ -116,7 +135,7 @@ pub(crate) fn eval_many(
                 model.xi1(incident.z, wo.z, wavelength) * f.norm_sqr()
             })
             .collect()
-    }
+    })
 }
 
 /// `Δ² Σ_j w_j ξ2_j exp(−i2π(ξ3 H_j + ψ̄·u_j)/λ)`, squared and times ξ1.
@@ -239,7 +258,7 @@ mod tests {
             0.15 * (0.7 * x).sin() * (0.4 * y + 1.0).cos() + 0.1 * (0.23 * x + 0.61 * y).sin()
         })
         .unwrap();
-        let win = Window::new(&hf, [20.3, 40.1], 5.0, false);
+        let win = Window::new(&hf, [20.3, 40.1], 5.0, false).unwrap();
         let spectrum = Spectrum::new(&win, 2.0, 0.5);
         let wi = Direction::from_xy(0.1, 0.05).unwrap();
         let mut worst = 0.0f64;
@@ -258,5 +277,19 @@ mod tests {
             worst <= 1e-3 * peak,
             "worst difference {worst:.3e}, peak {peak:.3e}"
         );
+    }
+
+    /// A coherence area whose transform would pass [`MAX_SIDE`] is refused
+    /// before anything is allocated (σ_c = 100 µm asked for 10 GB); the
+    /// largest one allowed plans a transform within it.
+    #[test]
+    fn a_transform_past_the_largest_side_is_refused() {
+        let hf = Heightfield::from_fn(64, 64, 1.0, |x, _| 0.1 * x.sin()).unwrap();
+        let err = Window::plan(&hf, 100.0).unwrap_err().to_string();
+        assert!(err.contains("larger than 16384²"), "{err}");
+        assert!(Window::plan(&hf, f64::NAN).is_err());
+        let (spacing, m) = Window::plan(&hf, 63.9).unwrap();
+        assert_eq!(spacing, 0.125);
+        assert!(nice_size(PAD * (2 * m + 1)) <= MAX_SIDE);
     }
 }

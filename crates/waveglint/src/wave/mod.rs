@@ -36,7 +36,7 @@ mod slope_box;
 
 pub use hierarchy::{Hierarchy, BLOCK};
 pub use kernel::GaborKernel;
-pub use kernel_lobe::KernelLobe;
+pub use kernel_lobe::{KernelLobe, MAX_KERNELS_PER_SIDE};
 pub use kernel_subset::KernelSubset;
 pub use query::{Query, WaveSettings, CUT_SIGMAS, POSITION_CUTS};
 
@@ -140,6 +140,16 @@ impl<'a> WaveBrdf<'a> {
     ) -> Result<Self> {
         settings.validate()?;
         let hf = hf.into();
+        // The disc of kernels a query sums, bounded as the kernel lobe's
+        // square is: a σ_c out of proportion to the texel would take hours.
+        let across = 2.0 * settings.position_cut * settings.coherence * n as f64 / hf.texel();
+        if across.is_nan() || across > MAX_KERNELS_PER_SIDE as f64 {
+            return Err(Error::invalid(format!(
+                "coherence σ_c = {} µm spans {across:.0} kernels of {} µm across its disc; at most {MAX_KERNELS_PER_SIDE} are supported",
+                settings.coherence,
+                hf.texel() / n as f64
+            )));
+        }
         let kernels = match n {
             1 => hf.clone(),
             n => hf.subdivided(n)?.into(),
@@ -307,7 +317,7 @@ impl<'a> WaveBrdf<'a> {
                 incident,
                 wavelength,
                 outgoing,
-            ),
+            )?,
             Optics::Grid => outgoing
                 .iter()
                 .map(|&wo| self.eval(optics, &query(wo)))
@@ -428,5 +438,29 @@ impl<'a> WaveBrdf<'a> {
                 .map(|q| self.eval(optics, q))
                 .collect::<Result<_>>()?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A σ_c out of proportion to the texel is refused when the BRDF is
+    /// built (σ_c = 1e5 µm on 1 µm texels took about 17 minutes a query);
+    /// the limit counts the kernels of a subdivided surface.
+    #[test]
+    fn a_disc_of_too_many_kernels_is_refused() {
+        let hf = Heightfield::flat(8, 8, 1.0).unwrap();
+        let settings = |coherence| WaveSettings {
+            coherence,
+            ..WaveSettings::default()
+        };
+        for coherence in [1e4, 1e300] {
+            let err = WaveBrdf::new(&hf, settings(coherence)).err().unwrap();
+            assert!(err.to_string().contains("at most 4096"), "{err}");
+        }
+        // 2 · 3 σ_c / l = 4080 kernels: accepted; subdivided 2×2, refused.
+        assert!(WaveBrdf::new(&hf, settings(680.0)).is_ok());
+        assert!(WaveBrdf::subdivided(&hf, settings(680.0), 2).is_err());
     }
 }

@@ -29,6 +29,11 @@ const OBJECT_TAGS: &[&str] = &[
     "rfilter",
 ];
 
+/// The deepest an element may lie in its file (`<scene>` is at 1): scenes
+/// nest a few levels, and the parser recurses, so a deeper file is refused
+/// rather than allowed to overflow the stack.
+const MAX_DEPTH: usize = 64;
+
 /// Tags of the transform ops, only valid inside `<transform>`.
 const OP_TAGS: &[&str] = &["translate", "rotate", "scale", "matrix", "lookat"];
 /// [`parse_str`](super::parse_str), and the names of the `<default>`s declared.
@@ -377,6 +382,13 @@ impl FileCtx<'_, '_, '_> {
 
     /// A nested object, its id registered once it is complete.
     fn object(&mut self, node: Node) -> Result<Arc<Element>> {
+        // Ancestors: the node itself up to the document's root node.
+        if node.ancestors().count() > MAX_DEPTH + 1 {
+            return Err(self.error(
+                node,
+                format_args!("is nested more than {MAX_DEPTH} elements deep"),
+            ));
+        }
         self.check_attributes(node, &["type", "id", "name"])?;
         let id = self.attribute(node, "id")?;
         if let Some(id) = &id {
