@@ -86,6 +86,17 @@ pub fn resolution(s: &str) -> Result<usize, String> {
     }
 }
 
+/// A generated heightfield tile's side, 1 to the generators' limit.
+pub fn tile_side(s: &str) -> Result<usize, String> {
+    let max = waveglint::heightfield::MAX_SIDE;
+    match s.trim().parse::<usize>() {
+        Ok(v) if (1..=max).contains(&v) => Ok(v),
+        _ => Err(format!(
+            "'{s}' is not a tile side; expected 1 to {max} texels"
+        )),
+    }
+}
+
 /// An output file name ending in one of `exts`, which can be written: both
 /// checked while parsing, before any work is done.
 fn output_with(s: &str, exts: &[&str]) -> Result<PathBuf, String> {

@@ -323,7 +323,7 @@ fn animate_bad_input() {
 
     // A frame that fails after others were rendered (the last one's
     // heightfield is 2 texels, refused): no frames left, nor the staging
-    // folder.
+    // folder, nor the output folder it made.
     let mut args = vec![
         "animate",
         &scene,
@@ -347,6 +347,10 @@ fn animate_bad_input() {
         2,
         "--vary hf_size: the frame with hf_size=2: ",
     );
+    assert!(!out.exists());
+    // A folder that was there before is kept, empty.
+    std::fs::create_dir(&out).unwrap();
+    one_line(&waveglint(&args), 2, "--vary hf_size");
     let left: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
     assert!(left.is_empty(), "{left:?}");
 }

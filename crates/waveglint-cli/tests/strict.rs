@@ -59,6 +59,13 @@ fn defines_that_name_nothing_or_hold_bad_values_blame_the_flag() {
         "width = 0 is not within 1 to 65536 pixels",
         Some(&out),
     );
+    // A value that does not parse blames the flag too (it was exit 1).
+    fails(
+        &render_args(&s, &out, &["-D", "height=nan"]),
+        2,
+        "-D height=nan: ",
+        Some(&out),
+    );
     // A good define still renders.
     let o = waveglint(&render_args(&s, &out, &["-D", "width=8"]));
     assert!(o.status.success(), "{}", stderr(&o));
@@ -123,6 +130,14 @@ fn a_generated_tile_past_the_generators_limit_is_a_bad_flag() {
             Some(&out),
         );
     }
+    // The figures' tile too (it was exit 1 after making the folder).
+    let folder = dir.path().join("figs").to_string_lossy().into_owned();
+    fails(
+        &["figures", "--size", "8193", "--out", &folder],
+        2,
+        "'8193' is not a tile side; expected 1 to 8192 texels",
+        Some(&folder),
+    );
 }
 
 /// Counts that used to panic (`bench --queries 0`) or ask for gigabytes

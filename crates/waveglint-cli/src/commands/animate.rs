@@ -110,6 +110,7 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
         check_size(crop.width, crop.height, a.frames)?;
     }
 
+    let created = !a.out.exists();
     std::fs::create_dir_all(&a.out).map_err(|source| Error::Io {
         path: a.out.clone(),
         source,
@@ -128,6 +129,10 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
     let result = frames(&a, ks, first, crop, &settings, &staging, &defines);
     let moved = result.and_then(|files| publish(&staging, &a.out, &files));
     let _ = std::fs::remove_dir_all(&staging);
+    if moved.is_err() && created {
+        // Nothing was published: leave no empty folder behind either.
+        let _ = std::fs::remove_dir(&a.out);
+    }
     let files = moved.map_err(|e| vary_error(name, e))?;
     match a.frame {
         None => eprintln!(

@@ -17,7 +17,7 @@ use waveglint::Heightfield;
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// Side of the lobe and point-query heightfield
-    #[arg(long, default_value_t = 1024, value_parser = crate::args::resolution)]
+    #[arg(long, default_value_t = 1024, value_parser = crate::args::tile_side)]
     pub size: usize,
     /// Side of the big heightfield for the load + hierarchy figure (0: skip)
     #[arg(long, default_value_t = 8192)]

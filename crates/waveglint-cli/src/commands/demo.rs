@@ -23,13 +23,13 @@ pub struct DemoArgs {
     #[arg(long, default_value = "waveglint-demo", value_parser = crate::args::output_folder)]
     pub out: PathBuf,
     /// Heightfield size in texels (1 µm each)
-    #[arg(long, default_value_t = 1024, value_parser = crate::args::resolution)]
+    #[arg(long, default_value_t = 1024, value_parser = crate::args::tile_side)]
     pub size: usize,
     /// Lobe resolution
     #[arg(long, default_value_t = 256, value_parser = crate::args::resolution)]
     pub resolution: usize,
     /// Heightfield tile of the Patch gallery, in texels: the paper's 8192²; smaller loads faster but shows the tile's period
-    #[arg(long, default_value_t = 8192, value_parser = crate::args::resolution)]
+    #[arg(long, default_value_t = 8192, value_parser = crate::args::tile_side)]
     pub patch_size: usize,
     /// Width of the Patch gallery's renders (1280 for the paper's size)
     #[arg(long, default_value_t = 384, value_parser = crate::args::count(8, 8192, "a width in pixels"))]

@@ -24,7 +24,7 @@ pub struct FiguresArgs {
     #[arg(long, default_value = "waveglint-figures", value_parser = crate::args::output_folder)]
     pub out: PathBuf,
     /// Heightfield size in texels (1 µm each)
-    #[arg(long, default_value_t = 1024, value_parser = crate::args::resolution)]
+    #[arg(long, default_value_t = 1024, value_parser = crate::args::tile_side)]
     pub size: usize,
     /// Lobe resolution
     #[arg(long, default_value_t = 160, value_parser = crate::args::resolution)]

@@ -130,14 +130,21 @@ fn hdrfilm(e: &Element) -> Result<(Film, Filter)> {
             _ => return Err(child.error("is not allowed inside a film")),
         }
     }
-    Ok((
-        Film {
-            width: side("width", 768)?,
-            height: side("height", 576)?,
-        },
-        filter.unwrap_or_default(),
-    ))
+    let (width, height) = (side("width", 768)?, side("height", 576)?);
+    // Each pixel holds its sum and layers (tens of bytes): past 2^28 pixels
+    // (16384²) a frame would need tens of GB.
+    if u64::from(width) * u64::from(height) > MAX_PIXELS {
+        let from_define = e.property("width").is_some_and(|p| p.define.is_some());
+        return Err(e.error_for(
+            if from_define { "width" } else { "height" },
+            format!("{width}×{height} pixels is more than the {MAX_PIXELS} a film may have"),
+        ));
+    }
+    Ok((Film { width, height }, filter.unwrap_or_default()))
 }
+
+/// The most pixels a film may have (16384²).
+const MAX_PIXELS: u64 = 1 << 28;
 
 /// The largest filter radius accepted, in pixels.
 const MAX_FILTER_RADIUS: f64 = 64.0;

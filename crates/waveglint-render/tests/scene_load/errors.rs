@@ -592,6 +592,21 @@ fn defines_are_checked_and_blamed() {
         3,
         &["width = 0 is not within 1 to 65536 pixels"],
     );
+    // A film of more than 2^28 pixels (65536² asked for 200 GB).
+    let tall = xml.replace(
+        "</film>",
+        "<integer name=\"height\" value=\"8192\"/></film>",
+    );
+    let d = vec![("width".to_string(), "65536".to_string())];
+    let e = Scene::from_str(&tall, Path::new(FILE), &d).err().unwrap();
+    assert!(matches!(e, waveglint_render::Error::Define { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .ends_with("65536×8192 pixels is more than the 268435456 a film may have"),
+        "{e}"
+    );
+    let file_err = load_err(&tall.replace("$width", "65536"));
+    assert_at(&file_err, FILE, 3, &["65536×8192 pixels is more than"]);
     // A define that a `$name` uses without a <default> is fine.
     let xml2 = xml.replace("$width", "$w");
     let d = vec![("w".to_string(), "4".to_string())];

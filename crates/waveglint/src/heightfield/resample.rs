@@ -127,10 +127,15 @@ mod tests {
             assert!((a - b).abs() < 1e-12);
         }
         assert!(m
-            .resample(1e-9)
+            .resample(1e-5)
             .unwrap_err()
             .to_string()
             .contains("at most"));
+        assert!(m
+            .resample(1e-9)
+            .unwrap_err()
+            .to_string()
+            .contains("not within 1e-6 to 1e6 µm"));
         assert!(m.resample(0.0).is_err());
         let holes = Measurement::new(2, 1, [1.0, 1.0], vec![f64::NAN, 1.0]).unwrap();
         assert!(holes

@@ -507,22 +507,30 @@ impl FileCtx<'_, '_, '_> {
             self.check_attributes(node, &["name", "value"])?;
         }
         let name = self.required(node, "name")?;
-        let value = match tag {
-            "transform" => Value::Transform(self.transform(node)?),
-            "point" => Value::Point(self.xyz(node, 0.0)?),
-            "vector" => Value::Vector(self.xyz(node, 0.0)?),
-            _ => {
-                reject_children(self, node)?;
-                let text = self.required(node, "value")?;
-                self.scalar_value(node, tag, &text)?
-            }
-        };
-        if vector_like {
-            reject_children(self, node)?;
-        }
         let define = ["value", "x", "y", "z"]
             .iter()
             .find_map(|key| self.define_in(node, key));
+        let value = match tag {
+            "transform" => self.transform(node).map(Value::Transform),
+            "point" => self.xyz(node, 0.0).map(Value::Point),
+            "vector" => self.xyz(node, 0.0).map(Value::Vector),
+            _ => {
+                reject_children(self, node)?;
+                let text = self.required(node, "value")?;
+                self.scalar_value(node, tag, &text)
+            }
+        };
+        // A value that does not parse blames the flag it came from.
+        let value = value.map_err(|error| match &define {
+            Some(define) => Error::Define {
+                define: define.clone(),
+                source: Box::new(error),
+            },
+            None => error,
+        })?;
+        if vector_like {
+            reject_children(self, node)?;
+        }
         Ok(Property {
             name,
             value,

@@ -25,7 +25,8 @@ const MAX_HEADER: usize = 1 << 20;
 /// 1 µm, as for the other unitless formats.
 pub(in crate::heightfield) fn read(path: &Path) -> Result<Measurement> {
     let bad = |what: String| Error::format(path, what);
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    // The header, its padding to 4 bytes and the largest grid in f32.
+    let bytes = super::read_at_most(path, (MAX_HEADER + 4 + 4 * super::MAX_TEXELS) as u64)?;
     if !bytes.starts_with(MAGIC) {
         return Err(bad(
             "not a GSF file (no 'Gwyddion Simple Field 1.0' line at the start)".into(),
@@ -191,6 +192,18 @@ mod tests {
                 "{a} {b}"
             );
         }
+    }
+
+    /// A valid file padded (sparsely) to 3 GiB is refused from its length.
+    #[test]
+    fn a_file_past_the_largest_map_is_not_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("padded.gsf");
+        sample().save(&path).unwrap();
+        let file = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        file.set_len(3 << 30).unwrap();
+        let err = Measurement::load(&path).unwrap_err().to_string();
+        assert!(err.contains("larger than any map"), "{err}");
     }
 
     #[test]

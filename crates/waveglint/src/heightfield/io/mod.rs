@@ -186,6 +186,34 @@ pub(super) fn check_size(path: &Path, width: usize, height: usize) -> Result<()>
     }
 }
 
+/// The bytes of `path`, refusing a file of more than `max` bytes before
+/// reading it (and a stream, which has no length, once it passes `max`):
+/// a file padded past what its header can declare is not read into memory.
+fn read_at_most(path: &Path, max: u64) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let file = File::open(path).map_err(|e| Error::io(path, e))?;
+    let len = file.metadata().map_err(|e| Error::io(path, e))?.len();
+    let too_large = |len: u64| {
+        Error::format(
+            path,
+            format!(
+                "is {len} bytes or more, larger than any map of {MAX_TEXELS} texels in this format"
+            ),
+        )
+    };
+    if len > max {
+        return Err(too_large(len));
+    }
+    let mut bytes = Vec::new();
+    file.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > max {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
 /// `path` opened for buffered reading, or an I/O error naming it.
 fn open(path: &Path) -> Result<BufReader<File>> {
     File::open(path)

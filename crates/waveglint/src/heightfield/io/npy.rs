@@ -30,7 +30,8 @@ pub(super) fn encode(width: usize, height: usize, data: &[f32]) -> Vec<u8> {
 /// Reads a 2-D C-order little-endian f32 or f64 `.npy` array.
 pub(super) fn read(path: &Path) -> Result<Raster> {
     let bad = |what: String| Error::format(path, what);
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    // A header (at most 1 MiB here) and the largest grid in f64.
+    let bytes = super::read_at_most(path, (1 << 20) + 8 * super::MAX_TEXELS as u64)?;
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err(bad(
             "not a .npy file (no \\x93NUMPY magic at the start)".into()
@@ -259,6 +260,22 @@ mod tests {
         );
         let back = Heightfield::load(&path, Some(0.5), 1.0).unwrap();
         assert_eq!(back, hf);
+    }
+
+    /// A valid header padded (sparsely) to 3 GiB is refused from its
+    /// length, not read into memory first.
+    #[test]
+    fn a_file_past_the_largest_map_is_not_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = tmp(&dir, "padded.npy");
+        std::fs::write(&path, npy_bytes("<f4", "(2, 3)", &[0; 24])).unwrap();
+        let file = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        file.set_len(3 << 30).unwrap();
+        let err = Heightfield::load(&path, None, 1.0).unwrap_err().to_string();
+        assert!(
+            err.contains("is 3221225472 bytes or more, larger than any map"),
+            "{err}"
+        );
     }
 
     #[test]
