@@ -172,14 +172,17 @@ fn read_png(path: &Path, raw: bool) -> std::result::Result<BitmapImage, String> 
         .ok_or_else(|| "PNG too large".to_string())?;
     let mut buf = crate::emitter::envmap::zeroed(len as u64)?;
     reader.next_frame(&mut buf).map_err(unreadable)?;
-    let sample = |p: &[u8], i: usize| match depth {
-        png::BitDepth::Sixteen => f64::from(u16::from_be_bytes([p[2 * i], p[2 * i + 1]])) / 65535.0,
-        _ => f64::from(p[i]) / 255.0,
-    };
     let bytes = match depth {
         png::BitDepth::Sixteen => 2,
         png::BitDepth::Eight => 1,
         other => return Err(format!("has {other:?}-bit samples; expected 8 or 16")),
+    };
+    let sample = |p: &[u8], i: usize| {
+        if bytes == 2 {
+            f64::from(u16::from_be_bytes([p[2 * i], p[2 * i + 1]])) / 65535.0
+        } else {
+            f64::from(p[i]) / 255.0
+        }
     };
     let channels = match colour {
         png::ColorType::Grayscale => 1,

@@ -251,6 +251,13 @@ impl Scratched {
         self.generate(tile.width, tile.height, tile.texel, tile.seed)
     }
 
+    /// About how many texels of `texel` µm the scratches carve: each visits
+    /// the texels of its length by 8 widths, again at every turn it wraps
+    /// around the tile.
+    fn carved(&self, texel: f64) -> f64 {
+        self.count as f64 * (self.length / texel + 1.0) * (8.0 * self.width / texel + 1.0)
+    }
+
     /// A `width`×`height` tile of texels of `texel` µm, from `seed`.
     pub fn generate(
         &self,
@@ -263,10 +270,7 @@ impl Scratched {
         positive("scratch depth", self.depth)?;
         positive("scratch width", self.width)?;
         positive("scratch length", self.length)?;
-        // Texels carved, on average: each scratch visits the texels of its
-        // length by 8 widths, again at every turn it wraps around the tile.
-        let carved =
-            self.count as f64 * (self.length / texel + 1.0) * (8.0 * self.width / texel + 1.0);
+        let carved = self.carved(texel);
         if carved.is_nan() || carved > MAX_CARVED {
             return Err(Error::invalid(format!(
                 "{} scratches {} µm long and {} µm wide would carve about {carved:.1e} texels, \
@@ -796,9 +800,11 @@ mod tests {
             texel: 1.0,
             seed: 1,
         };
-        let d = Scratched::default();
-        let carved =
-            Scratched::default_count(tile) as f64 * (d.length + 1.0) * (8.0 * d.width + 1.0);
+        let paper = Scratched {
+            count: Scratched::default_count(tile),
+            ..Default::default()
+        };
+        let carved = paper.carved(tile.texel);
         assert!(carved < MAX_CARVED / 10.0, "{carved}");
     }
 

@@ -284,15 +284,7 @@ impl Heightfield {
 
 /// `Ok` if a spacing (µm) is within [`super::TEXEL_RANGE`].
 fn check_spacing(s: f64) -> Result<()> {
-    if super::TEXEL_RANGE.contains(&s) {
-        Ok(())
-    } else {
-        Err(Error::invalid(format!(
-            "point spacing {s} µm is not within {:e} to {:e} µm",
-            super::TEXEL_RANGE.start(),
-            super::TEXEL_RANGE.end()
-        )))
-    }
+    super::check_texel("point spacing", s)
 }
 
 /// An error unless a grid declared by a file is within the size limit.

@@ -37,13 +37,14 @@ use crate::error::{Error, Result};
 /// or underflow, and no surface of interest lies there.
 pub const TEXEL_RANGE: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
 
-/// `Ok` if `texel` (µm) is within [`TEXEL_RANGE`].
-pub(crate) fn check_texel(texel: f64) -> Result<()> {
-    if TEXEL_RANGE.contains(&texel) {
+/// `Ok` if the length `value` (µm), named `what` in the error ("texel
+/// size", "point spacing"), is within [`TEXEL_RANGE`].
+pub(crate) fn check_texel(what: &str, value: f64) -> Result<()> {
+    if TEXEL_RANGE.contains(&value) {
         Ok(())
     } else {
         Err(Error::invalid(format!(
-            "texel size {texel} µm is not within {:e} to {:e} µm",
+            "{what} {value} µm is not within {:e} to {:e} µm",
             TEXEL_RANGE.start(),
             TEXEL_RANGE.end()
         )))
@@ -78,7 +79,7 @@ impl Heightfield {
                 data.len()
             )));
         }
-        check_texel(texel)?;
+        check_texel("texel size", texel)?;
         if let Some(i) = data.iter().position(|h| !h.is_finite()) {
             return Err(Error::invalid(format!(
                 "height at row {}, column {} is {} ; heights must be finite",
@@ -133,7 +134,7 @@ impl Heightfield {
     }
     /// The same heights with another texel size.
     pub fn with_texel(mut self, texel: f64) -> Result<Self> {
-        check_texel(texel)?;
+        check_texel("texel size", texel)?;
         self.texel = texel;
         Ok(self)
     }

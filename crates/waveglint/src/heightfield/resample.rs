@@ -16,7 +16,7 @@ impl Measurement {
     /// `⌊(n−1)·d/texel⌋ + 1` along each axis. Fails while any point is
     /// invalid (fill first), or if the new grid would be absurdly large.
     pub fn resample(&self, texel: f64) -> Result<Measurement> {
-        super::check_texel(texel)?;
+        super::check_texel("texel size", texel)?;
         let n = self.invalid_count();
         if n > 0 {
             return Err(Error::invalid(format!(
