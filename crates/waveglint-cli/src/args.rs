@@ -42,6 +42,20 @@ pub fn positive(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A texel size or point spacing in µm, within the library's
+/// [`waveglint::heightfield::TEXEL_RANGE`].
+pub fn texel(s: &str) -> Result<f64, String> {
+    let range = waveglint::heightfield::TEXEL_RANGE;
+    match s.trim().parse::<f64>() {
+        Ok(v) if range.contains(&v) => Ok(v),
+        _ => Err(format!(
+            "'{s}' is not a texel size; expected {:e} to {:e} µm",
+            range.start(),
+            range.end()
+        )),
+    }
+}
+
 /// A finite number ≥ 0.
 pub fn non_negative(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
@@ -325,7 +339,7 @@ pub struct SurfaceArgs {
     #[arg(long)]
     pub fill: bool,
     /// Texel size in µm [default: the file's own, else 1]
-    #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "µm", value_parser = texel, allow_negative_numbers = true)]
     pub texel: Option<f64>,
     /// Heights are file values times this (µm per unit)
     #[arg(long, value_name = "µm", default_value_t = 1.0, value_parser = finite, allow_negative_numbers = true)]

@@ -19,6 +19,24 @@ impl Failure {
         Failure::Usage(message.to_string())
     }
 
+    /// A library error of a command whose every input is a flag (or a
+    /// flag read against a file, such as a crop past its edge): a value out
+    /// of range is the flag's (exit code 2), a file's failure is not.
+    pub fn of_flags(e: waveglint::Error) -> Self {
+        match e {
+            waveglint::Error::Invalid(m) => Failure::Usage(m),
+            e => Failure::Failed(e.to_string()),
+        }
+    }
+
+    /// [`Failure::of_flags`] for a command's boxed error.
+    pub fn of_flags_boxed(e: Box<dyn std::error::Error>) -> Self {
+        match e.downcast::<waveglint::Error>() {
+            Ok(e) => Self::of_flags(*e),
+            Err(e) => Failure::Failed(e.to_string()),
+        }
+    }
+
     /// The exit code.
     pub fn code(&self) -> u8 {
         match self {

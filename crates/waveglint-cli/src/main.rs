@@ -65,6 +65,14 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A closed pipe (`waveglint heightfield info F | head`) ends the program
+    // quietly, as it does other Unix tools; Rust ignores SIGPIPE, and
+    // println! then panicked.
+    // SAFETY: sets a signal's disposition to its default before any other
+    // thread exists; no handler runs Rust code.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -97,14 +105,13 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Heightfield { command } => {
-            heightfield::run(command).map_err(failure::Failure::from)
-        }
+        Command::Heightfield { command } => heightfield::run(command),
         Command::Lobe(a) => lobe::run(a),
-        Command::Eval(a) => eval::run(a).map_err(failure::Failure::from),
-        Command::Demo(a) => demo::run(a).map_err(failure::Failure::from),
-        Command::Bench(a) => bench::run(a).map_err(failure::Failure::from),
-        Command::Figures(a) => figures::run(a).map_err(failure::Failure::from),
+        Command::Eval(a) => eval::run(a),
+        // Every input of these is a flag.
+        Command::Demo(a) => demo::run(a).map_err(failure::Failure::of_flags_boxed),
+        Command::Bench(a) => bench::run(a).map_err(failure::Failure::of_flags_boxed),
+        Command::Figures(a) => figures::run(a).map_err(failure::Failure::of_flags),
         Command::Render(a) => render::run(a),
         Command::Animate(a) => animate::run(a),
         Command::Assemble(a) => assemble::run(a),

@@ -143,7 +143,7 @@ fn bad_arguments_are_usage_errors() {
         (&["--optics", "rays"], "unknown optics"),
         (&["--wavelength", "abc"], "not a number"),
         (&["--resolution", "0"], "resolution"),
-        (&["--texel", "nan"], "number"),
+        (&["--texel", "nan"], "not a texel size"),
         (&["--center", "1;2"], "X,Y"),
     ];
     for (extra, needle) in cases {
@@ -679,9 +679,10 @@ fn curvature_kernels_through_the_cli() {
     assert!(Path::new(&out).exists());
     std::fs::remove_file(&out).unwrap();
     let grid = lobe(&["--optics", "grid"]);
+    // Two flags that do not go together: a usage error.
     fails(
         &grid.iter().map(String::as_str).collect::<Vec<_>>(),
-        1,
+        2,
         "linear kernels",
         Some(&out),
     );

@@ -316,3 +316,150 @@ fn generator_help_shows_the_defaults() {
         assert!(line.contains(&format!("[default: {v}")), "{line}");
     }
 }
+
+/// Values that only the library can judge — a tile too small to have
+/// relief, a crop past the map's edge, an evaluator the model does not
+/// allow, a coherence disc of too many kernels — are still the flags'
+/// fault: exit code 2, as the flags the parser refuses (they were exit 1).
+/// A file's own fault stays exit code 1.
+#[test]
+fn values_only_the_library_judges_are_bad_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |name: &str| dir.path().join(name).to_string_lossy().into_owned();
+    let (hf, out, lobe) = (at("hf.exr"), at("out.exr"), at("lobe.exr"));
+    let made = waveglint(&[
+        "heightfield",
+        "generate",
+        "isotropic",
+        "--size",
+        "64",
+        "--out",
+        &hf,
+    ]);
+    assert!(made.status.success(), "{}", stderr(&made));
+    let generate = |extra: &[&str], needle: &str| {
+        let mut args = vec!["heightfield", "generate"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", &out]);
+        fails(&args, 2, needle, Some(&out));
+    };
+    generate(&["isotropic", "--size", "1"], "comes out flat");
+    generate(
+        &["measured-like", "--size", "64", "--dropout", "2"],
+        "not a probability",
+    );
+    generate(&["measured-like", "--size", "6000"], "1 to 5461 points");
+    let heightfield = |command: &str, extra: &[&str], needle: &str| {
+        let mut args = vec!["heightfield", command];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&[&hf, &out]);
+        fails(&args, 2, needle, Some(&out));
+    };
+    heightfield(
+        "crop",
+        &["--from", "60,60", "--size", "10x10"],
+        "does not fit in 64x64",
+    );
+    heightfield("periodize", &["--blend", "64"], "expected 1 to 63");
+    heightfield(
+        "resample",
+        &["--texel", "1e-9"],
+        "not a texel size; expected 1e-6 to 1e6 µm",
+    );
+    let lobe_with = |extra: &[&str], needle: &str| {
+        let mut args = vec![
+            "lobe",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0,0",
+            "--resolution",
+            "8",
+            "--out",
+            &lobe,
+        ];
+        args.extend_from_slice(extra);
+        fails(&args, 2, needle, Some(&lobe));
+    };
+    lobe_with(&["--optics", "grid", "--model", "ghs"], "not ghs");
+    lobe_with(&["--coherence", "1e9"], "at most 4096 are supported");
+    let eval = |extra: &[&str], needle: &str| {
+        let mut args = vec![
+            "eval",
+            "--heightfield",
+            &hf,
+            "--incident",
+            "0,0",
+            "--outgoing",
+            "0,0",
+        ];
+        args.extend_from_slice(extra);
+        fails(&args, 2, needle, None);
+    };
+    eval(&["--optics", "binning"], "not available here");
+    eval(&["--coherence", "1e5"], "at most 4096 are supported");
+    // Refused by the parser, not after the other figures (18 s of work).
+    fails(
+        &["bench", "--big", "100000"],
+        2,
+        "'100000' is not a tile side",
+        None,
+    );
+    // A tile too small for the figures' surfaces leaves no folder behind.
+    let figures = at("figs");
+    fails(
+        &["figures", "--size", "2", "--out", &figures],
+        2,
+        "comes out flat",
+        Some(&figures),
+    );
+    // Invalid points are the file's fault, whatever the flags.
+    let holes = at("holes.x3p");
+    let made = waveglint(&[
+        "heightfield",
+        "generate",
+        "measured-like",
+        "--size",
+        "64",
+        "--out",
+        &holes,
+    ]);
+    assert!(made.status.success(), "{}", stderr(&made));
+    fails(
+        &["heightfield", "periodize", "--blend", "8", &holes, &out],
+        1,
+        "fill them before periodizing",
+        Some(&out),
+    );
+}
+
+/// `waveglint heightfield info F | head -1` panicked with a backtrace when
+/// `head` closed the pipe; now the program ends quietly, as other tools do.
+#[test]
+fn a_closed_pipe_ends_the_program_quietly() {
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().unwrap();
+    let hf = dir.path().join("hf.exr").to_string_lossy().into_owned();
+    let made = waveglint(&[
+        "heightfield",
+        "generate",
+        "isotropic",
+        "--size",
+        "64",
+        "--out",
+        &hf,
+    ]);
+    assert!(made.status.success(), "{}", stderr(&made));
+    for _ in 0..3 {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_waveglint"))
+            .args(["heightfield", "info", &hf])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = stderr(&out);
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

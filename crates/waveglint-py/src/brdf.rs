@@ -11,7 +11,9 @@ use waveglint::geometric::{GeometricBrdf, GeometricSettings};
 use waveglint::lobe::{Lobe, LobeGrid};
 use waveglint::optics::{BinSpacing, Direction, Model, SpectralSampling};
 use waveglint::wave::accuracy::{self, Plan, Roughness, MAX_SUBDIVISION};
-use waveglint::wave::{GaborKernel, KernelLobe, Optics, Query, WaveBrdf, WaveSettings};
+use waveglint::wave::{
+    check_wavelength, GaborKernel, KernelLobe, Optics, Query, WaveBrdf, WaveSettings,
+};
 use waveglint::Heightfield;
 
 use crate::arrays::{directions, points, rows, values};
@@ -216,6 +218,7 @@ impl PyWaveBrdf {
         outgoing: PyReadonlyArray2<'py, f64>,
         wavelength: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        check_wavelength(wavelength).map_err(to_py)?;
         let (c, wi, wo) = batch(&centers, &incident, &outgoing)?;
         let f = py.detach(|| -> PyResult<Vec<f64>> {
             let lobe = self.kernels()?;
@@ -239,11 +242,15 @@ impl PyWaveBrdf {
         u: PyReadonlyArray2<'py, f64>,
         wavelength: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        check_wavelength(wavelength).map_err(to_py)?;
         let c = points(rows(&centers, 2, "centers")?);
         let wo = directions(&outgoing, "outgoing")?;
         let u = rows(&u, 4, "u")?;
         if c.len() != wo.len() || u.len() != 4 * c.len() {
             return Err(invalid("centers, outgoing and u must have the same length"));
+        }
+        if let Some(v) = u.iter().find(|v| !(0.0..1.0).contains(*v)) {
+            return Err(invalid(format!("u must lie in [0, 1), not {v}")));
         }
         let out = py.detach(|| -> PyResult<Vec<f64>> {
             let lobe = self.kernels()?;

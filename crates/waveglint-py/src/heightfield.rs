@@ -8,7 +8,7 @@ use numpy::ndarray::ArrayView2;
 use numpy::{PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use waveglint::heightfield::{self, Tile};
+use waveglint::heightfield::{self, HeightfieldFormat, Tile};
 use waveglint::Heightfield;
 
 use crate::errors::{invalid, to_py};
@@ -72,9 +72,28 @@ impl PyHeightfield {
         Ok(Self { hf: Arc::new(hf) })
     }
 
-    /// Writes the heightfield (format by extension), atomically.
-    fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        py.detach(|| self.hf.save(&path)).map_err(to_py)
+    /// Writes the heightfield (format by extension), atomically; a `.png`
+    /// (16-bit grey) needs `vertical_scale`, µm per unit, and only it takes one.
+    #[pyo3(signature = (path, vertical_scale=None))]
+    fn save(&self, py: Python<'_>, path: PathBuf, vertical_scale: Option<f64>) -> PyResult<()> {
+        let png = HeightfieldFormat::from_path(&path).map_err(to_py)? == HeightfieldFormat::Png;
+        match (png, vertical_scale) {
+            (true, Some(scale)) => py.detach(|| self.hf.save_png16(&path, scale)),
+            (false, None) => py.detach(|| self.hf.save(&path)),
+            (true, None) => {
+                return Err(invalid(format!(
+                    "{}: a PNG needs vertical_scale= (µm per unit), or save as .exr, .npy, .x3p or .gsf",
+                    path.display()
+                )))
+            }
+            (false, Some(_)) => {
+                return Err(invalid(format!(
+                    "{}: vertical_scale applies to a .png only",
+                    path.display()
+                )))
+            }
+        }
+        .map_err(to_py)
     }
 
     /// The heights as a read-only float32 array of shape (height, width),

@@ -26,7 +26,7 @@ fn _waveglint(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<brdf::PyGeometricBrdf>()?;
     m.add_class::<render::PyScene>()?;
     m.add_function(wrap_pyfunction!(render::assemble, m)?)?;
-    m.add_function(wrap_pyfunction!(render::check_writable, m)?)?;
+    m.add_function(wrap_pyfunction!(render::check_outputs, m)?)?;
     m.add_function(wrap_pyfunction!(render::animation_defines, m)?)?;
     m.add_function(wrap_pyfunction!(render::check_settings, m)?)?;
     m.add_function(wrap_pyfunction!(heightfield::generator_parameters, m)?)?;

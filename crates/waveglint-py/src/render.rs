@@ -13,6 +13,7 @@ use waveglint::optics::BinSpacing;
 use waveglint_render::animation::Vary;
 use waveglint_render::parts::{self, Part};
 use waveglint_render::prepared::PreparedScene;
+use waveglint_render::sampler::MAX_SAMPLE_COUNT;
 use waveglint_render::{render_prepared, Image, Layer, RenderSettings, Wavelengths};
 
 use crate::errors::{invalid, render_to_py as to_py};
@@ -34,11 +35,13 @@ pub fn animation_defines(vary: &str, frames: u32) -> PyResult<(String, Vec<Strin
     Ok((v.name, values))
 }
 
-/// Fails, as the command line does before its work, unless a file can be
-/// written at `path` (its temporary name is created and removed).
+/// Fails, as the command line does before its work, unless a frame can be
+/// written at `out` (`.exr`) and its PNG at `png` (`.png`): their temporary
+/// names are created and removed (`parts::check_outputs`).
 #[pyfunction]
-pub fn check_writable(path: PathBuf) -> PyResult<()> {
-    waveglint::atomic::check_writable(&path).map_err(crate::errors::to_py)
+#[pyo3(signature = (out, png=None))]
+pub fn check_outputs(out: PathBuf, png: Option<PathBuf>) -> PyResult<()> {
+    parts::check_outputs(&out, png.as_deref()).map_err(to_py)
 }
 
 /// A loaded scene (the library's `waveglint_render::Scene`) and its
@@ -197,9 +200,9 @@ fn render_settings(d: Option<&Bound<'_, PyDict>>) -> PyResult<RenderSettings> {
         match get(key) {
             None => Ok(default),
             Some(v) => match v.extract::<u32>() {
-                Ok(n) if (1..=65536).contains(&n) => Ok(Some(n)),
+                Ok(n) if (1..=MAX_SAMPLE_COUNT).contains(&n) => Ok(Some(n)),
                 _ => Err(invalid(format!(
-                    "render setting {key} = {v}: expected a whole number from 1 to 65536"
+                    "render setting {key} = {v}: expected a whole number from 1 to {MAX_SAMPLE_COUNT}"
                 ))),
             },
         }

@@ -166,6 +166,11 @@ def test_conductor_ior():
         (lambda b: b.eval((1.0, 1.0), (0.2, 0.1), (0, 0), optics="magic"), "unknown optics"),
         (lambda b: b.lobe((0.2, 0.1), resolution=0), "resolution"),
         (lambda b: b.lobe((0.2,), resolution=8), "pair"),
+        # The kernels' lobe gave 0 and drew nothing at a wavelength of 0, -1 or NaN.
+        (lambda b: b.kernel_lobe((1.0, 1.0), (0.2, 0.1), (0, 0), 0.0), "wavelength 0 µm is not a positive number"),
+        (lambda b: b.kernel_lobe((1.0, 1.0), (0.2, 0.1), (0, 0), np.nan), "not a positive number"),
+        (lambda b: b.sample_kernels((1.0, 1.0), (0, 0), (0.5,) * 4, -1.0), "wavelength -1 µm"),
+        (lambda b: b.sample_kernels((1.0, 1.0), (0, 0), (0.5, 0.5, 0.5, 1.0)), "u must lie in [0, 1), not 1"),
     ],
 )
 def test_bad_queries_raise_value_errors(brdf, call, words):

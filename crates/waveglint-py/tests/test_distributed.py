@@ -113,6 +113,11 @@ def test_bad_input_fails_before_any_task(client, repo, tmp_path):
         wd.render(scene, client, tiles=55, out=tmp_path / "a.exr", defines=SIZE)
     with pytest.raises(ValueError, match="cannot be written"):
         wd.render(scene, client, tiles=2, out=tmp_path / "no" / "such" / "dir" / "a.exr", defines=SIZE)
+    # Files named for another format (an EXR was written as a.txt).
+    with pytest.raises(ValueError, match=r"a.txt: expected a file name ending in .exr"):
+        wd.render(scene, client, tiles=2, out=tmp_path / "a.txt", defines=SIZE)
+    with pytest.raises(ValueError, match=r"a.jpg: expected a file name ending in .png"):
+        wd.render(scene, client, tiles=2, out=tmp_path / "a.exr", png=tmp_path / "a.jpg", defines=SIZE)
     with pytest.raises(ValueError, match="widht"):
         wd.render(scene, client, tiles=2, out=tmp_path / "a.exr", defines={"widht": "8"})
     with pytest.raises(FileNotFoundError):
@@ -134,4 +139,4 @@ def test_bad_input_fails_before_any_task(client, repo, tmp_path):
             wd.render(scene, client, tiles=2, out=tmp_path / "anim", defines=SIZE, frames=frames,
                       vary="intensity=0:1")
     assert not (tmp_path / "anim").exists()
-    assert not (tmp_path / "a.exr").exists()
+    assert not (tmp_path / "a.exr").exists() and not (tmp_path / "a.txt").exists()

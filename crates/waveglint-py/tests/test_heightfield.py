@@ -50,6 +50,21 @@ def test_save_and_load_round_trip(tmp_path):
     assert wg.Heightfield.load(tmp_path / "h.npy", texel=2.0).texel == 2.0
 
 
+def test_png_save_takes_a_vertical_scale(tmp_path):
+    # The error used to point to a save_png16 that Python lacks.
+    hf = wg.Heightfield.generate("isotropic", size=32, seed=2)
+    with pytest.raises(ValueError, match=r"a PNG needs vertical_scale="):
+        hf.save(tmp_path / "h.png")
+    with pytest.raises(ValueError, match="vertical_scale applies to a .png only"):
+        hf.save(tmp_path / "h.npy", vertical_scale=1e-4)
+    assert not list(tmp_path.iterdir())
+    hf.save(tmp_path / "h.png", vertical_scale=1e-4)
+    back = wg.Heightfield.load(tmp_path / "h.png", vertical_scale=1e-4).heights
+    # The PNG keeps heights less their minimum, to half a unit.
+    offset = hf.heights.min()
+    np.testing.assert_allclose(back + offset, hf.heights, atol=0.6e-4)
+
+
 def test_info_agrees_with_numpy():
     rng = np.random.default_rng(5)
     h = rng.normal(0.0, 0.3, (48, 40))

@@ -219,6 +219,10 @@ def test_automatic_subdivision_in_the_plugin(tmp_path):
         ({"heightfield": "bumpy"}, 'unknown heightfield type "bumpy"'),
         ({"heightfield": "isotropic", "size": 32, "model": "foo"}, "unknown model"),
         ({"filename": "/no/such/surface.npy"}, "/no/such/surface.npy"),
+        # These were accepted: an infinite uv_scale, a NaN or negative factor.
+        ({"heightfield": "isotropic", "size": 32, "uv_scale": float("inf")}, '"uv_scale" must be a finite number'),
+        ({"heightfield": "isotropic", "size": 32, "specular_reflectance": float("nan")}, "must be a finite number"),
+        ({"heightfield": "isotropic", "size": 32, "specular_reflectance": -0.5}, "specular_reflectance = -0.5 is not"),
     ],
 )
 def test_bad_parameters_are_errors(props, words):

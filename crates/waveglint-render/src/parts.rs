@@ -319,6 +319,26 @@ fn missing_tiles(parts: &[(PathBuf, Part, Image)]) -> String {
     }
 }
 
+/// `Ok` if a frame can be written to `out` (named `.exr`) and its PNG to
+/// `png` (named `.png`): the check [`write_assembled`] makes first, for
+/// callers to make before rendering (an EXR named `.txt` was written as one).
+pub fn check_outputs(out: &Path, png: Option<&Path>) -> Result<()> {
+    for (path, ext) in [(Some(out), "exr"), (png, "png")] {
+        let Some(path) = path else { continue };
+        let named = path
+            .extension()
+            .is_some_and(|e| e.to_string_lossy().eq_ignore_ascii_case(ext));
+        if !named {
+            return Err(Error::Invalid(format!(
+                "{}: expected a file name ending in .{ext}",
+                path.display()
+            )));
+        }
+        waveglint::atomic::check_writable(path)?;
+    }
+    Ok(())
+}
+
 /// Writes the assembled `frame` of `parts` to `out` with the header of a
 /// whole-frame part (the parts' key, tile `-`) and `waveglint.assembled`
 /// = "N parts", and its PNG to `png`: both or neither (the EXR is removed
@@ -330,6 +350,7 @@ pub fn write_assembled(
     frame: &Image,
     parts: &[(PathBuf, Part, Image)],
 ) -> Result<()> {
+    check_outputs(out, png)?;
     let first = &parts
         .first()
         .ok_or_else(|| Error::Invalid("no parts to assemble".into()))?

@@ -28,6 +28,10 @@
 
 use glam::DVec2;
 
+/// The most samples a pixel a render takes, from a `<sampler>`'s
+/// `sample_count`, an integrator's sample counts or `--spp`.
+pub const MAX_SAMPLE_COUNT: u32 = 65536;
+
 /// How the samples of a pixel are placed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Sampler {

@@ -334,3 +334,26 @@ fn mesh_hit_without_uvs_has_barycentric_uv() {
     assert!(shape.intersect(1, &r, 0.0, f64::INFINITY).is_none());
     assert!((shape.area() - 4.0).abs() < 1e-12);
 }
+
+/// A NaN or infinite coordinate (which both formats' number parsers read)
+/// is refused, naming the vertex; it used to render silently.
+#[test]
+fn non_finite_vertices_are_refused() {
+    let (_d, path) = write("nan.obj", b"v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+    let msg = mesh_error(load_obj(&path));
+    assert!(msg.contains("vertex 1 has a non-finite position"), "{msg}");
+    let (_d, path) = write(
+        "inf.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 inf\nf 1/1 2/2 3/3\n",
+    );
+    let msg = mesh_error(load_obj(&path));
+    assert!(msg.contains("vertex 2 has a non-finite uv"), "{msg}");
+    let head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    let body = "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 -inf 1\n3 0 1 2\n";
+    let (_d, path) = write("inf.ply", format!("{head}{body}").as_bytes());
+    let msg = mesh_error(load_ply(&path));
+    assert!(msg.contains("vertex 2 has a non-finite normal"), "{msg}");
+    let finite = body.replace("-inf", "0");
+    let (_d, path) = write("ok.ply", format!("{head}{finite}").as_bytes());
+    assert_eq!(load_ply(&path).unwrap().triangles.len(), 1);
+}

@@ -5,8 +5,35 @@
 //! `m = ((col + ½) l, (row + ½) l)`; the grid tiles the plane, and each
 //! periodic copy holds distinct kernels at their own positions.
 
+use crate::error::{Error, Result, Shown};
 use crate::heightfield::Heightfield;
 use crate::quadtree::LEAF;
+
+/// The most kernels (or geometric elements) a query's region may span
+/// across: a larger σ_c is refused rather than summed for minutes a query
+/// or allocated for on every call.
+pub const MAX_KERNELS_PER_SIDE: usize = 4096;
+
+/// `Ok` unless `across` elements of `l` µm span a query's region past
+/// [`MAX_KERNELS_PER_SIDE`] (or `across` is NaN). `size` names the length
+/// that sets the region ("coherence σ_c"), of `value` µm; `elements` and
+/// `region` name what is counted and where ("kernels", "its disc").
+pub(crate) fn check_across(
+    across: f64,
+    [size, elements, region]: [&str; 3],
+    value: f64,
+    l: f64,
+) -> Result<()> {
+    if across <= MAX_KERNELS_PER_SIDE as f64 {
+        return Ok(());
+    }
+    Err(Error::invalid(format!(
+        "{size} = {} µm spans {} {elements} of {} µm across {region}; at most {MAX_KERNELS_PER_SIDE} are supported",
+        Shown(value),
+        Shown(across.round()),
+        Shown(l)
+    )))
+}
 
 /// Whether offset (dx, dy) lies in the disc of squared radius `r2`: the one
 /// test every evaluator makes, in this order of operations.

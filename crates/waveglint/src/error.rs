@@ -39,5 +39,40 @@ impl Error {
     }
 }
 
+/// A number as a message shows it: as `{}` would, unless that runs long
+/// (1e300 printed as 301 digits), then in exponent form.
+#[derive(Clone, Copy, Debug)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-5..1e16).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::Shown;
+
+    #[test]
+    fn long_numbers_are_shown_in_exponent_form() {
+        let shown = |v: f64| Shown(v).to_string();
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(2.5), "2.5");
+        assert_eq!(shown(-1e-5), "-0.00001");
+        assert_eq!(shown(6e9), "6000000000");
+        assert_eq!(shown(1e16), "1e16");
+        assert_eq!(shown(-1e300), "-1e300");
+        assert_eq!(shown(1e-9), "1e-9");
+        assert_eq!(shown(f64::INFINITY), "inf");
+        assert_eq!(shown(f64::NAN), "NaN");
+    }
+}

@@ -13,6 +13,7 @@ use waveglint::lobe::{relative_l2, Lobe, LobeGrid};
 use waveglint::optics::{BinSpacing, Direction, SpectralSampling};
 use waveglint::wave::{GaborKernel, Optics, Query, WaveBrdf, WaveSettings};
 use waveglint::Heightfield;
+use waveglint_render::sampler::MAX_SAMPLE_COUNT;
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
@@ -20,7 +21,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 1024, value_parser = crate::args::tile_side)]
     pub size: usize,
     /// Side of the big heightfield for the load + hierarchy figure (0: skip)
-    #[arg(long, default_value_t = 8192)]
+    #[arg(long, default_value_t = 8192, value_parser = big_side)]
     pub big: usize,
     /// Repetitions of each timing (the median is reported)
     #[arg(long, default_value_t = 5, value_parser = crate::args::count(1, 100, "a repetition count"))]
@@ -38,7 +39,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 1280, value_parser = crate::args::count(8, 8192, "a width in pixels"))]
     pub scene_width: u32,
     /// Samples per pixel of Table 1's "Indirect + env." column
-    #[arg(long, default_value_t = 64, value_parser = crate::args::count(1, 65536, "a sample count"))]
+    #[arg(long, default_value_t = 64, value_parser = crate::args::count(1, MAX_SAMPLE_COUNT, "a sample count"))]
     pub spp_indirect: u32,
     /// Override a Table 1 scene's `<default>`: -D name=value (repeatable), e.g. -D hf_size=2048
     #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = crate::commands::render::define)]
@@ -591,6 +592,14 @@ fn lobe_processes(hf: &Heightfield, runs: u32) -> waveglint::Result<()> {
         spectral / single
     );
     Ok(())
+}
+
+/// `--big`: 0 (skip the figure) or a tile side.
+fn big_side(s: &str) -> Result<usize, String> {
+    match s.trim() {
+        "0" => Ok(0),
+        _ => crate::args::tile_side(s),
+    }
 }
 
 /// Generates a big heightfield, saves it, and times a separate process that

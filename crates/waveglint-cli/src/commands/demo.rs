@@ -51,10 +51,6 @@ const GALLERY_EXPOSURE: f64 = 0.3;
 const WAVELENGTH: f64 = 0.5;
 
 pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
-    std::fs::create_dir_all(&a.out).map_err(|e| waveglint::Error::Io {
-        path: a.out.clone(),
-        source: e,
-    })?;
     let start = Instant::now();
     let n = a.size;
     let surfaces: [(&str, Heightfield, &str); 3] = [
@@ -74,6 +70,11 @@ pub fn run(a: DemoArgs) -> Result<(), Box<dyn std::error::Error>> {
             "a mirror peak crossed by lines: each scratch in the coherence area diffracts across itself",
         ),
     ];
+    // Made once the surfaces are, so a size they refuse leaves no folder.
+    std::fs::create_dir_all(&a.out).map_err(|e| waveglint::Error::Io {
+        path: a.out.clone(),
+        source: e,
+    })?;
     let incident = Direction::from_xy(0.3, 0.2)?;
     let settings = WaveSettings::default();
     // A window of ±0.3 around the mirror direction, where the light goes.

@@ -4,8 +4,10 @@ use clap::Args;
 use waveglint::optics::Direction;
 
 use waveglint::geometric::GeometricBrdf;
+use waveglint::Heightfield;
 
 use crate::args::{direction, BrdfArgs, Evaluator, SurfaceArgs};
+use crate::failure::Failure;
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
@@ -18,20 +20,26 @@ pub struct EvalArgs {
     pub outgoing: Vec<Direction>,
 }
 
-pub fn run(a: EvalArgs) -> waveglint::Result<()> {
+pub fn run(a: EvalArgs) -> Result<(), Failure> {
     a.brdf.note_wavelength();
     let hf = a.surface.load()?;
-    let (center, incident) = (a.brdf.center_on(&hf), a.brdf.incident);
+    // The file has been read: what the library refuses now is a flag.
+    evaluate(&a, &hf).map_err(Failure::of_flags)
+}
+
+/// Prints f_r for each `--outgoing` direction.
+fn evaluate(a: &EvalArgs, hf: &Heightfield) -> waveglint::Result<()> {
+    let (center, incident) = (a.brdf.center_on(hf), a.brdf.incident);
     if a.brdf.evaluator() == Evaluator::Geometric {
         // Wavelength-independent: one value a direction, spectral or not.
-        let geo = GeometricBrdf::new(&hf, a.brdf.geometric())?;
+        let geo = GeometricBrdf::new(hf, a.brdf.geometric())?;
         for v in geo.eval_many(center, incident, &a.outgoing) {
             println!("{v:.9e}");
         }
         return Ok(());
     }
     let optics = a.brdf.wave_optics()?;
-    let brdf = a.brdf.brdf(&hf)?;
+    let brdf = a.brdf.brdf(hf)?;
     match a.brdf.sampling() {
         // A header naming the wavelengths (a comment to numpy.loadtxt), then
         // one line a direction: f_r at each wavelength, shortest first.

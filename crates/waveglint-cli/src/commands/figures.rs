@@ -50,10 +50,6 @@ struct Cell {
 pub fn run(a: FiguresArgs) -> waveglint::Result<()> {
     let start = Instant::now();
     let dir = &a.out;
-    std::fs::create_dir_all(dir).map_err(|e| waveglint::Error::Io {
-        path: dir.clone(),
-        source: e,
-    })?;
     let n = a.size;
     let surfaces = [
         ("isotropic", Isotropic::default().generate(n, n, 1.0, 1)?),
@@ -68,6 +64,11 @@ pub fn run(a: FiguresArgs) -> waveglint::Result<()> {
         };
         Surface { name, hf, center }
     });
+    // Made once the surfaces are, so a size they refuse leaves no folder.
+    std::fs::create_dir_all(dir).map_err(|e| waveglint::Error::Io {
+        path: dir.clone(),
+        source: e,
+    })?;
     let wi = Direction::from_xy(INCIDENT[0], INCIDENT[1])?;
     let settings = WaveSettings::default();
     let grid = LobeGrid {

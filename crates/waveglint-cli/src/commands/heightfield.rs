@@ -10,8 +10,9 @@ use waveglint::heightfield::{
 use waveglint::Heightfield;
 
 use crate::args::{
-    finite, heightfield_path, index_pair, non_negative, pair, png_path, positive, size,
+    finite, heightfield_path, index_pair, non_negative, pair, png_path, positive, size, texel,
 };
+use crate::failure::Failure;
 
 #[derive(Subcommand, Debug)]
 pub enum HeightfieldCommand {
@@ -77,7 +78,7 @@ pub enum HeightfieldCommand {
         #[command(flatten)]
         io: InOut,
         /// The new texel size in µm
-        #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_name = "µm", value_parser = texel, allow_negative_numbers = true)]
         texel: f64,
     },
     /// Make the map tile: mirrored tiling (2W x 2H) or a blend window (W and H shorter by its width)
@@ -108,7 +109,7 @@ pub struct InOut {
 #[derive(Args, Debug)]
 pub struct Read {
     /// Texel size in µm [default: the file's own spacing, else 1]
-    #[arg(long, value_name = "µm", value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "µm", value_parser = texel, allow_negative_numbers = true)]
     texel: Option<f64>,
     /// Heights are file values times this (µm per unit)
     #[arg(long, value_name = "µm", default_value_t = 1.0, value_parser = finite, allow_negative_numbers = true)]
@@ -131,7 +132,7 @@ pub struct Common {
     #[arg(long, value_name = "F.exr", value_parser = heightfield_path)]
     out: PathBuf,
     /// Texel size in µm
-    #[arg(long, value_name = "µm", default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "µm", default_value_t = 1.0, value_parser = texel, allow_negative_numbers = true)]
     texel: f64,
     /// Random seed: the same seed gives the same surface
     #[arg(long, default_value_t = 1)]
@@ -216,10 +217,13 @@ pub enum Kind {
     },
 }
 
-pub fn run(cmd: HeightfieldCommand) -> waveglint::Result<()> {
+/// Runs a heightfield command. Values that only the library can judge (a
+/// tile that comes out flat, a crop past the edge, a blend wider than the
+/// map) are still the flags' fault: exit code 2.
+pub fn run(cmd: HeightfieldCommand) -> Result<(), Failure> {
     match cmd {
-        HeightfieldCommand::Generate { kind } => generate(kind),
-        HeightfieldCommand::Info { file, read, fill } => info(&file, &read, fill),
+        HeightfieldCommand::Generate { kind } => generate(kind).map_err(Failure::of_flags),
+        HeightfieldCommand::Info { file, read, fill } => Ok(info(&file, &read, fill)?),
         HeightfieldCommand::Preview {
             file,
             out,
@@ -230,24 +234,38 @@ pub fn run(cmd: HeightfieldCommand) -> waveglint::Result<()> {
             eprintln!("wrote {}", out.display());
             Ok(())
         }
-        HeightfieldCommand::Convert { io, read } => io.write(&read.load(&io.input)?),
+        HeightfieldCommand::Convert { io, read } => Ok(io.write(&read.load(&io.input)?)?),
         HeightfieldCommand::Fill { io } => {
             let m = io.read()?;
             let filled = m.fill()?;
             eprintln!("filled {} invalid points", m.invalid_count());
-            io.write(&filled)
+            Ok(io.write(&filled)?)
         }
-        HeightfieldCommand::Level { io, order } => io.write(&io.read()?.level(order as usize)?),
+        HeightfieldCommand::Level { io, order } => {
+            Ok(io.write(&io.read()?.level(order as usize)?)?)
+        }
         HeightfieldCommand::Crop { io, from, size } => {
-            io.write(&io.read()?.crop(from[0], from[1], size[0], size[1])?)
+            let m = io.read()?;
+            let cropped = m
+                .crop(from[0], from[1], size[0], size[1])
+                .map_err(Failure::of_flags)?;
+            Ok(io.write(&cropped)?)
         }
-        HeightfieldCommand::Resample { io, texel } => io.write(&io.read()?.resample(texel)?),
+        HeightfieldCommand::Resample { io, texel } => Ok(io.write(&io.read()?.resample(texel)?)?),
         HeightfieldCommand::Periodize { io, mirror, blend } => {
             let how = match (mirror, blend) {
                 (_, Some(width)) => Periodize::Blend { width },
                 _ => Periodize::Mirror,
             };
-            io.write(&io.read()?.periodize(how)?)
+            let m = io.read()?;
+            // Invalid points are the file's fault; with none, a refusal is
+            // the blend's.
+            let complete = m.invalid_count() == 0;
+            let periodic = m.periodize(how).map_err(|e| match complete {
+                true => Failure::of_flags(e),
+                false => e.into(),
+            })?;
+            Ok(io.write(&periodic)?)
         }
     }
 }

@@ -118,7 +118,7 @@ pub fn run(a: LobeArgs) -> Result<(), Failure> {
     let t1 = Instant::now();
     let evaluator = a.brdf.lobe_evaluator();
     let wave = match evaluator {
-        Evaluator::Wave(_) => Some(a.brdf.brdf(&hf)?),
+        Evaluator::Wave(_) => Some(a.brdf.brdf(&hf).map_err(Failure::of_flags)?),
         _ => None,
     };
     let t_tree = t1.elapsed().as_secs_f64();
@@ -132,13 +132,14 @@ pub fn run(a: LobeArgs) -> Result<(), Failure> {
     let bar = progress::bar((a.resolution * a.resolution) as u64, "lobe");
     let (center, incident) = (a.brdf.center_on(&hf), a.brdf.incident);
     let progress = |k| bar.inc(k);
+    // The file has been read: what the library refuses now is a flag.
     let lobe = match (evaluator, a.brdf.sampling()) {
         (Evaluator::Geometric, _) => {
-            GeometricBrdf::new(&hf, a.brdf.geometric())?.lobe(center, incident, grid)?
+            GeometricBrdf::new(&hf, a.brdf.geometric()).and_then(|g| g.lobe(center, incident, grid))
         }
         (Evaluator::Binning, _) => {
             let g = a.brdf.geometric();
-            binned_lobe(&hf, center, g, incident, grid, BINNING_SAMPLES, 1)?
+            binned_lobe(&hf, center, g, incident, grid, BINNING_SAMPLES, 1)
         }
         (Evaluator::Wave(o), sampling) => {
             let brdf = wave.as_ref().expect("built for the wave evaluators");
@@ -152,9 +153,10 @@ pub fn run(a: LobeArgs) -> Result<(), Failure> {
                 Some(s) => lobe.spectral(s),
                 None => lobe.wavelength(a.brdf.wavelength),
             }
-            .compute()?
+            .compute()
         }
-    };
+    }
+    .map_err(Failure::of_flags)?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
     lobe.write_exr(&a.out)?;

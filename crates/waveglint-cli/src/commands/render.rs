@@ -7,6 +7,7 @@ use clap::Args;
 use waveglint::optics::BinSpacing;
 use waveglint_render::bsdf::{Bsdf, Wave};
 use waveglint_render::parts::{render_key, tile_crop, write_part, Part};
+use waveglint_render::sampler::MAX_SAMPLE_COUNT;
 use waveglint_render::{
     render, Crop, Image, Passes, RenderSettings, Scene, SurfaceOptics, Wavelengths,
 };
@@ -48,10 +49,10 @@ pub struct RenderFlags {
     #[arg(long, default_value = "wave", value_parser = surface_optics)]
     pub optics: SurfaceOptics,
     /// Samples per pixel of direct light from point lights, on the scene's sampler pattern [default: the scene's sampler]
-    #[arg(long, value_parser = crate::args::count(1, 65536, "a sample count"))]
+    #[arg(long, value_parser = crate::args::count(1, MAX_SAMPLE_COUNT, "a sample count"))]
     pub spp: Option<u32>,
     /// Samples per pixel of all other light (indirect, environment, area) [default: --spp]
-    #[arg(long, value_parser = crate::args::count(1, 65536, "a sample count"))]
+    #[arg(long, value_parser = crate::args::count(1, MAX_SAMPLE_COUNT, "a sample count"))]
     pub spp_indirect: Option<u32>,
     /// Seed of the sample positions and of every random number
     #[arg(long, default_value_t = 0)]

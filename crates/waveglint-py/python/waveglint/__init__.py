@@ -102,9 +102,11 @@ class Heightfield:
             _native.Heightfield.load(os.fspath(path), None if texel is None else float(texel), float(vertical_scale))
         )
 
-    def save(self, path: PathLike) -> None:
-        """Writes the heights (format by extension: .exr, .npy, …), atomically."""
-        self._native.save(os.fspath(path))
+    def save(self, path: PathLike, vertical_scale: Optional[float] = None) -> None:
+        """Writes the heights (format by extension: .exr, .npy, .x3p, .gsf),
+        atomically; a 16-bit grey ``.png`` needs ``vertical_scale``, µm per
+        unit (``Heightfield.load(path, vertical_scale=...)`` reads it back)."""
+        self._native.save(os.fspath(path), None if vertical_scale is None else float(vertical_scale))
 
     @property
     def heights(self) -> np.ndarray:

@@ -118,8 +118,7 @@ def render(
     if folder is not None:
         os.makedirs(folder, exist_ok=True)
     for exr, pic in targets:
-        for target in [exr] + ([pic] if pic else []):
-            _native.check_writable(target)
+        _native.check_outputs(exr, pic)
     futures = {}
     for k, key in enumerate(keys):
         for i in range(tiles):

@@ -42,6 +42,8 @@ wavefront of lanes in the llvm variants, one lane in the scalar ones).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 import waveglint as _wg
@@ -129,6 +131,8 @@ def _bsdf_class(mi):
                 raise ValueError(f"wave: uv_scale = {self.uv_scale} is not a positive number")
             self.material = p.string("material", "Al")
             self.factor = p.float("specular_reflectance", 1.0)
+            if not self.factor >= 0.0:
+                raise ValueError(f"wave: specular_reflectance = {self.factor} is not a non-negative number")
             p.check_known(_WAVE_PARAMETERS)
             self.extent = np.array([self.hf.width * self.hf.texel, self.hf.height * self.hf.texel])
             # RGB variants: waveglint's renderer's 8 bins (equal in 1/λ), their
@@ -291,8 +295,8 @@ class _Params:
 
     def float(self, name, default):
         v = self.get(name, default)
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ValueError(f"wave: \"{name}\" must be a number, not {v!r}")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ValueError(f"wave: \"{name}\" must be a finite number, not {v!r}")
         return float(v)
 
     def int(self, name, default):

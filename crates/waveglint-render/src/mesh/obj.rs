@@ -83,5 +83,9 @@ pub fn load_obj(path: &Path) -> Result<TriangleMesh> {
                 .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
         );
     }
+    mesh.check_finite().map_err(|message| Error::Mesh {
+        path: path.to_owned(),
+        message,
+    })?;
     Ok(mesh)
 }

@@ -462,6 +462,7 @@ fn parse(bytes: &[u8]) -> Result<TriangleMesh, String> {
             ));
         }
     }
+    mesh.check_finite()?;
     Ok(mesh)
 }
 

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::DVec3;
+use waveglint::error::Shown;
 
 use crate::emitter::envmap::LatLong;
 use crate::emitter::{Area, Constant, Directional, Emitter, Envmap, PointLight, Spot};
@@ -82,8 +83,14 @@ pub(super) fn top_level(e: &Element, maps: &mut HashMap<PathBuf, Arc<LatLong>>) 
                 }
             };
             let scale = e.float_or("scale", 1.0)?;
-            if !(scale.is_finite() && scale >= 0.0) {
-                return Err(e.error_for("scale", format!("scale = {scale} is not a non-negative number")));
+            if !(0.0..=MAX_EMISSION).contains(&scale) {
+                return Err(e.error_for(
+                    "scale",
+                    format!(
+                        "scale = {} is not a number from 0 to {MAX_EMISSION:e}",
+                        Shown(scale)
+                    ),
+                ));
             }
             Emitter::Envmap(Envmap {
                 map,
@@ -125,12 +132,20 @@ fn no_children(e: &Element) -> Result<()> {
     }
 }
 
+/// The largest emitted colour component (and envmap scale) accepted. Far
+/// beyond any scene's light, it keeps radiance times BRDF and 1/pdf finite
+/// in the float32 image: 10³⁹ wrote an image whose mean was inf.
+pub const MAX_EMISSION: f64 = 1e20;
+
 /// An rgb, spectrum or float emitter colour (default 1) with components in
-/// [0, ∞).
+/// [0, [`MAX_EMISSION`]].
 fn colour(e: &Element, name: &str) -> Result<DVec3> {
     let c = e.rgb(name)?.unwrap_or(DVec3::ONE);
-    if !(c.is_finite() && c.min_element() >= 0.0) {
-        return Err(e.error_for(name, format!("{name} = {c} is not a non-negative colour")));
+    if !(c.is_finite() && c.min_element() >= 0.0 && c.max_element() <= MAX_EMISSION) {
+        return Err(e.error_for(
+            name,
+            format!("{name} = {c} is not a colour with components from 0 to {MAX_EMISSION:e}"),
+        ));
     }
     Ok(c)
 }

@@ -3,6 +3,7 @@
 
 use crate::error::Result;
 use crate::integrator::{Direct, Integrator, Path};
+use crate::sampler::MAX_SAMPLE_COUNT;
 use crate::scene::xml::Element;
 
 pub(super) fn build(e: &Element) -> Result<Integrator> {
@@ -13,8 +14,13 @@ pub(super) fn build(e: &Element) -> Result<Integrator> {
         let v = e.integer_or(name, default)?;
         u32::try_from(v)
             .ok()
-            .filter(|&v| v <= 1 << 16)
-            .ok_or_else(|| e.error_for(name, format!("{name} = {v} is not within 0 to 65536")))
+            .filter(|&v| v <= MAX_SAMPLE_COUNT)
+            .ok_or_else(|| {
+                e.error_for(
+                    name,
+                    format!("{name} = {v} is not within 0 to {MAX_SAMPLE_COUNT}"),
+                )
+            })
     };
     Ok(match e.plugin.as_str() {
         "direct" => {

@@ -5,7 +5,7 @@ use crate::camera::{focal_length_fov, Camera, FovAxis, Orthographic, Perspective
 use crate::error::Result;
 use crate::film::Film;
 use crate::filter::Filter;
-use crate::sampler::Sampler;
+use crate::sampler::{Sampler, MAX_SAMPLE_COUNT};
 use crate::scene::load::positive;
 use crate::scene::xml::Element;
 
@@ -187,10 +187,10 @@ fn sampler_of(e: &Element) -> Result<Sampler> {
         return Err(c.error("is not allowed inside a sampler"));
     }
     let count = e.integer_or("sample_count", 4)?;
-    if !(1..=1 << 20).contains(&count) {
+    if !(1..=i64::from(MAX_SAMPLE_COUNT)).contains(&count) {
         return Err(e.error_for(
             "sample_count",
-            format!("sample_count = {count} is not within 1 to 2^20"),
+            format!("sample_count = {count} is not within 1 to {MAX_SAMPLE_COUNT}"),
         ));
     }
     let sample_count = count as u32;

@@ -53,6 +53,29 @@ impl TriangleMesh {
         self
     }
 
+    /// `Err` naming the first vertex whose position, normal or uv is not
+    /// finite (a NaN or infinite coordinate in the file), which would make
+    /// its triangles vanish or poison the hierarchy's bounds.
+    pub fn check_finite(&self) -> Result<(), String> {
+        let bad = |what: &str, i: usize, v: &dyn std::fmt::Debug| {
+            Err(format!("vertex {i} has a non-finite {what} {v:?}"))
+        };
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return bad("position", i, &self.positions[i]);
+        }
+        if let Some(n) = &self.normals {
+            if let Some(i) = n.iter().position(|v| !v.is_finite()) {
+                return bad("normal", i, &n[i]);
+            }
+        }
+        if let Some(uv) = &self.uvs {
+            if let Some(i) = uv.iter().position(|v| !v.is_finite()) {
+                return bad("uv", i, &uv[i]);
+            }
+        }
+        Ok(())
+    }
+
     /// Vertex positions of triangle `i`.
     fn vertices(&self, i: usize) -> [DVec3; 3] {
         self.triangles[i].map(|k| self.positions[k as usize])

@@ -106,6 +106,15 @@ fn bad_emitters_and_integrators_are_errors_at_their_line() {
             &["<emitter type=\"envmap\">", part],
         );
     }
+    let good = write("good.exr", 8, 4, 1.0);
+    fails_at(
+        &scene(&envmap(&good).replace(
+            "</emitter>",
+            "<float name=\"scale\" value=\"1e21\"/>\n</emitter>",
+        )),
+        "type=\"envmap\"",
+        &["scale = 1e21 is not a number from 0 to 1e20"],
+    );
     // An area emitter on a shape that cannot be sampled uniformly in area.
     fails_at(
         &scene("<shape type=\"sphere\">\n<transform name=\"to_world\"><scale x=\"1\" y=\"2\" z=\"1\"/></transform>\n<emitter type=\"area\"/>\n</shape>"),
@@ -115,7 +124,18 @@ fn bad_emitters_and_integrators_are_errors_at_their_line() {
     fails_at(
         &scene("<shape type=\"disk\">\n<emitter type=\"area\">\n<rgb name=\"radiance\" value=\"1, -1, 1\"/>\n</emitter>\n</shape>"),
         "type=\"area\"",
-        &["<emitter type=\"area\">", "radiance", "non-negative"],
+        &["<emitter type=\"area\">", "radiance", "components from 0 to 1e20"],
+    );
+    // Light past 1e20 overflowed the float32 image to inf (1e39 did).
+    fails_at(
+        &scene("<shape type=\"disk\">\n<emitter type=\"area\">\n<rgb name=\"radiance\" value=\"1e39\"/>\n</emitter>\n</shape>"),
+        "type=\"area\"",
+        &["<emitter type=\"area\">", "radiance", "components from 0 to 1e20"],
+    );
+    fails_at(
+        &scene("<emitter type=\"point\">\n<float name=\"intensity\" value=\"2e20\"/>\n</emitter>"),
+        "type=\"point\"",
+        &["intensity", "components from 0 to 1e20"],
     );
     fails_at(
         &scene("<emitter type=\"spot\">\n<float name=\"beam_width\" value=\"30\"/>\n</emitter>"),

@@ -463,6 +463,15 @@ fn bad_values() {
         "independent",
         &["<sampler type=\"independent\">", "sample_count = 0"],
     );
+    // The same limit as --spp (it was 2^20 here, 65536 there).
+    fails_at(
+        &sensor(
+            r#"<float name="fov" value="40"/>"#,
+            "<sampler type=\"independent\">\n<integer name=\"sample_count\" value=\"65537\"/>\n</sampler>",
+        ),
+        "independent",
+        &["sample_count = 65537 is not within 1 to 65536"],
+    );
 }
 
 #[test]

@@ -101,11 +101,11 @@ pub use settings::{GeometricSettings, DEFAULT_CUT_SIGMAS};
 
 use rayon::prelude::*;
 
-use crate::error::{Error, Result};
+use crate::disc::check_across;
+use crate::error::Result;
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::lobe::{Lobe, LobeGrid};
 use crate::optics::Direction;
-use crate::wave::MAX_KERNELS_PER_SIDE;
 use element::FootprintConstants;
 
 /// A heightfield prepared for geometric-optics queries: the surface, the
@@ -130,13 +130,12 @@ impl<'a> GeometricBrdf<'a> {
         );
         // The disc of elements a query sums, bounded as the wave BRDF's is.
         let across = 2.0 * k.radius / hf.texel();
-        if across.is_nan() || across > MAX_KERNELS_PER_SIDE as f64 {
-            return Err(Error::invalid(format!(
-                "the footprint σ = {} µm spans {across:.0} elements of {} µm across its disc; at most {MAX_KERNELS_PER_SIDE} are supported",
-                settings.footprint,
-                hf.texel()
-            )));
-        }
+        check_across(
+            across,
+            ["the footprint σ", "elements", "its disc"],
+            settings.footprint,
+            hf.texel(),
+        )?;
         Ok(Self {
             tree: NormalHierarchy::build(&hf, &k),
             hf,

@@ -30,7 +30,7 @@ pub use preview::write_preview_png;
 pub use shared::HeightfieldRef;
 pub use stats::HeightfieldStats;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Shown};
 
 /// The texel sizes (and a measurement's point spacings) accepted, in µm:
 /// from 1 pm to 1 m. Beyond them the optics' products of lengths overflow
@@ -44,10 +44,30 @@ pub(crate) fn check_texel(what: &str, value: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::invalid(format!(
-            "{what} {value} µm is not within {:e} to {:e} µm",
+            "{what} {} µm is not within {:e} to {:e} µm",
+            Shown(value),
             TEXEL_RANGE.start(),
             TEXEL_RANGE.end()
         )))
+    }
+}
+
+/// The largest height magnitude accepted, in µm (1 m, as the largest
+/// texel). Heights of ±3·10³⁸ (float32's limit) passed the finiteness check
+/// and turned the statistics and the BRDF into inf and NaN.
+pub const MAX_HEIGHT: f64 = 1e6;
+
+/// `Ok` if every height of a row-major grid `width` wide is finite and
+/// within ±[`MAX_HEIGHT`]; else the first that is not, by row and column.
+fn check_heights(width: usize, data: &[f32]) -> Result<()> {
+    match data.iter().position(|h| !(h.is_finite() && f64::from(h.abs()) <= MAX_HEIGHT)) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(format!(
+            "height at row {}, column {} is {:e} µm; heights must be finite and within ±{MAX_HEIGHT:e} µm",
+            i / width,
+            i % width,
+            data[i]
+        ))),
     }
 }
 
@@ -64,8 +84,8 @@ pub struct Heightfield {
 
 impl Heightfield {
     /// A heightfield of `width` columns by `height` rows from row-major heights
-    /// in µm. Fails on an empty grid, a length mismatch, a non-finite height or
-    /// a texel size outside [`TEXEL_RANGE`].
+    /// in µm. Fails on an empty grid, a length mismatch, a height that is not
+    /// finite or past ±[`MAX_HEIGHT`], or a texel size outside [`TEXEL_RANGE`].
     pub fn new(width: usize, height: usize, texel: f64, data: Vec<f32>) -> Result<Self> {
         if width == 0 || height == 0 {
             return Err(Error::invalid(format!(
@@ -80,14 +100,7 @@ impl Heightfield {
             )));
         }
         check_texel("texel size", texel)?;
-        if let Some(i) = data.iter().position(|h| !h.is_finite()) {
-            return Err(Error::invalid(format!(
-                "height at row {}, column {} is {} ; heights must be finite",
-                i / width,
-                i % width,
-                data[i]
-            )));
-        }
+        check_heights(width, &data)?;
         Ok(Self {
             width,
             height,
@@ -148,6 +161,7 @@ impl Heightfield {
         for h in &mut self.data {
             *h = (*h as f64 * scale) as f32;
         }
+        check_heights(self.width, &self.data)?;
         Ok(self)
     }
     /// Physical extent (width·l, height·l) in µm: the period of the tiling.
@@ -350,5 +364,27 @@ mod tests {
         for texel in [1e-6, 1e6] {
             assert!(Heightfield::new(2, 2, texel, vec![0.0; 4]).is_ok());
         }
+    }
+
+    /// Heights of float32's ±3·10³⁸ made `eval` print NaN; past ±1 m they
+    /// are refused, naming the texel, also when a vertical scale puts them
+    /// there.
+    #[test]
+    fn rejects_heights_past_a_metre() {
+        let at = |h: f32| {
+            let mut data = vec![0.0; 6];
+            data[4] = h;
+            Heightfield::new(3, 2, 1.0, data)
+        };
+        for h in [3e38, -3e38, 1.01e6, f32::INFINITY] {
+            let e = at(h).unwrap_err().to_string();
+            assert!(
+                e.contains("row 1, column 1") && e.contains("within ±1e6 µm"),
+                "{e}"
+            );
+        }
+        assert!(at(-1e6).is_ok() && at(1e6).is_ok());
+        let e = at(2.0).unwrap().scaled(1e6).unwrap_err().to_string();
+        assert!(e.contains("2e6 µm"), "{e}");
     }
 }

@@ -34,17 +34,19 @@ mod pruned;
 pub(crate) mod query;
 mod slope_box;
 
+pub use crate::disc::MAX_KERNELS_PER_SIDE;
 pub use hierarchy::{Hierarchy, BLOCK};
 pub use kernel::GaborKernel;
-pub use kernel_lobe::{KernelLobe, MAX_KERNELS_PER_SIDE};
+pub use kernel_lobe::KernelLobe;
 pub use kernel_subset::KernelSubset;
-pub use query::{Query, WaveSettings, CUT_SIGMAS, POSITION_CUTS};
+pub use query::{check_wavelength, Query, WaveSettings, CUT_SIGMAS, POSITION_CUTS};
 
 use std::fmt;
 use std::str::FromStr;
 
 use rayon::prelude::*;
 
+use crate::disc::check_across;
 use crate::error::{Error, Result};
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::optics::Direction;
@@ -143,13 +145,12 @@ impl<'a> WaveBrdf<'a> {
         // The disc of kernels a query sums, bounded as the kernel lobe's
         // square is: a σ_c out of proportion to the texel would take hours.
         let across = 2.0 * settings.position_cut * settings.coherence * n as f64 / hf.texel();
-        if across.is_nan() || across > MAX_KERNELS_PER_SIDE as f64 {
-            return Err(Error::invalid(format!(
-                "coherence σ_c = {} µm spans {across:.0} kernels of {} µm across its disc; at most {MAX_KERNELS_PER_SIDE} are supported",
-                settings.coherence,
-                hf.texel() / n as f64
-            )));
-        }
+        check_across(
+            across,
+            ["coherence σ_c", "kernels", "its disc"],
+            settings.coherence,
+            hf.texel() / n as f64,
+        )?;
         let kernels = match n {
             1 => hf.clone(),
             n => hf.subdivided(n)?.into(),

@@ -86,6 +86,17 @@ impl WaveSettings {
     }
 }
 
+/// `Ok` if the wavelength λ (µm) is a positive number.
+pub fn check_wavelength(wavelength: f64) -> Result<()> {
+    if wavelength.is_finite() && wavelength > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(format!(
+            "wavelength {wavelength} µm is not a positive number"
+        )))
+    }
+}
+
 /// One BRDF query: the centre x_c of the coherence kernel (µm), the incident
 /// direction ω_i (towards the light), the outgoing direction ω_o (towards the
 /// viewer) and the wavelength λ (µm).
@@ -100,12 +111,7 @@ pub struct Query {
 impl Query {
     /// Checks that the centre is finite and the wavelength a positive number.
     pub fn validate(&self) -> Result<()> {
-        if !(self.wavelength.is_finite() && self.wavelength > 0.0) {
-            return Err(Error::invalid(format!(
-                "wavelength {} µm is not a positive number",
-                self.wavelength
-            )));
-        }
+        check_wavelength(self.wavelength)?;
         if !(self.center[0].is_finite() && self.center[1].is_finite()) {
             return Err(Error::invalid("the query centre must be finite"));
         }

@@ -380,12 +380,19 @@ impl<'a, 'input> Header<'a, 'input> {
     /// A required number.
     fn number(&self, steps: &[&str]) -> Result<f64> {
         let t = self.text(steps)?;
-        t.parse::<f64>().map_err(|_| {
-            Error::format(
-                self.path,
-                format!("main.xml: {} is '{t}', not a number", steps.join("/")),
-            )
-        })
+        // 1e309 parses as inf: an offset of it marked every point invalid.
+        t.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                Error::format(
+                    self.path,
+                    format!(
+                        "main.xml: {} is '{t}', not a finite number",
+                        steps.join("/")
+                    ),
+                )
+            })
     }
 }
 
@@ -643,7 +650,12 @@ mod tests {
             ),
             (
                 with(&good.replace("<Increment>5.0E-7", "<Increment>x")),
-                "not a number",
+                "not a finite number",
+            ),
+            // 1e309 reads as inf: the offset made every point invalid.
+            (
+                with(&good.replace("<Offset>0e0</Offset></CZ>", "<Offset>1e309</Offset></CZ>")),
+                "CZ/Offset is '1e309', not a finite number",
             ),
             (
                 with(&good.replace("bindata/data.bin", "bindata/other.bin")),

@@ -63,7 +63,8 @@ use super::hierarchy::BLOCK;
 use super::kernel::GaborKernel;
 use super::kernel_subset::{lattice_point, Drawn, KernelSubset, MAX_DRAWN};
 use super::query::{WaveSettings, CUT_SIGMAS};
-use crate::error::{Error, Result};
+use crate::disc::check_across;
+use crate::error::Result;
 use crate::heightfield::slopes::RowStencil;
 use crate::heightfield::{Heightfield, HeightfieldRef};
 use crate::memory::prefetch_line;
@@ -73,10 +74,6 @@ use curvature::{covariance, Curvature};
 use position::{pick, runs};
 use scratch::{Scratch, Visit, SCRATCH};
 use window::Window;
-
-/// The most kernels [`KernelLobe`] takes along one side of Q (`6σ_p/l + 1`):
-/// a larger σ_c is refused rather than allocated for on every call.
-pub const MAX_KERNELS_PER_SIDE: usize = 4096;
 
 /// The Gaussian-only lobe of one heightfield's Gabor kernels (see the module
 /// documentation and docs/kernel-lobe.md for its definition).
@@ -116,18 +113,18 @@ impl<'a> KernelLobe<'a> {
     /// The lobe of `hf`'s kernels with `settings` (model and σ_c): tabulates
     /// every texel's slope (8 bytes a texel) and every block's slope box.
     /// Fails unless σ_c is a positive number with at most
-    /// [`MAX_KERNELS_PER_SIDE`] kernels across Q.
+    /// [`MAX_KERNELS_PER_SIDE`](crate::wave::MAX_KERNELS_PER_SIDE) kernels across Q.
     pub fn new(hf: impl Into<HeightfieldRef<'a>>, settings: WaveSettings) -> Result<Self> {
         settings.validate()?;
         let hf = hf.into();
+        // Q's side in kernels, `6σ_p/l + 1`.
         let side = 2.0 * CUT_SIGMAS * settings.coherence / SQRT_2 / hf.texel() + 1.0;
-        if side > MAX_KERNELS_PER_SIDE as f64 {
-            return Err(Error::invalid(format!(
-                "coherence σ_c = {} µm spans {side:.0} kernels of {} µm across the lobe's square; at most {MAX_KERNELS_PER_SIDE} are supported",
-                settings.coherence,
-                hf.texel()
-            )));
-        }
+        check_across(
+            side,
+            ["coherence σ_c", "kernels", "the lobe's square"],
+            settings.coherence,
+            hf.texel(),
+        )?;
         let (w, h) = (hf.width(), hf.height());
         let blocks_across = w.div_ceil(BLOCK);
         let mut blocks = vec![SlopeBlock::default(); blocks_across * h.div_ceil(BLOCK)];
