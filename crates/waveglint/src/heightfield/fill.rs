@@ -2,6 +2,7 @@
 
 use rayon::prelude::*;
 
+use super::fill_multigrid::Multigrid;
 use super::Measurement;
 use crate::error::{Error, Result};
 
@@ -17,15 +18,23 @@ impl Measurement {
     /// data correction; Press et al., Numerical Recipes 3rd ed. §3.8). At
     /// the grid's edges a point has only its neighbours inside (zero slope
     /// across the edge), since a measurement does not tile. Solved by
-    /// conjugate gradients to a residual of 10⁻¹² of the right-hand side.
+    /// conjugate gradients to a residual of 10⁻¹² of the right-hand side,
+    /// preconditioned with a multigrid V-cycle (`fill_multigrid.rs`) where
+    /// a hole is more than 8 points deep (`PLAIN_DEPTH`).
     /// A plane, or any harmonic function such as x² − y², is reproduced
     /// exactly inside a hole. Fails if no point is valid.
     pub fn fill(&self) -> Result<Measurement> {
+        self.fill_with(None).map(|(m, _)| m)
+    }
+
+    /// [`Measurement::fill`] by `solver` (by the holes' depth if `None`),
+    /// with the number of iterations.
+    pub(crate) fn fill_with(&self, solver: Option<Solver>) -> Result<(Measurement, usize)> {
         let (w, h) = (self.width(), self.height());
         let z = self.data();
         let unknown: Vec<usize> = (0..z.len()).filter(|&i| z[i].is_nan()).collect();
         if unknown.is_empty() {
-            return Ok(self.clone());
+            return Ok((self.clone(), 0));
         }
         if unknown.len() == z.len() {
             return Err(Error::invalid(format!(
@@ -37,48 +46,49 @@ impl Measurement {
         for (k, &i) in unknown.iter().enumerate() {
             slot[i] = k;
         }
-        let neighbours = |i: usize| neighbours(i, w, h);
+        let a = Laplacian {
+            width: w,
+            height: h,
+            unknown: &unknown,
+            slot: &slot,
+        };
         // A x = b: for each unknown, deg·x − Σ unknown neighbours = Σ known ones.
         let b: Vec<f64> = unknown
             .par_iter()
             .map(|&i| {
-                neighbours(i)
+                neighbours(i, w, h)
                     .filter(|&j| slot[j] == usize::MAX)
                     .map(|j| z[j])
                     .sum()
             })
             .collect();
-        let apply = |x: &[f64], out: &mut [f64]| {
-            out.par_iter_mut().enumerate().for_each(|(k, o)| {
-                let i = unknown[k];
-                let mut deg = 0.0;
-                let mut sum = 0.0;
-                for j in neighbours(i) {
-                    deg += 1.0;
-                    if slot[j] != usize::MAX {
-                        sum += x[slot[j]];
-                    }
-                }
-                *o = deg * x[k] - sum;
-            });
+        let (mut x, depth) = initial_guess(self, &unknown);
+        let solver = solver.unwrap_or(match depth > PLAIN_DEPTH {
+            true => Solver::Multigrid,
+            false => Solver::Plain,
+        });
+        let multigrid = (solver == Solver::Multigrid).then(|| Multigrid::new(&a));
+        let precondition = |r: &[f64], out: &mut [f64]| match &multigrid {
+            Some(mg) => mg.precondition(&a, r, out),
+            None => out.copy_from_slice(r),
         };
 
-        let mut x = initial_guess(self, &unknown);
         let mut r = vec![0.0; x.len()];
-        apply(&x, &mut r);
+        a.apply(&x, &mut r);
         r.par_iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
-        let mut p = r.clone();
+        let mut z_ = vec![0.0; x.len()];
+        precondition(&r, &mut z_);
+        let mut p = z_.clone();
         let mut ap = vec![0.0; x.len()];
-        let mut rr = dot(&r, &r);
+        let mut rz = dot(&r, &z_);
         let target = 1e-24 * dot(&b, &b).max(1e-300);
-        // CG needs about as many steps as a hole is wide; this bound is far
-        // above that and only stops a breakdown from looping.
-        for _ in 0..4 * x.len() + 100 {
-            if rr <= target {
-                break;
-            }
-            apply(&p, &mut ap);
-            let alpha = rr / dot(&p, &ap);
+        let mut steps = 0;
+        // Plain CG needs about as many steps as a hole is wide; this bound is
+        // far above that and only stops a breakdown from looping.
+        while steps < 4 * x.len() + 100 && dot(&r, &r) > target {
+            steps += 1;
+            a.apply(&p, &mut ap);
+            let alpha = rz / dot(&p, &ap);
             x.par_iter_mut()
                 .zip(r.par_iter_mut())
                 .zip(p.par_iter().zip(&ap))
@@ -86,29 +96,103 @@ impl Measurement {
                     *x += alpha * p;
                     *r -= alpha * ap;
                 });
-            let next = dot(&r, &r);
-            let beta = next / rr;
-            rr = next;
+            precondition(&r, &mut z_);
+            let next = dot(&r, &z_);
+            let beta = next / rz;
+            rz = next;
             p.par_iter_mut()
-                .zip(&r)
-                .for_each(|(p, r)| *p = r + beta * *p);
+                .zip(&z_)
+                .for_each(|(p, z)| *p = z + beta * *p);
         }
 
         let mut data = z.to_vec();
         for (k, &i) in unknown.iter().enumerate() {
             data[i] = x[k];
         }
-        Ok(Measurement::new(w, h, self.spacing(), data)?.with_origin(self.origin()))
+        let filled = Measurement::new(w, h, self.spacing(), data)?.with_origin(self.origin());
+        Ok((filled, steps))
+    }
+}
+
+/// The deepest holes (points from the nearest valid one) that plain
+/// conjugate gradients fill faster than the preconditioned ones, which take
+/// fewer but costlier steps. Measured on 1024² maps with 11% of the points
+/// in discs: 6 deep, 0.22 s plain against 0.29 s preconditioned (96 and 24
+/// steps); 11 deep, 0.42 against 0.37 s; 65 deep, 1.21 against 0.34 s.
+const PLAIN_DEPTH: usize = 8;
+
+/// How [`Measurement::fill_with`] solves its system.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Solver {
+    /// Conjugate gradients alone: the oracle.
+    Plain,
+    /// Conjugate gradients preconditioned by a multigrid V-cycle.
+    Multigrid,
+}
+
+/// The system's matrix A on the invalid points (the unknowns): row k is
+/// `deg·x_k − Σ x_j` over the unknown grid neighbours j of unknown k, deg
+/// its number of grid neighbours (the valid ones are on the right-hand side).
+pub(super) struct Laplacian<'a> {
+    pub width: usize,
+    pub height: usize,
+    /// The unknowns' point indices, increasing.
+    pub unknown: &'a [usize],
+    /// Each point's unknown index, `usize::MAX` where it is valid.
+    pub slot: &'a [usize],
+}
+
+impl Laplacian<'_> {
+    /// Unknown k's number of grid neighbours: A's diagonal.
+    pub fn degree(&self, k: usize) -> f64 {
+        neighbours(self.unknown[k], self.width, self.height).count() as f64
+    }
+
+    /// The unknown indices of unknown k's neighbours to the right and below
+    /// (each edge of A once).
+    pub fn forward(&self, k: usize) -> [Option<usize>; 2] {
+        let i = self.unknown[k];
+        let (r, c) = (i / self.width, i % self.width);
+        let at = |j: usize| Some(self.slot[j]).filter(|&s| s != usize::MAX);
+        [
+            (c + 1 < self.width).then(|| at(i + 1)).flatten(),
+            (r + 1 < self.height).then(|| at(i + self.width)).flatten(),
+        ]
+    }
+
+    /// Whether unknown k has an unknown neighbour (a row of A off its
+    /// diagonal).
+    pub fn linked(&self, k: usize) -> bool {
+        neighbours(self.unknown[k], self.width, self.height).any(|j| self.slot[j] != usize::MAX)
+    }
+
+    /// `out = A x`.
+    pub fn apply(&self, x: &[f64], out: &mut [f64]) {
+        out.par_iter_mut().enumerate().for_each(|(k, o)| {
+            let i = self.unknown[k];
+            let mut deg = 0.0;
+            let mut sum = 0.0;
+            for j in neighbours(i, self.width, self.height) {
+                deg += 1.0;
+                if self.slot[j] != usize::MAX {
+                    sum += x[self.slot[j]];
+                }
+            }
+            *o = deg * x[k] - sum;
+        });
     }
 }
 
 /// A start for the solver: each invalid point the mean of its neighbours
-/// reached before it, growing inwards from the valid points layer by layer.
-fn initial_guess(m: &Measurement, unknown: &[usize]) -> Vec<f64> {
+/// reached before it, growing inwards from the valid points layer by layer;
+/// and the number of layers, the holes' depth.
+fn initial_guess(m: &Measurement, unknown: &[usize]) -> (Vec<f64>, usize) {
     let (w, h) = (m.width(), m.height());
     let mut z = m.data().to_vec();
     let mut left: Vec<usize> = unknown.to_vec();
+    let mut depth = 0;
     while !left.is_empty() {
+        depth += 1;
         let mut next = Vec::new();
         let mut set = Vec::new();
         for &i in &left {
@@ -130,7 +214,7 @@ fn initial_guess(m: &Measurement, unknown: &[usize]) -> Vec<f64> {
         }
         left = next;
     }
-    unknown.iter().map(|&i| z[i]).collect()
+    (unknown.iter().map(|&i| z[i]).collect(), depth)
 }
 
 /// The up to four grid neighbours of point `i` of a `w`×`h` grid.
@@ -147,7 +231,7 @@ fn neighbours(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
 }
 
 /// Σ a·b in fixed chunks, summed in order.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let parts: Vec<f64> = a
         .par_chunks(CHUNK)
         .zip(b.par_chunks(CHUNK))
@@ -206,6 +290,52 @@ mod tests {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         assert!(worst < 1e-8, "largest error {worst}");
+    }
+
+    /// The multigrid-preconditioned solver against plain conjugate
+    /// gradients (the oracle) on a rough map with holes of every kind, and
+    /// on a nearly empty one, where plain CG needs many times the steps
+    /// (measured 21 against 96, and 36 against 708).
+    #[test]
+    fn multigrid_agrees_with_plain_conjugate_gradients() {
+        let rough = |x: f64, y: f64| (0.37 * x).sin() * (0.21 * y).cos() + 0.01 * x * y;
+        let cases = [
+            with_holes(97, 61, rough, |r, c| {
+                let (dr, dc) = (r as f64 - 30.0, c as f64 - 40.0);
+                dr * dr + dc * dc < 150.0 || c < 3 || (r * 13 + c * 7) % 17 == 0
+            }),
+            with_holes(128, 128, rough, |r, c| (r * 31 + c * 17) % 997 != 0),
+        ];
+        for (i, (m, _)) in cases.iter().enumerate() {
+            let (plain, plain_steps) = m.fill_with(Some(Solver::Plain)).unwrap();
+            let (fast, fast_steps) = m.fill_with(Some(Solver::Multigrid)).unwrap();
+            let scale = plain.data().iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+            let worst = plain
+                .data()
+                .iter()
+                .zip(fast.data())
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst < 1e-10 * scale,
+                "case {i}: largest difference {worst} of {scale}"
+            );
+            assert!(
+                fast_steps * 3 < plain_steps,
+                "case {i}: {fast_steps} steps against plain CG's {plain_steps}"
+            );
+            // Both holes are deeper than PLAIN_DEPTH: `fill` preconditions.
+            assert_eq!(m.fill_with(None).unwrap().1, fast_steps, "case {i}");
+        }
+    }
+
+    /// Shallow holes (scattered single points) are filled by plain CG, the
+    /// faster there.
+    #[test]
+    fn shallow_holes_are_filled_by_plain_conjugate_gradients() {
+        let (m, _) = with_holes(64, 48, |x, y| x * y, |r, c| (r * 7 + c * 3) % 11 == 0);
+        let plain = m.fill_with(Some(Solver::Plain)).unwrap();
+        assert_eq!(m.fill_with(None).unwrap(), plain);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 pub(crate) mod curvature;
 mod fill;
+mod fill_multigrid;
 mod generate;
 mod io;
 mod level;
