@@ -225,11 +225,7 @@ pub fn visible_wavelength(s: &str) -> Result<f64, String> {
 /// A file name ending in one of `exts` (checked before any work is done).
 fn path_with(s: &str, exts: &[&str]) -> Result<PathBuf, String> {
     let p = PathBuf::from(s);
-    let ok = p.extension().is_some_and(|e| {
-        exts.iter()
-            .any(|x| e.to_string_lossy().eq_ignore_ascii_case(x))
-    });
-    if ok {
+    if waveglint::atomic::ends_in(&p, exts) {
         Ok(p)
     } else {
         Err(format!(

@@ -3,23 +3,12 @@
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{fails, p, read_rgb_exr, stderr, stdout, waveglint};
+use common::{fails, generate, p, read_rgb_exr, stderr, stdout, waveglint};
 
 /// A small isotropic heightfield in `dir`.
 fn surface(dir: &Path) -> String {
     let f = p(dir, "hf.exr");
-    let o = waveglint(&[
-        "heightfield",
-        "generate",
-        "isotropic",
-        "--size",
-        "96x80",
-        "--out",
-        &f,
-        "--seed",
-        "3",
-    ]);
-    assert!(o.status.success(), "generate failed: {}", stderr(&o));
+    generate(&["isotropic", "--size", "96x80", "--out", &f, "--seed", "3"]);
     f
 }
 

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 mod common;
-use common::{fails, stderr, stdout, waveglint};
+use common::{fails, generate, stderr, stdout, waveglint};
 
 /// A tiny scene with `<default>`s width and height: a diffuse square under
 /// a point light.
@@ -187,16 +187,7 @@ fn lobe_refuses_before_the_work() {
     }
     let dir = tempfile::tempdir().unwrap();
     let hf = dir.path().join("hf.exr").to_string_lossy().into_owned();
-    let o = waveglint(&[
-        "heightfield",
-        "generate",
-        "isotropic",
-        "--size",
-        "64",
-        "--out",
-        &hf,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    generate(&["isotropic", "--size", "64", "--out", &hf]);
     let out = dir.path().join("l.exr").to_string_lossy().into_owned();
     let lobe = |extra: &[&str]| {
         let mut a = vec![
@@ -262,16 +253,7 @@ fn a_colour_png_heightfield_is_described_plainly() {
     let dir = tempfile::tempdir().unwrap();
     let hf = dir.path().join("hf.exr").to_string_lossy().into_owned();
     let rgb = dir.path().join("rgb.png").to_string_lossy().into_owned();
-    let o = waveglint(&[
-        "heightfield",
-        "generate",
-        "isotropic",
-        "--size",
-        "16",
-        "--out",
-        &hf,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    generate(&["isotropic", "--size", "16", "--out", &hf]);
     let o = waveglint(&["heightfield", "preview", &hf, "--out", &rgb]);
     assert!(o.status.success(), "{}", stderr(&o));
     fails(
@@ -327,28 +309,19 @@ fn values_only_the_library_judges_are_bad_flags() {
     let dir = tempfile::tempdir().unwrap();
     let at = |name: &str| dir.path().join(name).to_string_lossy().into_owned();
     let (hf, out, lobe) = (at("hf.exr"), at("out.exr"), at("lobe.exr"));
-    let made = waveglint(&[
-        "heightfield",
-        "generate",
-        "isotropic",
-        "--size",
-        "64",
-        "--out",
-        &hf,
-    ]);
-    assert!(made.status.success(), "{}", stderr(&made));
-    let generate = |extra: &[&str], needle: &str| {
+    generate(&["isotropic", "--size", "64", "--out", &hf]);
+    let generate_refused = |extra: &[&str], needle: &str| {
         let mut args = vec!["heightfield", "generate"];
         args.extend_from_slice(extra);
         args.extend_from_slice(&["--out", &out]);
         fails(&args, 2, needle, Some(&out));
     };
-    generate(&["isotropic", "--size", "1"], "comes out flat");
-    generate(
+    generate_refused(&["isotropic", "--size", "1"], "comes out flat");
+    generate_refused(
         &["measured-like", "--size", "64", "--dropout", "2"],
         "not a probability",
     );
-    generate(&["measured-like", "--size", "6000"], "1 to 5461 points");
+    generate_refused(&["measured-like", "--size", "6000"], "1 to 5461 points");
     let heightfield = |command: &str, extra: &[&str], needle: &str| {
         let mut args = vec!["heightfield", command];
         args.extend_from_slice(extra);
@@ -415,16 +388,7 @@ fn values_only_the_library_judges_are_bad_flags() {
     );
     // Invalid points are the file's fault, whatever the flags.
     let holes = at("holes.x3p");
-    let made = waveglint(&[
-        "heightfield",
-        "generate",
-        "measured-like",
-        "--size",
-        "64",
-        "--out",
-        &holes,
-    ]);
-    assert!(made.status.success(), "{}", stderr(&made));
+    generate(&["measured-like", "--size", "64", "--out", &holes]);
     fails(
         &["heightfield", "periodize", "--blend", "8", &holes, &out],
         1,
@@ -440,16 +404,7 @@ fn a_closed_pipe_ends_the_program_quietly() {
     use std::process::{Command, Stdio};
     let dir = tempfile::tempdir().unwrap();
     let hf = dir.path().join("hf.exr").to_string_lossy().into_owned();
-    let made = waveglint(&[
-        "heightfield",
-        "generate",
-        "isotropic",
-        "--size",
-        "64",
-        "--out",
-        &hf,
-    ]);
-    assert!(made.status.success(), "{}", stderr(&made));
+    generate(&["isotropic", "--size", "64", "--out", &hf]);
     for _ in 0..3 {
         let mut child = Command::new(env!("CARGO_BIN_EXE_waveglint"))
             .args(["heightfield", "info", &hf])

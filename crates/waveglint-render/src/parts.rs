@@ -325,10 +325,7 @@ fn missing_tiles(parts: &[(PathBuf, Part, Image)]) -> String {
 pub fn check_outputs(out: &Path, png: Option<&Path>) -> Result<()> {
     for (path, ext) in [(Some(out), "exr"), (png, "png")] {
         let Some(path) = path else { continue };
-        let named = path
-            .extension()
-            .is_some_and(|e| e.to_string_lossy().eq_ignore_ascii_case(ext));
-        if !named {
+        if !waveglint::atomic::ends_in(path, &[ext]) {
             return Err(Error::Invalid(format!(
                 "{}: expected a file name ending in .{ext}",
                 path.display()

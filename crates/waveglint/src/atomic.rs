@@ -38,6 +38,15 @@ fn temporary(path: &Path) -> Result<std::path::PathBuf> {
     )))
 }
 
+/// Whether `path`'s extension is one of `exts` (without the dot, any case):
+/// how an output's name picks, or is checked against, its format.
+pub fn ends_in(path: &Path, exts: &[&str]) -> bool {
+    path.extension().is_some_and(|e| {
+        exts.iter()
+            .any(|x| e.to_string_lossy().eq_ignore_ascii_case(x))
+    })
+}
+
 /// Checks, before any work, that [`write_atomic`] will be able to write
 /// `path`: its temporary file can be created (and is removed again) and
 /// `path` is not a folder.

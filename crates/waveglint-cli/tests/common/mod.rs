@@ -34,6 +34,14 @@ pub fn waveglint(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// `waveglint heightfield generate ARGS`, which must succeed.
+pub fn generate(args: &[&str]) {
+    let mut all = vec!["heightfield", "generate"];
+    all.extend_from_slice(args);
+    let o = waveglint(&all);
+    assert!(o.status.success(), "{all:?}: {}", stderr(&o));
+}
+
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }

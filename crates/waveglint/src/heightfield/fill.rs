@@ -68,24 +68,32 @@ impl Measurement {
             false => Solver::Plain,
         });
         let multigrid = (solver == Solver::Multigrid).then(|| Multigrid::new(&a));
-        let precondition = |r: &[f64], out: &mut [f64]| match &multigrid {
-            Some(mg) => mg.precondition(&a, r, out),
-            None => out.copy_from_slice(r),
+        // z = M⁻¹ r, and r·z; plain CG's z is r itself, so it keeps no copy.
+        let mut z_ = vec![0.0; if multigrid.is_some() { x.len() } else { 0 }];
+        let precondition = |r: &[f64], z: &mut [f64], rr: f64| match &multigrid {
+            Some(mg) => {
+                mg.precondition(&a, r, z);
+                dot(r, z)
+            }
+            None => rr,
         };
 
         let mut r = vec![0.0; x.len()];
         a.apply(&x, &mut r);
         r.par_iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
-        let mut z_ = vec![0.0; x.len()];
-        precondition(&r, &mut z_);
-        let mut p = z_.clone();
+        let mut rr = dot(&r, &r);
+        let mut rz = precondition(&r, &mut z_, rr);
+        let mut p = if multigrid.is_some() {
+            z_.clone()
+        } else {
+            r.clone()
+        };
         let mut ap = vec![0.0; x.len()];
-        let mut rz = dot(&r, &z_);
         let target = 1e-24 * dot(&b, &b).max(1e-300);
         let mut steps = 0;
         // Plain CG needs about as many steps as a hole is wide; this bound is
         // far above that and only stops a breakdown from looping.
-        while steps < 4 * x.len() + 100 && dot(&r, &r) > target {
+        while steps < 4 * x.len() + 100 && rr > target {
             steps += 1;
             a.apply(&p, &mut ap);
             let alpha = rz / dot(&p, &ap);
@@ -96,12 +104,13 @@ impl Measurement {
                     *x += alpha * p;
                     *r -= alpha * ap;
                 });
-            precondition(&r, &mut z_);
-            let next = dot(&r, &z_);
+            rr = dot(&r, &r);
+            let next = precondition(&r, &mut z_, rr);
             let beta = next / rz;
             rz = next;
+            let z = if multigrid.is_some() { &z_ } else { &r };
             p.par_iter_mut()
-                .zip(&z_)
+                .zip(z)
                 .for_each(|(p, z)| *p = z + beta * *p);
         }
 
@@ -231,7 +240,7 @@ fn neighbours(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
 }
 
 /// Σ a·b in fixed chunks, summed in order.
-pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
+fn dot(a: &[f64], b: &[f64]) -> f64 {
     let parts: Vec<f64> = a
         .par_chunks(CHUNK)
         .zip(b.par_chunks(CHUNK))
@@ -329,12 +338,15 @@ mod tests {
         }
     }
 
-    /// Shallow holes (scattered single points) are filled by plain CG, the
-    /// faster there.
+    /// Shallow holes (bars 4 points wide, so 2 deep) are filled by plain
+    /// CG, the faster there; the preconditioned solver takes other steps
+    /// on them, so the test tells the two apart.
     #[test]
     fn shallow_holes_are_filled_by_plain_conjugate_gradients() {
-        let (m, _) = with_holes(64, 48, |x, y| x * y, |r, c| (r * 7 + c * 3) % 11 == 0);
+        let (m, _) = with_holes(64, 48, |x, y| x * y, |r, c| r % 12 < 4 && c % 16 > 2);
         let plain = m.fill_with(Some(Solver::Plain)).unwrap();
+        let preconditioned = m.fill_with(Some(Solver::Multigrid)).unwrap();
+        assert_ne!(plain.1, preconditioned.1);
         assert_eq!(m.fill_with(None).unwrap(), plain);
     }
 
