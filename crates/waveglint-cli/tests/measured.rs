@@ -6,31 +6,14 @@ use std::io::{Read, Write};
 use std::path::Path;
 
 mod common;
-use common::{p, waveglint};
-
-fn ok(args: &[&str]) -> String {
-    let o = waveglint(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{args:?} failed: {err}");
-    format!("{}{err}", String::from_utf8_lossy(&o.stdout))
-}
-
-/// Fails with exit code 1, one line on stderr naming `needle`, no `out`.
-fn fails(args: &[&str], needle: &str, out: &str) {
-    let o = waveglint(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: {err:?} lacks {needle:?}");
-    assert!(!Path::new(out).exists(), "{args:?} wrote {out}");
-}
+use common::{fails, p, succeeds};
 
 #[test]
 fn from_a_measured_like_x3p_to_a_lobe_and_a_render() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let raw = p(d, "raw.x3p");
-    ok(&[
+    succeeds(&[
         "heightfield",
         "generate",
         "measured-like",
@@ -41,7 +24,7 @@ fn from_a_measured_like_x3p_to_a_lobe_and_a_render() {
         "--seed",
         "3",
     ]);
-    let info = ok(&["heightfield", "info", &raw]);
+    let info = succeeds(&["heightfield", "info", &raw]);
     assert!(
         info.contains("160 x 128 points of 1 x 1 µm") && info.contains("first at (12.5, -40)"),
         "{info}"
@@ -69,19 +52,22 @@ fn from_a_measured_like_x3p_to_a_lobe_and_a_render() {
     };
     let args = lobe_args(&raw);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    fails(&args, "points are invalid", &lobe);
+    fails(&args, 1, "points are invalid", Some(&lobe));
     let mut filled = args.clone();
     filled.push("--fill");
-    assert!(ok(&filled).contains("filled"));
+    assert!(succeeds(&filled).contains("filled"));
     std::fs::remove_file(&lobe).unwrap();
 
     // fill → level → periodize, through X3P, GSF and EXR.
     let (f, l, t, e) = (p(d, "f.x3p"), p(d, "l.gsf"), p(d, "t.x3p"), p(d, "t.exr"));
-    assert!(ok(&["heightfield", "fill", &raw, &f]).contains("0 invalid"));
-    ok(&["heightfield", "level", &f, &l, "--order", "2"]);
-    assert!(ok(&["heightfield", "periodize", &l, &t, "--blend", "16"]).contains("144 x 112 points"));
-    ok(&["heightfield", "convert", &t, &e]);
-    let info = ok(&["heightfield", "info", &e]);
+    assert!(succeeds(&["heightfield", "fill", &raw, &f]).contains("0 invalid"));
+    succeeds(&["heightfield", "level", &f, &l, "--order", "2"]);
+    assert!(
+        succeeds(&["heightfield", "periodize", &l, &t, "--blend", "16"])
+            .contains("144 x 112 points")
+    );
+    succeeds(&["heightfield", "convert", &t, &e]);
+    let info = succeeds(&["heightfield", "info", &e]);
     for needle in [
         "rms slope",
         "Sa ",
@@ -99,7 +85,7 @@ fn from_a_measured_like_x3p_to_a_lobe_and_a_render() {
         assert!(info.contains(needle), "{needle}: {info}");
     }
     let args = lobe_args(&t);
-    ok(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    succeeds(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(Path::new(&lobe).exists());
 
     // The renderer's filename takes the X3P as it is.
@@ -130,7 +116,7 @@ fn from_a_measured_like_x3p_to_a_lobe_and_a_render() {
     )
     .unwrap();
     let image = p(d, "render.exr");
-    ok(&["render", &scene, "-o", &image, "--wavelength", "0.5"]);
+    succeeds(&["render", &scene, "-o", &image, "--wavelength", "0.5"]);
     let img = exr::prelude::read_first_rgba_layer_from_file(
         &image,
         |res, _| vec![0f32; res.width() * res.height()],
@@ -150,7 +136,7 @@ fn bad_measured_files_fail_with_one_line_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let good = p(d, "good.x3p");
-    ok(&[
+    succeeds(&[
         "heightfield",
         "generate",
         "measured-like",
@@ -164,7 +150,12 @@ fn bad_measured_files_fail_with_one_line_and_write_nothing() {
     let case = |name: &str, contents: &[u8], needle: &str| {
         let path = p(d, name);
         std::fs::write(&path, contents).unwrap();
-        fails(&["heightfield", "convert", &path, &out], needle, &out);
+        fails(
+            &["heightfield", "convert", &path, &out],
+            1,
+            needle,
+            Some(&out),
+        );
     };
     case("text.x3p", b"hello, not a zip", "not a zip archive");
     case("cut.x3p", &bytes[..bytes.len() / 2], "not a zip archive");

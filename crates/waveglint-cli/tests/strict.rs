@@ -316,7 +316,10 @@ fn values_only_the_library_judges_are_bad_flags() {
         args.extend_from_slice(&["--out", &out]);
         fails(&args, 2, needle, Some(&out));
     };
-    generate_refused(&["isotropic", "--size", "1"], "comes out flat");
+    generate_refused(&["isotropic", "--size", "4"], "comes out flat");
+    for kind in ["brushed", "scratched"] {
+        generate_refused(&[kind, "--size", "2"], "tile has no slopes");
+    }
     generate_refused(
         &["measured-like", "--size", "64", "--dropout", "2"],
         "not a probability",
@@ -383,7 +386,7 @@ fn values_only_the_library_judges_are_bad_flags() {
     fails(
         &["figures", "--size", "2", "--out", &figures],
         2,
-        "comes out flat",
+        "tile has no slopes",
         Some(&figures),
     );
     // Invalid points are the file's fault, whatever the flags.

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 mod common;
-use common::{fails, p, stderr, waveglint};
+use common::{fails, p, succeeds};
 use waveglint_render::Image;
 
 /// A small scene with every layer lit: a wave patch on a diffuse floor
@@ -78,12 +78,6 @@ fn scene(dir: &Path) -> String {
     f
 }
 
-/// Runs `waveglint ARGS`, which must succeed.
-fn ok(args: &[&str]) {
-    let o = waveglint(args);
-    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-}
-
 /// An EXR written by waveglint and its header's text attributes.
 fn read(path: &str) -> (Image, Vec<(String, String)>) {
     Image::read_exr(Path::new(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
@@ -132,7 +126,7 @@ fn render_in_tiles_and_assemble_is_the_single_process_frame() {
         let mut args = vec!["render", scene.as_str()];
         args.extend_from_slice(&flags);
         args.extend_from_slice(extra);
-        ok(&args);
+        succeeds(&args);
     };
     let full = p(d, "full.exr");
     run(&["-o", &full]);
@@ -183,7 +177,7 @@ fn render_in_tiles_and_assemble_is_the_single_process_frame() {
 
     // In any order.
     let (out, png) = (p(d, "frame.exr"), p(d, "frame.png"));
-    ok(&[
+    succeeds(&[
         "assemble", &parts[2], &parts[0], &parts[1], "-o", &out, "--png", &png,
     ]);
     let (assembled, attrs) = read(&out);
@@ -207,7 +201,7 @@ fn render_in_tiles_and_assemble_is_the_single_process_frame() {
         Some("-")
     );
     let crops = p(d, "crops.exr");
-    ok(&["assemble", &top, &bottom, "-o", &crops]);
+    succeeds(&["assemble", &top, &bottom, "-o", &crops]);
     assert_eq!(
         bits(&read(&crops).0),
         bits(&frame),
@@ -248,7 +242,7 @@ fn animate_one_frame_in_tiles_assembles_into_the_full_runs_frame() {
     let d = dir.path();
     let scene = scene(d);
     let all = p(d, "all");
-    ok(&animate_args(&scene, &all));
+    succeeds(&animate_args(&scene, &all));
     let (expected, expected_attrs) = read(&p(Path::new(&all), "frame_0001.exr"));
     assert_lit(&expected);
     // The frames differ: frame 1 is not frame 0 by accident.
@@ -261,7 +255,7 @@ fn animate_one_frame_in_tiles_assembles_into_the_full_runs_frame() {
     let one = p(d, "one");
     let mut args = animate_args(&scene, &one);
     args.extend(["--frame", "1"]);
-    ok(&args);
+    succeeds(&args);
     assert_eq!(names(&one), ["frame_0001.exr", "frame_0001.png"]);
     let (single, _) = read(&p(Path::new(&one), "frame_0001.exr"));
     assert_eq!(
@@ -275,7 +269,7 @@ fn animate_one_frame_in_tiles_assembles_into_the_full_runs_frame() {
     for i in ["0", "1"] {
         let mut args = animate_args(&scene, &parts);
         args.extend(["--frame", "1", "--tiles", "2", "--tile", i]);
-        ok(&args);
+        succeeds(&args);
     }
     assert_eq!(
         names(&parts),
@@ -292,7 +286,7 @@ fn animate_one_frame_in_tiles_assembles_into_the_full_runs_frame() {
         Some("0,9,32,9")
     );
     let out = p(d, "frame_0001.exr");
-    ok(&["assemble", &part_files[0], &part_files[1], "-o", &out]);
+    succeeds(&["assemble", &part_files[0], &part_files[1], "-o", &out]);
     let (assembled, attrs) = read(&out);
     assert_eq!(
         bits(&assembled),
@@ -327,7 +321,7 @@ fn assemble_refuses_parts_that_do_not_make_a_frame() {
         let i_s = i.to_string();
         args.extend(["--tile", &i_s, "-o", &f]);
         args.extend_from_slice(extra);
-        ok(&args);
+        succeeds(&args);
         f
     };
     let parts: Vec<String> = (0..3).map(|i| part(i, &[])).collect();
@@ -347,7 +341,7 @@ fn assemble_refuses_parts_that_do_not_make_a_frame() {
     );
     // Another setting is another key too.
     let spp = p(d, "spp_2.exr");
-    ok(&[
+    succeeds(&[
         "render",
         &scene,
         "--tiles",
@@ -374,14 +368,14 @@ fn assemble_refuses_parts_that_do_not_make_a_frame() {
     // A file that is not a part: an EXR without the header, not an EXR,
     // not there; each named.
     let env = p(d, "studio.exr");
-    ok(&["envmap", "studio", "--out", &env]);
+    succeeds(&["envmap", "studio", "--out", &env]);
     refuse(&[&parts[0], &env], "studio.exr: not a waveglint part");
     let text = p(d, "notes.exr");
     std::fs::write(&text, "not an image").unwrap();
     refuse(&[&text, &parts[0]], "notes.exr: cannot read EXR");
     refuse(&[&parts[0], &p(d, "absent.exr")], "absent.exr");
     // All of them: it works.
-    ok(&["assemble", &parts[0], &parts[1], &parts[2], "-o", &out]);
+    succeeds(&["assemble", &parts[0], &parts[1], &parts[2], "-o", &out]);
 }
 
 #[test]

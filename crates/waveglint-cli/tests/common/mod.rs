@@ -34,12 +34,18 @@ pub fn waveglint(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// `waveglint ARGS`, which must succeed: its stdout, then its stderr.
+pub fn succeeds(args: &[&str]) -> String {
+    let o = waveglint(args);
+    assert!(o.status.success(), "{args:?} failed: {}", stderr(&o));
+    stdout(&o) + &stderr(&o)
+}
+
 /// `waveglint heightfield generate ARGS`, which must succeed.
 pub fn generate(args: &[&str]) {
     let mut all = vec!["heightfield", "generate"];
     all.extend_from_slice(args);
-    let o = waveglint(&all);
-    assert!(o.status.success(), "{all:?}: {}", stderr(&o));
+    succeeds(&all);
 }
 
 pub fn stderr(o: &Output) -> String {

@@ -421,6 +421,14 @@ fn check_grid(width: usize, height: usize, texel: f64) -> Result<()> {
             "tile size {width}x{height} is out of range; each side must be 1 to {MAX_SIDE} texels"
         )));
     }
+    // Central differences on a periodic side of 1 or 2 texels read the
+    // same texel twice: a tile with no side of 3 has no slopes at all.
+    if width.max(height) < 3 {
+        return Err(Error::invalid(format!(
+            "a {width}x{height} tile has no slopes (on a periodic side of 1 or 2 texels \
+             the central differences read the same texel twice); make a side at least 3"
+        )));
+    }
     positive("texel size", texel)
 }
 
@@ -845,6 +853,8 @@ mod tests {
             iso.generate(8, 9000, 1.0, 0),
             iso.generate(8, 8, f64::NAN, 0),
             iso.generate(1, 1, 1.0, 0),
+            Brushed::default().generate(2, 2, 1.0, 0),
+            Scratched::default().generate(2, 1, 1.0, 0),
             Brushed {
                 length_across: 0.0,
                 ..Default::default()

@@ -20,7 +20,7 @@ use zip::result::ZipError;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipArchive, ZipWriter};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Shown};
 use crate::heightfield::measurement::check_declared;
 use crate::heightfield::Measurement;
 
@@ -209,11 +209,18 @@ pub(in crate::heightfield) fn read(path: &Path) -> Result<Measurement> {
             .filter(|c| c.is_element() && c.tag_name().name() == "Datum")
             .map(|c| {
                 let t = c.text().unwrap_or("").trim();
+                // An empty Datum is the standard's invalid point; an
+                // infinite one (such as 1e309) is a broken file, not a hole.
                 if t.is_empty() {
                     Ok(f64::NAN)
                 } else {
-                    t.parse::<f64>()
-                        .map_err(|_| bad(format!("DataList has Datum '{t}', not a number")))
+                    match t.parse::<f64>() {
+                        Ok(v) if !v.is_infinite() => Ok(v),
+                        Ok(_) => Err(bad(format!(
+                            "DataList has Datum '{t}', not a finite number"
+                        ))),
+                        Err(_) => Err(bad(format!("DataList has Datum '{t}', not a number"))),
+                    }
                 }
             })
             .collect::<Result<_>>()?;
@@ -257,7 +264,14 @@ pub(in crate::heightfield) fn read(path: &Path) -> Result<Measurement> {
         }
     }
     for z in &mut data {
-        *z = (*z * z_inc + z_off) * UM_PER_M;
+        let raw = *z;
+        *z = (raw * z_inc + z_off) * UM_PER_M;
+        if raw.is_finite() && !z.is_finite() {
+            return Err(bad(format!(
+                "the point value {} scaled by the CZ increment and offset overflows",
+                Shown(raw)
+            )));
+        }
     }
     Measurement::new(width, height, spacing, data)
         .map(|m| m.with_origin(origin))
@@ -656,6 +670,34 @@ mod tests {
             (
                 with(&good.replace("<Offset>0e0</Offset></CZ>", "<Offset>1e309</Offset></CZ>")),
                 "CZ/Offset is '1e309', not a finite number",
+            ),
+            (
+                archive(
+                    &header(
+                        2,
+                        1,
+                        "D",
+                        [1.0, 0.0],
+                        "<DataList><Datum>1e309</Datum><Datum>0</Datum></DataList>",
+                    ),
+                    &[],
+                    None,
+                ),
+                "Datum '1e309', not a finite number",
+            ),
+            (
+                archive(
+                    &header(
+                        1,
+                        1,
+                        "D",
+                        [1e10, 0.0],
+                        "<DataList><Datum>1e300</Datum></DataList>",
+                    ),
+                    &[],
+                    None,
+                ),
+                "value 1e300 scaled by the CZ increment and offset overflows",
             ),
             (
                 with(&good.replace("bindata/data.bin", "bindata/other.bin")),
