@@ -198,30 +198,46 @@ impl Laplacian<'_> {
 fn initial_guess(m: &Measurement, unknown: &[usize]) -> (Vec<f64>, usize) {
     let (w, h) = (m.width(), m.height());
     let mut z = m.data().to_vec();
-    let mut left: Vec<usize> = unknown.to_vec();
+    // Each layer is the unknowns next to the layer before (the first: next
+    // to a valid point), so every point is visited once, not once a layer.
+    let mut queued = vec![false; z.len()];
+    let mut layer: Vec<usize> = unknown
+        .iter()
+        .copied()
+        .filter(|&i| neighbours(i, w, h).any(|j| !z[j].is_nan()))
+        .collect();
+    for &i in &layer {
+        queued[i] = true;
+    }
     let mut depth = 0;
-    while !left.is_empty() {
+    while !layer.is_empty() {
         depth += 1;
-        let mut next = Vec::new();
-        let mut set = Vec::new();
-        for &i in &left {
-            let (mut sum, mut n) = (0.0, 0.0);
-            for j in neighbours(i, w, h) {
-                if !z[j].is_nan() {
-                    sum += z[j];
-                    n += 1.0;
+        let means: Vec<f64> = layer
+            .iter()
+            .map(|&i| {
+                let (mut sum, mut n) = (0.0, 0.0);
+                for j in neighbours(i, w, h) {
+                    if !z[j].is_nan() {
+                        sum += z[j];
+                        n += 1.0;
+                    }
                 }
-            }
-            if n > 0.0 {
-                set.push((i, sum / n));
-            } else {
-                next.push(i);
-            }
-        }
-        for (i, v) in set {
+                sum / n
+            })
+            .collect();
+        for (&i, v) in layer.iter().zip(means) {
             z[i] = v;
         }
-        left = next;
+        let mut next = Vec::new();
+        for &i in &layer {
+            for j in neighbours(i, w, h) {
+                if z[j].is_nan() && !queued[j] {
+                    queued[j] = true;
+                    next.push(j);
+                }
+            }
+        }
+        layer = next;
     }
     (unknown.iter().map(|&i| z[i]).collect(), depth)
 }
@@ -348,6 +364,30 @@ mod tests {
         let preconditioned = m.fill_with(Some(Solver::Multigrid)).unwrap();
         assert_ne!(plain.1, preconditioned.1);
         assert_eq!(m.fill_with(None).unwrap(), plain);
+    }
+
+    /// The start's layers: each point is the mean of its neighbours set
+    /// before it, and the depth is the farthest point's grid distance from
+    /// the valid ones. Two valid points on a 7×5 grid, at (0, 0) = 1 and
+    /// (6, 0) = 3: the middle column, 3 from both, is the first point that
+    /// averages the two sides (each neighbour set in layer 2, from one side).
+    #[test]
+    fn the_start_grows_in_layers_from_the_valid_points() {
+        let (m, _) = with_holes(
+            7,
+            5,
+            |x, _| if x == 0.0 { 1.0 } else { 3.0 },
+            |r, c| !(r == 0 && (c == 0 || c == 6)),
+        );
+        let unknown: Vec<usize> = (0..35).filter(|&i| m.data()[i].is_nan()).collect();
+        let (guess, depth) = initial_guess(&m, &unknown);
+        // (3, 4) is 3 + 4 from either valid point.
+        assert_eq!(depth, 7);
+        let at = |c: usize, r: usize| guess[unknown.iter().position(|&i| i == r * 7 + c).unwrap()];
+        assert_eq!((at(1, 0), at(2, 0), at(0, 4)), (1.0, 1.0, 1.0));
+        assert_eq!((at(5, 0), at(4, 0), at(6, 4)), (3.0, 3.0, 3.0));
+        assert_eq!(at(3, 0), 2.0);
+        assert_eq!(at(3, 4), 2.0);
     }
 
     #[test]
