@@ -162,6 +162,9 @@ def test_conductor_ior():
         (lambda b: b.eval((1.0, 1.0), (0.2, 0.1, -0.5), (0, 0)), "above the surface"),
         (lambda b: b.eval((1.0, 1.0, 1.0), (0.2, 0.1), (0, 0)), "shape (..., 2)"),
         (lambda b: b.eval(np.zeros((3, 2)), np.zeros((4, 2)), (0, 0)), "do not broadcast"),
+        # An outer product by mistake: 10⁸ queries, refused before numpy copies them.
+        (lambda b: b.eval(np.zeros((10**4, 1, 2)), np.zeros((10**4, 2)), (0, 0)), "broadcast to (10000, 10000)"),
+        (lambda b: b.sample_kernels(np.zeros((10**4, 1, 2)), (0, 0), np.zeros((10**4, 4))), "more than the 67108864"),
         (lambda b: b.eval((1.0, 1.0), (0.2, 0.1), (0, 0), -0.5), "wavelength"),
         (lambda b: b.eval((1.0, 1.0), (0.2, 0.1), (0, 0), optics="magic"), "unknown optics"),
         (lambda b: b.lobe((0.2, 0.1), resolution=0), "resolution"),

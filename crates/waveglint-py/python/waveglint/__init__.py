@@ -420,14 +420,25 @@ def _directions(value: Any, what: str) -> np.ndarray:
     return a
 
 
+#: The most queries a broadcast may make out of smaller arrays: past it, the
+#: copies alone would take gigabytes (an outer product by mistake, say).
+MAX_BROADCAST = 1 << 26
+
+
 def _broadcast(arrays: Sequence[np.ndarray], names: Sequence[str]):
     """The arrays' batch shapes broadcast to one, each array as C-contiguous
     rows (N, its last axis), and that shape."""
+    given = ", ".join(f"{n} {a.shape[:-1]}" for n, a in zip(names, arrays))
     try:
         shape = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
     except ValueError:
-        given = ", ".join(f"{n} {a.shape[:-1]}" for n, a in zip(names, arrays))
         raise ValueError(f"the batch shapes of {given} do not broadcast") from None
+    n = int(np.prod(shape, dtype=np.float64))
+    if n > MAX_BROADCAST and all(a.size // max(a.shape[-1], 1) < n for a in arrays):
+        raise ValueError(
+            f"the batch shapes of {given} broadcast to {shape}, {n} queries, more than "
+            f"the {MAX_BROADCAST} a broadcast may make; pass arrays of that size, or split the batch"
+        )
     rows = [np.ascontiguousarray(np.broadcast_to(a, shape + a.shape[-1:]).reshape(-1, a.shape[-1])) for a in arrays]
     return rows, shape
 
